@@ -71,3 +71,6 @@ target_link_libraries(movbed_with_conflict PRIVATE movbed_test_support)
 movbed_target_warnings(movbed_with_conflict)
 
 add_subdirectory(regression)
+
+# Fluid verification against closed forms and manufactured solutions (tests/verification).
+movbed_add_gtest(fluid.taylor_green SOURCES verification/test_taylor_green.cpp LIBS movbed::fluid)

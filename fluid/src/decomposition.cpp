@@ -11,7 +11,9 @@ namespace {
 
 const char* const kAxis[3] = {"x", "y", "z"};
 
+// A lone block may be thinner (a quasi-2-D case one cell thick); split blocks must not.
 void check_widths(const std::vector<int>& cuts, int axis, int min_cells) {
+  if (cuts.size() <= 2) return;
   for (std::size_t p = 0; p + 1 < cuts.size(); ++p)
     if (cuts[p + 1] - cuts[p] < min_cells)
       throw std::invalid_argument(std::string("decomposition: block ") + std::to_string(p) +

@@ -1,0 +1,60 @@
+// A scalar field on one rank's block of cells with a halo of ghost layers, stored x-fastest.
+// Cell-centred quantities (p, f, alpha_s, nu_t) and the staggered velocity components use the
+// same index space: u_a(i, j, k) lives on the lower face of cell (i, j, k) along axis a, so the
+// faces of a block with n_a cells along a are indices 0..n_a (face n_a sits in the first ghost
+// layer and belongs to the neighbour or to the boundary).
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+#include "movbed/fluid/grid.h"
+
+namespace movbed::fluid {
+
+class Field {
+ public:
+  Field() = default;
+  Field(const Index3& n, int halo, double value = 0.0)
+      : n_(n),
+        h_(halo),
+        sx_(n[0] + 2 * halo),
+        sxy_(static_cast<std::ptrdiff_t>(n[0] + 2 * halo) * (n[1] + 2 * halo)),
+        data_(static_cast<std::size_t>(sxy_) * (n[2] + 2 * halo), value) {}
+
+  std::ptrdiff_t index(int i, int j, int k) const {
+    return (i + h_) + sx_ * (j + h_) + sxy_ * (k + h_);
+  }
+  double& operator()(int i, int j, int k) { return data_[index(i, j, k)]; }
+  double operator()(int i, int j, int k) const { return data_[index(i, j, k)]; }
+  double& operator[](std::ptrdiff_t c) { return data_[c]; }
+  double operator[](std::ptrdiff_t c) const { return data_[c]; }
+
+  // Offset between neighbours along `axis` (1, row length, plane size).
+  std::ptrdiff_t stride(int axis) const { return axis == 0 ? 1 : axis == 1 ? sx_ : sxy_; }
+  const Index3& n() const { return n_; }
+  int halo() const { return h_; }
+  double* data() { return data_.data(); }
+  const double* data() const { return data_.data(); }
+  std::size_t size() const { return data_.size(); }
+  void fill(double v) { std::fill(data_.begin(), data_.end(), v); }
+
+ private:
+  Index3 n_{};
+  int h_ = 0;
+  std::ptrdiff_t sx_ = 0, sxy_ = 0;
+  std::vector<double> data_;
+};
+
+// Calls body(i, j, k, c) over the index box [lo, hi) with c the linear index in `f`.
+template <class Body>
+void for_each(const Field& f, const Index3& lo, const Index3& hi, Body&& body) {
+  for (int k = lo[2]; k < hi[2]; ++k)
+    for (int j = lo[1]; j < hi[1]; ++j) {
+      std::ptrdiff_t c = f.index(lo[0], j, k);
+      for (int i = lo[0]; i < hi[0]; ++i, ++c) body(i, j, k, c);
+    }
+}
+
+}  // namespace movbed::fluid

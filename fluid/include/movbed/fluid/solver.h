@@ -1,0 +1,91 @@
+// The one-fluid LES/VOF solver on one rank's block. One time step is an ordered list of stages
+// (solver.cpp, Solver::step):
+//   1. vof        advance f with u^n (directional THINC/WLIC or donor-cell sweeps, sub-cycled
+//                 so that every sweep has Courant number <= 0.5), f in [0, 1 - alpha_s]
+//   2. mixture    rho, mu from f^{n+1} and alpha_s; beta = 1/rho on faces; matrix set up
+//   3. sgs        nu_t (Smagorinsky) from u^n
+//   4. momentum   three SSP-RK3 stages (Shu & Osher 1988), each
+//                   u* = combination of u^n and u^(s-1) + dt L(u^(s-1)),
+//                   L(u) = -div(u u) + (1/rho) div(mu_eff (grad u + grad u^T)) + g + accel
+//                 where accel (State::accel) is the coupler's forcing: the only place where
+//                 particles act on the fluid;
+//   5. project    each stage: div(beta grad phi) = div u*,  u = u* - beta grad phi,
+//                 p = phi / (c_s dt) with c_s the stage weight (hypre PCG, pressure.h)
+//   6. check      NaN or Courant number above 1 stops the run with the step, cell and field.
+#pragma once
+
+#include <mpi.h>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "movbed/fluid/block_geometry.h"
+#include "movbed/fluid/halo.h"
+#include "movbed/fluid/pressure.h"
+#include "movbed/fluid/state.h"
+
+namespace movbed::fluid {
+
+// A run that cannot go on (NaN, Courant explosion): the message names step, cell and field and
+// is the same on every rank.
+class FluidError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct StepReport {
+  double dt = 0;        // s
+  double courant = 0;   // advective Courant number of the step (sum over axes)
+  int iterations = 0;   // pressure iterations, summed over the RK stages
+  double residual = 0;  // largest final relative residual of the stages
+  int vof_substeps = 0;
+  double clipped = 0;   // water volume clipped to keep f bounded, m^3 (global)
+};
+
+class Solver {
+ public:
+  Solver(MPI_Comm comm, const Grid& grid, const Decomposition& decomposition, const Params& params);
+  ~Solver();
+
+  State& state() { return state_; }
+  const State& state() const { return state_; }
+  const BlockGeometry& geometry() const { return geometry_; }
+  const Params& params() const { return params_; }
+  HaloExchange& comm() { return *halo_; }
+
+  // After the initial f, u (and alpha_s) are set: fills ghosts, makes u divergence free and
+  // sets the pressure. Call once before the first step (and after reading a restart).
+  void initialise();
+  // Largest stable step: min(cfl / advective rate, viscous limit, sqrt-gravity limit, dt_max,
+  // 1.2 dt_previous).
+  double stable_dt();
+  StepReport step(double dt);
+  // Steps until time t_end (the last step shortened to land on it); returns the last report.
+  StepReport advance_to(double t_end);
+
+  double water_volume();                 // m^3, global
+  double previous_dt() const { return dt_previous_; }
+  void set_previous_dt(double dt) { dt_previous_ = dt; }
+
+ private:
+  struct Work;
+  void fill_velocity(std::array<Field, 3>& u);
+  void update_mixture();
+  SolveStats project(std::array<Field, 3>& u, double weight_dt);
+  void momentum_rhs(std::array<Field, 3>& u, std::array<Field, 3>& rhs);
+  int advect_vof(double dt, double& clipped);
+  void check_state(double dt);
+  void balance_outflow(std::array<Field, 3>& u);
+
+  Params params_;
+  BlockGeometry geometry_;
+  std::unique_ptr<HaloExchange> halo_;
+  std::unique_ptr<PressureSolver> pressure_;
+  State state_;
+  std::unique_ptr<Work> work_;
+  double dt_previous_ = 0;
+  bool matrix_ready_ = false;
+};
+
+}  // namespace movbed::fluid

@@ -1,0 +1,137 @@
+// Boundary conditions on the physical faces of a block (see boundary.h).
+#include "boundary.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace movbed::fluid::bc {
+namespace {
+
+// Index box of the ghost layer `m` (1..h) beyond face side s of axis a, full range elsewhere.
+void layer(const Field& q, int a, int s, int m, Index3& lo, Index3& hi, int& mirror) {
+  const int h = q.halo(), n = q.n()[a];
+  lo = {-h, -h, -h};
+  hi = {q.n()[0] + h, q.n()[1] + h, q.n()[2] + h};
+  lo[a] = s == 0 ? -m : n - 1 + m;
+  hi[a] = lo[a] + 1;
+  mirror = s == 0 ? m - 1 : n - m;  // the interior cell mirrored into this ghost
+}
+
+}  // namespace
+
+int vertical_axis(const Params& p) {
+  int v = 2;
+  for (int a = 0; a < 3; ++a)
+    if (std::fabs(p.gravity[a]) > std::fabs(p.gravity[v])) v = a;
+  return v;
+}
+
+double inflow_wet_fraction(const BlockGeometry& g, const Params& p, int face, int i, int j,
+                           int k) {
+  const BoundaryFace& b = p.boundary[face];
+  const int v = vertical_axis(p);
+  if (b.depth <= 0 || v == face / 2) return 1.0;
+  const int idx[3] = {i, j, k};
+  const double h = g.grid.spacing[v];
+  const double z0 = g.grid.lower[v] + (g.block.lo[v] + idx[v]) * h;
+  return std::clamp((g.grid.lower[v] + b.depth - z0) / h, 0.0, 1.0);
+}
+
+double inflow_speed(const BlockGeometry& g, const Params& p, int face) {
+  const BoundaryFace& b = p.boundary[face];
+  if (b.discharge <= 0) return b.inflow_velocity;
+  const int a = face / 2, v = vertical_axis(p);
+  double area = 1;
+  for (int t = 0; t < 3; ++t)
+    if (t != a) area *= (t == v && b.depth > 0) ? b.depth : g.grid.upper(t) - g.grid.lower[t];
+  return b.discharge / area;
+}
+
+void apply_velocity(const BlockGeometry& g, const Params& p, std::array<Field, 3>& u) {
+  for (int a = 0; a < 3; ++a)
+    for (int s = 0; s < 2; ++s) {
+      if (!g.physical[a][s]) continue;
+      const int face = face_id(a, s);
+      const BoundaryFace& b = p.boundary[face];
+      Field& un = u[a];
+      const int h = un.halo(), n = g.n[a];
+      const int bf = s == 0 ? 0 : n;             // the boundary face
+      const int in = s == 0 ? 1 : n - 1;          // the first interior face
+      Index3 lo{-h, -h, -h}, hi{g.n[0] + h, g.n[1] + h, g.n[2] + h};
+      lo[a] = bf;
+      hi[a] = bf + 1;
+      const std::ptrdiff_t sa = un.stride(a);
+      const double speed = b.kind == BoundaryKind::inflow ? inflow_speed(g, p, face) : 0.0;
+      for_each(un, lo, hi, [&](int i, int j, int k, std::ptrdiff_t c) {
+        double v = 0;
+        if (b.kind == BoundaryKind::inflow)
+          v = (s == 0 ? speed : -speed) * inflow_wet_fraction(g, p, face, i, j, k);
+        else if (b.kind == BoundaryKind::outflow || b.kind == BoundaryKind::atmosphere)
+          v = un[c + (in - bf) * sa];
+        un[c] = v;
+        const bool odd = b.kind == BoundaryKind::wall || b.kind == BoundaryKind::slip;
+        // ghost faces beyond: odd mirror about a closed face, constant on an open one
+        for (int m = 1; m <= h; ++m) {
+          const int ghost = s == 0 ? -m : m;
+          if (s == 1 && m == h) break;  // face n + h is outside the array
+          un[c + ghost * sa] = odd ? -un[c - ghost * sa] : v;
+        }
+      });
+      for (int t = 0; t < 3; ++t) {
+        if (t == a) continue;
+        Field& ut = u[t];
+        const double uw = b.kind == BoundaryKind::wall ? b.wall_velocity[t] : 0.0;
+        for (int m = 1; m <= h; ++m) {
+          Index3 glo, ghi;
+          int mirror = 0;
+          layer(ut, a, s, m, glo, ghi, mirror);
+          const std::ptrdiff_t shift = static_cast<std::ptrdiff_t>(mirror - glo[a]) * ut.stride(a);
+          for_each(ut, glo, ghi, [&](int, int, int, std::ptrdiff_t c) {
+            const double v = ut[c + shift];
+            switch (b.kind) {
+              case BoundaryKind::wall: ut[c] = 2.0 * uw - v; break;
+              case BoundaryKind::inflow: ut[c] = -v; break;
+              default: ut[c] = v; break;
+            }
+          });
+        }
+      }
+    }
+}
+
+void apply_scalar(const BlockGeometry& g, const Params& p, Field& q, bool water) {
+  for (int a = 0; a < 3; ++a)
+    for (int s = 0; s < 2; ++s) {
+      if (!g.physical[a][s]) continue;
+      const int face = face_id(a, s);
+      const bool inflow = water && p.boundary[face].kind == BoundaryKind::inflow;
+      for (int m = 1; m <= q.halo(); ++m) {
+        Index3 lo, hi;
+        int mirror = 0;
+        layer(q, a, s, m, lo, hi, mirror);
+        const std::ptrdiff_t shift = static_cast<std::ptrdiff_t>(mirror - lo[a]) * q.stride(a);
+        for_each(q, lo, hi, [&](int i, int j, int k, std::ptrdiff_t c) {
+          q[c] = inflow ? inflow_wet_fraction(g, p, face, i, j, k) : q[c + shift];
+        });
+      }
+    }
+}
+
+void apply_pressure(const BlockGeometry& g, const Params& p, Field& phi) {
+  for (int a = 0; a < 3; ++a)
+    for (int s = 0; s < 2; ++s) {
+      if (!g.physical[a][s]) continue;
+      const bool dirichlet = p.boundary[face_id(a, s)].kind == BoundaryKind::atmosphere;
+      for (int m = 1; m <= phi.halo(); ++m) {
+        Index3 lo, hi;
+        int mirror = 0;
+        layer(phi, a, s, m, lo, hi, mirror);
+        const std::ptrdiff_t shift = static_cast<std::ptrdiff_t>(mirror - lo[a]) * phi.stride(a);
+        for_each(phi, lo, hi, [&](int, int, int, std::ptrdiff_t c) {
+          phi[c] = dirichlet ? -phi[c + shift] : phi[c + shift];
+        });
+      }
+    }
+}
+
+}  // namespace movbed::fluid::bc

@@ -1,0 +1,35 @@
+// Boundary conditions: fill the ghost layers and boundary faces of a block's physical faces
+// (periodic and inter-rank ghosts come from the halo exchange, which must run first).
+//   wall        u_n = 0, tangential ghost 2 U_wall - u (no slip, optionally moving)
+//   slip        u_n = 0, tangential ghost = mirror (zero shear)
+//   inflow      u_n = inflow velocity on the wetted part (by velocity or Q / wetted area),
+//               tangential 0, f = 1 below the inflow depth
+//   outflow     zero normal gradient of u and f (the solver rescales u_n to balance inflow
+//               when there is no atmosphere face)
+//   atmosphere  zero gradient of u and f; phi = 0 on the face in the pressure solve
+#pragma once
+
+#include <array>
+
+#include "movbed/fluid/block_geometry.h"
+#include "movbed/fluid/field.h"
+#include "movbed/fluid/params.h"
+
+namespace movbed::fluid::bc {
+
+// Wetted fraction of the boundary cell (j, k) of face `face` for an inflow with `depth`,
+// and the inflow velocity into the domain (m/s) on the fully wetted part.
+double inflow_wet_fraction(const BlockGeometry& g, const Params& p, int face, int i, int j, int k);
+double inflow_speed(const BlockGeometry& g, const Params& p, int face);
+
+void apply_velocity(const BlockGeometry& g, const Params& p, std::array<Field, 3>& u);
+// Zero-gradient mirror of a cell field on every physical face; with `water` the inflow faces
+// get the inflow's wetted fraction instead.
+void apply_scalar(const BlockGeometry& g, const Params& p, Field& q, bool water = false);
+// phi ghosts for the gradient correction: mirror on Neumann faces, -phi on atmosphere faces.
+void apply_pressure(const BlockGeometry& g, const Params& p, Field& phi);
+
+// Vertical axis: the axis of gravity's largest component (z when gravity is zero).
+int vertical_axis(const Params& p);
+
+}  // namespace movbed::fluid::bc

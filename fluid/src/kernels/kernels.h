@@ -1,0 +1,62 @@
+// Pure kernels of the fluid step (no MPI, no I/O, no hypre). Each works on the owned faces or
+// cells of one block and reads ghosts that the caller has filled to width 2 (kHalo).
+#pragma once
+
+#include <array>
+
+#include "movbed/fluid/block_geometry.h"
+#include "movbed/fluid/field.h"
+#include "movbed/fluid/params.h"
+
+namespace movbed::fluid::kernels {
+
+using Vec = std::array<Field, 3>;
+
+// rho = f rho_w + (1 - f - alpha_s) rho_a + alpha_s rho_s, likewise mu_mix; mu_eff = mu_mix +
+// rho nu_t; on every cell including ghosts.
+void mixture(const Params& p, const Field& f, const Field& alpha_s, const Field& nu_t,
+             Field& rho, Field& mu_eff);
+
+// beta_a = 1/rho on a-faces, rho of the face the mean of its two cells; faces 0..n.
+void face_beta(const BlockGeometry& g, const Field& rho, Vec& beta);
+
+// rhs_a -= (div(u u_a)) on the faces the momentum equation updates: flux form with transport
+// velocities averaged to the control-volume faces and QUICK (Leonard 1979) or central values.
+void add_advection(const BlockGeometry& g, MomentumScheme scheme, const Vec& u, Vec& rhs);
+
+// rhs_a += beta_a div(mu_eff (grad u + grad u^T))_a: normal stresses with cell mu, shear
+// stresses with the mean mu of the four cells around each edge.
+void add_viscous(const BlockGeometry& g, const Vec& u, const Field& mu_eff, const Vec& beta,
+                 Vec& rhs);
+
+// rhs_a += g_a + accel_a (gravity and the coupler's external acceleration).
+void add_body_force(const BlockGeometry& g, const Real3& gravity, const Vec& accel, Vec& rhs);
+
+// nu_t = (C_s Delta D)^2 |S|, |S| = sqrt(2 S:S), Delta = cube root of the cell volume over the
+// active axes, D = 1 - exp(-y+/A+) with van Driest damping (y+ from the local strain, NOTE in
+// the .cpp), else 1. Owned cells.
+void smagorinsky(const BlockGeometry& g, const Params& p, const Vec& u, Field& nu_t);
+
+// div u on owned cells, 1/s.
+void divergence(const BlockGeometry& g, const Vec& u, Field& div);
+
+// u_a -= beta_a d(phi)/dx_a on the faces in [lo(a), hi(a)) (the updated faces plus open faces).
+void subtract_gradient(const BlockGeometry& g, const Field& phi, const Vec& beta,
+                       const std::array<Index3, 3>& lo, const std::array<Index3, 3>& hi, Vec& u);
+
+// Largest advective rate max_cell sum_a |u_a|/h_a (1/s) and viscous rate
+// max_cell sum_a 2 nu/h_a^2 with nu = mu_eff / (smallest neighbouring rho), over owned cells.
+double advective_rate(const BlockGeometry& g, const Vec& u, Index3* where = nullptr);
+double viscous_rate(const BlockGeometry& g, const Field& mu_eff, const Field& rho);
+double max_axis_courant(const BlockGeometry& g, const Vec& u, double dt);
+
+// One directional VOF sweep along axis a over owned cells (Weymouth & Yue 2010 split form):
+//   f_new = f - (F_{i+1/2} - F_{i-1/2}) + f_c (C_{i+1/2} - C_{i-1/2}),   C = u_a dt / h_a,
+// F the volume (in cell units) crossing a face: donor-cell upwind f_D C, or THINC/WLIC
+// (Xiao et al. 2005, Yokoi 2007). f_c = 1 where f > (1 - alpha_s)/2 at the start of the step.
+// f is bounded by [0, 1 - alpha_s]; the clipped volume (cell units) is returned.
+double vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta_thinc, int a,
+                 const Field& u_a, double dt, const Field& alpha_s, const Field& f_c, Field& f,
+                 Field& scratch);
+
+}  // namespace movbed::fluid::kernels

@@ -1,0 +1,152 @@
+// Momentum kernels on the MAC grid (see kernels.h): advection, viscous stresses, body force,
+// divergence and the projection's gradient correction.
+#include <algorithm>
+#include <cmath>
+
+#include "kernels.h"
+
+namespace movbed::fluid::kernels {
+namespace {
+
+// Face value of the transported quantity between q[p] and q[p + s] for transport velocity v:
+// QUICK uses the upwind pair and the next value upstream, (6 C + 3 D - U) / 8.
+inline double face_value(const Field& q, std::ptrdiff_t p, std::ptrdiff_t s, double v,
+                         MomentumScheme scheme) {
+  if (scheme == MomentumScheme::central) return 0.5 * (q[p] + q[p + s]);
+  if (v >= 0) return 0.125 * (6.0 * q[p] + 3.0 * q[p + s] - q[p - s]);
+  return 0.125 * (6.0 * q[p + s] + 3.0 * q[p] - q[p + 2 * s]);
+}
+
+}  // namespace
+
+void add_advection(const BlockGeometry& g, MomentumScheme scheme, const Vec& u, Vec& rhs) {
+  for (int a = 0; a < 3; ++a) {
+    if (!g.active[a]) continue;
+    const Field& ua = u[a];
+    const std::ptrdiff_t sa = ua.stride(a);
+    for_each(ua, g.face_lo(a), g.face_hi(a), [&](int, int, int, std::ptrdiff_t c) {
+      double sum = 0;
+      for (int b = 0; b < 3; ++b) {
+        if (!g.active[b]) continue;
+        const std::ptrdiff_t sb = ua.stride(b);
+        double hi, lo;
+        if (b == a) {  // fluxes at the cell centres either side of the face
+          const double vh = 0.5 * (ua[c] + ua[c + sa]), vl = 0.5 * (ua[c - sa] + ua[c]);
+          hi = vh * face_value(ua, c, sa, vh, scheme);
+          lo = vl * face_value(ua, c - sa, sa, vl, scheme);
+        } else {  // fluxes at the edges above and below along b
+          const Field& ub = u[b];
+          const double vh = 0.5 * (ub[c + sb] + ub[c + sb - sa]), vl = 0.5 * (ub[c] + ub[c - sa]);
+          hi = vh * face_value(ua, c, sb, vh, scheme);
+          lo = vl * face_value(ua, c - sb, sb, vl, scheme);
+        }
+        sum += (hi - lo) / g.grid.spacing[b];
+      }
+      rhs[a][c] -= sum;
+    });
+  }
+}
+
+void add_viscous(const BlockGeometry& g, const Vec& u, const Field& mu, const Vec& beta,
+                 Vec& rhs) {
+  for (int a = 0; a < 3; ++a) {
+    if (!g.active[a]) continue;
+    const Field& ua = u[a];
+    const std::ptrdiff_t sa = ua.stride(a);
+    const double ha = g.grid.spacing[a];
+    for_each(ua, g.face_lo(a), g.face_hi(a), [&](int, int, int, std::ptrdiff_t c) {
+      // normal stress 2 mu du_a/dx_a at the cells either side
+      double sum = (2.0 * mu[c] * (ua[c + sa] - ua[c]) - 2.0 * mu[c - sa] * (ua[c] - ua[c - sa])) /
+                   (ha * ha);
+      for (int b = 0; b < 3; ++b) {
+        if (b == a || !g.active[b]) continue;
+        const Field& ub = u[b];
+        const std::ptrdiff_t sb = ua.stride(b);
+        const double hb = g.grid.spacing[b];
+        // shear stress mu (du_a/dx_b + du_b/dx_a) on the edge at offset e (c or c + sb)
+        auto tau = [&](std::ptrdiff_t e) {
+          const double m = 0.25 * (mu[e] + mu[e - sa] + mu[e - sb] + mu[e - sa - sb]);
+          return m * ((ua[e] - ua[e - sb]) / hb + (ub[e] - ub[e - sa]) / ha);
+        };
+        sum += (tau(c + sb) - tau(c)) / hb;
+      }
+      rhs[a][c] += beta[a][c] * sum;
+    });
+  }
+}
+
+void add_body_force(const BlockGeometry& g, const Real3& gravity, const Vec& accel, Vec& rhs) {
+  for (int a = 0; a < 3; ++a) {
+    if (!g.active[a]) continue;
+    for_each(rhs[a], g.face_lo(a), g.face_hi(a),
+             [&](int, int, int, std::ptrdiff_t c) { rhs[a][c] += gravity[a] + accel[a][c]; });
+  }
+}
+
+void divergence(const BlockGeometry& g, const Vec& u, Field& div) {
+  for_each(div, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) {
+    double d = 0;
+    for (int a = 0; a < 3; ++a)
+      if (g.active[a]) d += (u[a][c + u[a].stride(a)] - u[a][c]) / g.grid.spacing[a];
+    div[c] = d;
+  });
+}
+
+void subtract_gradient(const BlockGeometry& g, const Field& phi, const Vec& beta,
+                       const std::array<Index3, 3>& lo, const std::array<Index3, 3>& hi, Vec& u) {
+  for (int a = 0; a < 3; ++a) {
+    if (!g.active[a]) continue;
+    const std::ptrdiff_t sa = phi.stride(a);
+    const double inv_h = 1.0 / g.grid.spacing[a];
+    for_each(u[a], lo[a], hi[a], [&](int, int, int, std::ptrdiff_t c) {
+      u[a][c] -= beta[a][c] * (phi[c] - phi[c - sa]) * inv_h;
+    });
+  }
+}
+
+double advective_rate(const BlockGeometry& g, const Vec& u, Index3* where) {
+  double best = 0;
+  for_each(u[0], {0, 0, 0}, g.n, [&](int i, int j, int k, std::ptrdiff_t c) {
+    double r = 0;
+    for (int a = 0; a < 3; ++a)
+      if (g.active[a])
+        r += std::max(std::fabs(u[a][c]), std::fabs(u[a][c + u[a].stride(a)])) / g.grid.spacing[a];
+    if (!(r <= best)) {  // also catches NaN
+      best = r;
+      if (where) *where = {i, j, k};
+    }
+  });
+  return best;
+}
+
+double viscous_rate(const BlockGeometry& g, const Field& mu, const Field& rho) {
+  double sum_inv_h2 = 0;
+  for (int a = 0; a < 3; ++a)
+    if (g.active[a]) sum_inv_h2 += 2.0 / (g.grid.spacing[a] * g.grid.spacing[a]);
+  double best = 0;
+  for_each(mu, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) {
+    double rho_min = rho[c];
+    for (int a = 0; a < 3; ++a)
+      if (g.active[a]) {
+        const std::ptrdiff_t s = rho.stride(a);
+        rho_min = std::min({rho_min, rho[c - s], rho[c + s]});
+      }
+    best = std::max(best, mu[c] / rho_min * sum_inv_h2);
+  });
+  return best;
+}
+
+double max_axis_courant(const BlockGeometry& g, const Vec& u, double dt) {
+  double best = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (!g.active[a]) continue;
+    Index3 hi = g.n;
+    hi[a] += 1;
+    for_each(u[a], {0, 0, 0}, hi, [&](int, int, int, std::ptrdiff_t c) {
+      best = std::max(best, std::fabs(u[a][c]) * dt / g.grid.spacing[a]);
+    });
+  }
+  return best;
+}
+
+}  // namespace movbed::fluid::kernels

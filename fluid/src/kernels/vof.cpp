@@ -1,0 +1,83 @@
+// Directional VOF sweep: donor-cell or THINC/WLIC face fluxes in the conservative split form of
+// Weymouth & Yue (2010), J. Comput. Phys. 229, 2853 (see kernels.h).
+//
+// THINC (Xiao, Honma & Kono 2005): inside the donor cell the water profile along the sweep is
+//   H(x) = (1 + gamma tanh(beta (x - x_c))) / 2,  x in [0, 1] (cell units),
+// gamma the orientation of the interface, x_c chosen so that the cell integral equals g = f/cap;
+// the face flux integrates H over the part of the cell that crosses the face in dt.
+// WLIC (Yokoi 2007): weight w = |n_a| / sum_b |n_b| (n = grad g) on THINC and 1 - w on the
+// upwind value, so interfaces parallel to the sweep are not smeared by the 1-D reconstruction.
+// NOTE: cap = 1 - alpha_s scales the donor's profile, so f stays within [0, 1 - alpha_s].
+#include <algorithm>
+#include <cmath>
+
+#include "kernels.h"
+
+namespace movbed::fluid::kernels {
+namespace {
+
+constexpr double kEps = 1e-8;
+
+inline double ln_cosh(double z) {
+  const double a = std::fabs(z);
+  return a + std::log1p(std::exp(-2.0 * a)) - 0.6931471805599453;
+}
+
+// Water volume (cell units, >= 0) of a THINC profile in [x1, x2] for cell fraction g.
+inline double thinc_volume(double g, double gamma, double beta, double x1, double x2) {
+  const double q = std::exp(gamma * beta * (2.0 * g - 1.0));
+  const double xc = std::log((std::exp(beta) - q) / (q - std::exp(-beta))) / (2.0 * beta);
+  return 0.5 * ((x2 - x1) + gamma / beta * (ln_cosh(beta * (x2 - xc)) - ln_cosh(beta * (x1 - xc))));
+}
+
+}  // namespace
+
+double vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta, int a, const Field& u_a,
+                 double dt, const Field& alpha_s, const Field& f_c, Field& f, Field& flux) {
+  const std::ptrdiff_t sa = f.stride(a);
+  const double dt_h = dt / g.grid.spacing[a];
+  auto frac = [&](std::ptrdiff_t c) { return f[c] / (1.0 - alpha_s[c]); };
+  Index3 hi = g.n;
+  hi[a] += 1;
+  // face fluxes F (cell units, signed like u_a)
+  for_each(f, {0, 0, 0}, hi, [&](int, int, int, std::ptrdiff_t c) {
+    const double courant = u_a[c] * dt_h;
+    const std::ptrdiff_t d = courant >= 0 ? c - sa : c;
+    const double upwind = f[d] * courant;
+    const double gd = frac(d);
+    if (scheme == VofScheme::donor || gd < kEps || gd > 1.0 - kEps || courant == 0.0) {
+      flux[c] = upwind;
+      return;
+    }
+    double norm[3] = {0, 0, 0}, total = 0;
+    for (int b = 0; b < 3; ++b)
+      if (g.active[b]) {
+        const std::ptrdiff_t sb = f.stride(b);
+        norm[b] = std::fabs(frac(d + sb) - frac(d - sb));
+        total += norm[b];
+      }
+    const double slope = frac(d + sa) - frac(d - sa);
+    if (total == 0.0 || slope == 0.0) {
+      flux[c] = upwind;
+      return;
+    }
+    const double w = norm[a] / total;
+    const double gamma = slope > 0 ? 1.0 : -1.0;
+    const double x1 = courant >= 0 ? 1.0 - courant : 0.0;
+    const double x2 = courant >= 0 ? 1.0 : -courant;
+    const double volume = (1.0 - alpha_s[d]) * thinc_volume(gd, gamma, beta, x1, x2);
+    flux[c] = w * (courant >= 0 ? volume : -volume) + (1.0 - w) * upwind;
+  });
+  double clipped = 0;
+  for_each(f, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) {
+    const double dilation = f_c[c] * (u_a[c + sa] - u_a[c]) * dt_h;
+    double value = f[c] - (flux[c + sa] - flux[c]) + dilation;
+    const double cap = 1.0 - alpha_s[c];
+    const double bounded = std::clamp(value, 0.0, cap);
+    clipped += std::fabs(bounded - value);
+    f[c] = bounded;
+  });
+  return clipped;
+}
+
+}  // namespace movbed::fluid::kernels

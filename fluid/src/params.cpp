@@ -1,0 +1,58 @@
+// Range checks of the solver parameters (see params.h); messages name the input keyword.
+#include "movbed/fluid/params.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace movbed::fluid {
+namespace {
+
+void require(bool ok, const std::string& keyword, const std::string& what, double value) {
+  if (ok) return;
+  std::ostringstream s;
+  s << keyword << ": " << what << ", got " << value;
+  throw std::invalid_argument(s.str());
+}
+
+}  // namespace
+
+const char* face_name(int face) {
+  static const char* const kNames[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
+  return face >= 0 && face < 6 ? kNames[face] : "?";
+}
+
+void Params::check() const {
+  require(water.rho > 0, "rho_water", "density must be > 0 kg/m^3", water.rho);
+  require(air.rho > 0, "rho_air", "density must be > 0 kg/m^3", air.rho);
+  require(solid.rho > 0, "rho_solid", "density must be > 0 kg/m^3", solid.rho);
+  require(water.mu >= 0, "mu_water", "viscosity must be >= 0 Pa s", water.mu);
+  require(air.mu >= 0, "mu_air", "viscosity must be >= 0 Pa s", air.mu);
+  require(solid.mu >= 0, "mu_solid", "viscosity must be >= 0 Pa s", solid.mu);
+  require(cfl > 0 && cfl <= 1, "cfl", "Courant number must be in (0, 1]", cfl);
+  require(dt_max > 0, "dt_max", "must be > 0 s", dt_max);
+  require(tolerance > 0 && tolerance < 1, "tolerance", "must be in (0, 1)", tolerance);
+  require(max_iterations >= 1, "max_iterations", "must be >= 1", max_iterations);
+  require(c_s >= 0 && c_s <= 1, "les smagorinsky", "C_s must be in [0, 1]", c_s);
+  require(a_plus > 0, "van_driest", "A+ must be > 0", a_plus);
+  require(thinc_beta >= 0.5 && thinc_beta <= 10, "vof thinc", "beta must be in [0.5, 10]",
+          thinc_beta);
+  for (int a = 0; a < 3; ++a) {
+    const bool lo = boundary[face_id(a, 0)].kind == BoundaryKind::periodic;
+    const bool hi = boundary[face_id(a, 1)].kind == BoundaryKind::periodic;
+    if (lo != hi)
+      throw std::invalid_argument(std::string("boundary: ") + face_name(face_id(a, 0)) + " and " +
+                                  face_name(face_id(a, 1)) +
+                                  " must both be periodic or neither");
+  }
+  for (int face = 0; face < 6; ++face) {
+    const BoundaryFace& b = boundary[face];
+    const std::string key = std::string("boundary ") + face_name(face);
+    require(b.depth >= 0, key, "inflow depth must be >= 0 m", b.depth);
+    require(b.discharge >= 0, key, "discharge must be >= 0 m^3/s", b.discharge);
+    require(std::isfinite(b.inflow_velocity), key, "inflow velocity must be finite",
+            b.inflow_velocity);
+  }
+}
+
+}  // namespace movbed::fluid

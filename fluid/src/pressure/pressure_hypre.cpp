@@ -1,0 +1,174 @@
+// hypre Struct life-cycle for the pressure Poisson solve (see pressure.h): grid and 7-point
+// stencil once; matrix values, solver and preconditioner set up whenever beta changes.
+// The assembled operator is the SPD form  A phi = -rhs,  A = -div(beta grad).
+#include "movbed/fluid/pressure.h"
+
+#include <HYPRE_struct_ls.h>
+#include <HYPRE_utilities.h>
+
+#include <stdexcept>
+#include <vector>
+
+namespace movbed::fluid {
+
+struct PressureSolver::Impl {
+  MPI_Comm comm = MPI_COMM_NULL;
+  Grid grid;
+  Block block;
+  Params params;
+  HYPRE_StructGrid hgrid = nullptr;
+  HYPRE_StructStencil stencil = nullptr;
+  HYPRE_StructMatrix A = nullptr;
+  HYPRE_StructVector b = nullptr, x = nullptr;
+  HYPRE_StructSolver pcg = nullptr, pre = nullptr;
+  HYPRE_Int lower[3]{}, upper[3]{};
+  std::vector<double> values, cells;
+
+  void destroy_solver() {
+    if (pcg) HYPRE_StructPCGDestroy(pcg);
+    if (pre && params.preconditioner == Preconditioner::pfmg) HYPRE_StructPFMGDestroy(pre);
+    if (pre && params.preconditioner == Preconditioner::smg) HYPRE_StructSMGDestroy(pre);
+    pcg = pre = nullptr;
+  }
+};
+
+namespace {
+// Stencil entries: centre, then -x, +x, -y, +y, -z, +z.
+constexpr int kOffsets[7][3] = {{0, 0, 0},  {-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
+                                {0, 1, 0},  {0, 0, -1}, {0, 0, 1}};
+}  // namespace
+
+PressureSolver::PressureSolver(MPI_Comm cart, const Grid& grid, const Block& block,
+                               const Params& params)
+    : impl_(std::make_unique<Impl>()) {
+  static const bool initialised = [] { return HYPRE_Init() == 0; }();
+  (void)initialised;
+  Impl& m = *impl_;
+  m.comm = cart;
+  m.grid = grid;
+  m.block = block;
+  m.params = params;
+  HYPRE_Int periodic[3] = {0, 0, 0};
+  for (int a = 0; a < 3; ++a) {
+    m.lower[a] = block.lo[a];
+    m.upper[a] = block.hi[a] - 1;
+    // NOTE: a periodic axis one cell wide has no coupling at all (quasi-2-D cases).
+    if (params.periodic(a) && grid.cells[a] > 1) periodic[a] = grid.cells[a];
+    for (int s = 0; s < 2; ++s)
+      if (params.boundary[face_id(a, s)].kind == BoundaryKind::atmosphere) singular_ = false;
+  }
+  HYPRE_StructGridCreate(cart, 3, &m.hgrid);
+  HYPRE_StructGridSetExtents(m.hgrid, m.lower, m.upper);
+  HYPRE_StructGridSetPeriodic(m.hgrid, periodic);
+  HYPRE_StructGridAssemble(m.hgrid);
+  HYPRE_StructStencilCreate(3, 7, &m.stencil);
+  for (int e = 0; e < 7; ++e) {
+    HYPRE_Int off[3] = {kOffsets[e][0], kOffsets[e][1], kOffsets[e][2]};
+    HYPRE_StructStencilSetElement(m.stencil, e, off);
+  }
+  HYPRE_StructMatrixCreate(cart, m.hgrid, m.stencil, &m.A);
+  HYPRE_StructMatrixInitialize(m.A);
+  HYPRE_StructVectorCreate(cart, m.hgrid, &m.b);
+  HYPRE_StructVectorCreate(cart, m.hgrid, &m.x);
+  HYPRE_StructVectorInitialize(m.b);
+  HYPRE_StructVectorInitialize(m.x);
+  m.cells.resize(static_cast<std::size_t>(block.count()));
+}
+
+PressureSolver::~PressureSolver() {
+  Impl& m = *impl_;
+  m.destroy_solver();
+  HYPRE_StructVectorDestroy(m.x);
+  HYPRE_StructVectorDestroy(m.b);
+  HYPRE_StructMatrixDestroy(m.A);
+  HYPRE_StructStencilDestroy(m.stencil);
+  HYPRE_StructGridDestroy(m.hgrid);
+}
+
+void PressureSolver::set_coefficients(const std::array<Field, 3>& beta) {
+  Impl& m = *impl_;
+  const Index3 n = beta[0].n();
+  m.values.assign(static_cast<std::size_t>(m.block.count()) * 7, 0.0);
+  std::size_t q = 0;
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i, q += 7) {
+        const int idx[3] = {i, j, k};
+        for (int a = 0; a < 3; ++a) {
+          const double inv_h2 = 1.0 / (m.grid.spacing[a] * m.grid.spacing[a]);
+          const bool coupled = m.grid.cells[a] > 1 || !m.params.periodic(a);
+          for (int s = 0; s < 2; ++s) {
+            int fi = i, fj = j, fk = k;  // the face between the cell and its neighbour
+            if (s == 1) (a == 0 ? fi : a == 1 ? fj : fk) += 1;
+            const double w = beta[a](fi, fj, fk) * inv_h2;
+            const int global = m.block.lo[a] + idx[a] + (s == 0 ? -1 : 1);
+            const bool outside = global < 0 || global >= m.grid.cells[a];
+            if (outside && !m.params.periodic(a)) {
+              // boundary face: Neumann adds nothing; phi = 0 on the face doubles the weight
+              if (m.params.boundary[face_id(a, s)].kind == BoundaryKind::atmosphere)
+                m.values[q] += 2.0 * w;
+              continue;
+            }
+            if (!coupled) continue;
+            m.values[q] += w;
+            m.values[q + 1 + 2 * a + s] = -w;
+          }
+        }
+      }
+  HYPRE_Int entries[7] = {0, 1, 2, 3, 4, 5, 6};
+  HYPRE_StructMatrixSetBoxValues(m.A, m.lower, m.upper, 7, entries, m.values.data());
+  HYPRE_StructMatrixAssemble(m.A);
+
+  m.destroy_solver();
+  HYPRE_StructPCGCreate(m.comm, &m.pcg);
+  HYPRE_StructPCGSetTol(m.pcg, m.params.tolerance);
+  HYPRE_StructPCGSetMaxIter(m.pcg, m.params.max_iterations);
+  HYPRE_StructPCGSetTwoNorm(m.pcg, 1);
+  HYPRE_StructPCGSetLogging(m.pcg, 1);
+  if (m.params.preconditioner == Preconditioner::pfmg) {
+    HYPRE_StructPFMGCreate(m.comm, &m.pre);
+    HYPRE_StructPFMGSetMaxIter(m.pre, 1);
+    HYPRE_StructPFMGSetTol(m.pre, 0.0);
+    HYPRE_StructPFMGSetZeroGuess(m.pre);
+    HYPRE_StructPFMGSetRelaxType(m.pre, 2);  // symmetric red-black Gauss-Seidel (keeps PCG SPD)
+    HYPRE_StructPFMGSetNumPreRelax(m.pre, 1);
+    HYPRE_StructPFMGSetNumPostRelax(m.pre, 1);
+    HYPRE_StructPCGSetPrecond(m.pcg, HYPRE_StructPFMGSolve, HYPRE_StructPFMGSetup, m.pre);
+  } else {
+    HYPRE_StructSMGCreate(m.comm, &m.pre);
+    HYPRE_StructSMGSetMemoryUse(m.pre, 0);
+    HYPRE_StructSMGSetMaxIter(m.pre, 1);
+    HYPRE_StructSMGSetTol(m.pre, 0.0);
+    HYPRE_StructSMGSetZeroGuess(m.pre);
+    HYPRE_StructSMGSetNumPreRelax(m.pre, 1);
+    HYPRE_StructSMGSetNumPostRelax(m.pre, 1);
+    HYPRE_StructPCGSetPrecond(m.pcg, HYPRE_StructSMGSolve, HYPRE_StructSMGSetup, m.pre);
+  }
+  HYPRE_StructPCGSetup(m.pcg, m.A, m.b, m.x);
+}
+
+SolveStats PressureSolver::solve(const Field& rhs, Field& phi) {
+  Impl& m = *impl_;
+  if (!m.pcg) throw std::logic_error("PressureSolver::solve before set_coefficients");
+  const Index3 n = rhs.n();
+  auto copy_in = [&](const Field& src, double sign, HYPRE_StructVector v) {
+    std::size_t q = 0;
+    for_each(src, {0, 0, 0}, n, [&](int, int, int, std::ptrdiff_t c) { m.cells[q++] = sign * src[c]; });
+    HYPRE_StructVectorSetBoxValues(v, m.lower, m.upper, m.cells.data());
+    HYPRE_StructVectorAssemble(v);
+  };
+  copy_in(rhs, -1.0, m.b);
+  copy_in(phi, 1.0, m.x);
+  HYPRE_StructPCGSolve(m.pcg, m.A, m.b, m.x);
+  HYPRE_StructVectorGetBoxValues(m.x, m.lower, m.upper, m.cells.data());
+  std::size_t q = 0;
+  for_each(phi, {0, 0, 0}, n, [&](int, int, int, std::ptrdiff_t c) { phi[c] = m.cells[q++]; });
+  SolveStats stats;
+  HYPRE_Int iterations = 0;
+  HYPRE_StructPCGGetNumIterations(m.pcg, &iterations);
+  HYPRE_StructPCGGetFinalRelativeResidualNorm(m.pcg, &stats.residual);
+  stats.iterations = static_cast<int>(iterations);
+  return stats;
+}
+
+}  // namespace movbed::fluid

@@ -1,0 +1,85 @@
+// Stage 6 of the step (stop with step, cell and field on NaN or a Courant explosion) and the
+// outflow balance of the boundary conditions.
+#include <cmath>
+#include <sstream>
+
+#include "../kernels/kernels.h"
+#include "movbed/fluid/solver.h"
+
+namespace movbed::fluid {
+
+void Solver::check_state(double dt) {
+  static const char* const kNames[5] = {"u_x", "u_y", "u_z", "p", "f"};
+  const Field* fields[5] = {&state_.u[0], &state_.u[1], &state_.u[2], &state_.p, &state_.f};
+  std::ostringstream message;
+  bool bad = false;
+  for (int q = 0; q < 5 && !bad; ++q)
+    for_each(*fields[q], {0, 0, 0}, geometry_.n, [&](int i, int j, int k, std::ptrdiff_t c) {
+      if (bad || std::isfinite((*fields[q])[c])) return;
+      const Real3 x = geometry_.centre(i, j, k);
+      message << "fluid: non-finite " << kNames[q] << " after step " << state_.step
+              << " (t = " << state_.time << " s) in cell (" << geometry_.block.lo[0] + i << ", "
+              << geometry_.block.lo[1] + j << ", " << geometry_.block.lo[2] + k << ") at ("
+              << x[0] << ", " << x[1] << ", " << x[2] << ") m";
+      bad = true;
+    });
+  if (!bad) {
+    Index3 where{};
+    const double courant = dt * kernels::advective_rate(geometry_, state_.u, &where);
+    if (!(courant <= 1.0)) {
+      const Real3 x = geometry_.centre(where[0], where[1], where[2]);
+      message << "fluid: Courant number " << courant << " > 1 after step " << state_.step
+              << " (dt = " << dt << " s) in cell (" << geometry_.block.lo[0] + where[0] << ", "
+              << geometry_.block.lo[1] + where[1] << ", " << geometry_.block.lo[2] + where[2]
+              << ") at (" << x[0] << ", " << x[1] << ", " << x[2]
+              << ") m, field u: the flow is blowing up; lower cfl or dt_max";
+      bad = true;
+    }
+  }
+  const double first = halo_->min(bad ? halo_->rank() : 1e300);
+  if (first < 1e300) throw FluidError(halo_->broadcast(message.str(), static_cast<int>(first)));
+}
+
+void Solver::balance_outflow(std::array<Field, 3>& u) {
+  bool outflow = false, open = false;
+  for (const BoundaryFace& b : params_.boundary) {
+    outflow = outflow || b.kind == BoundaryKind::outflow;
+    open = open || b.kind == BoundaryKind::atmosphere;
+  }
+  if (!outflow || open) return;
+  // inflow and outflow volume fluxes through the physical faces, m^3/s
+  double q_in = 0, q_out = 0, area_out = 0;
+  auto each_face = [&](auto&& body) {
+    for (int a = 0; a < 3; ++a)
+      for (int s = 0; s < 2; ++s) {
+        if (!geometry_.physical[a][s]) continue;
+        const BoundaryKind kind = params_.boundary[face_id(a, s)].kind;
+        Index3 lo{0, 0, 0}, hi = geometry_.n;
+        lo[a] = s == 0 ? 0 : geometry_.n[a];
+        hi[a] = lo[a] + 1;
+        const double area = geometry_.cell_volume() / geometry_.grid.spacing[a];
+        const double sign = s == 0 ? 1.0 : -1.0;  // into the domain
+        for_each(u[a], lo, hi, [&](int, int, int, std::ptrdiff_t c) {
+          body(kind, a, s, c, sign, area);
+        });
+      }
+  };
+  each_face([&](BoundaryKind kind, int a, int, std::ptrdiff_t c, double sign, double area) {
+    if (kind == BoundaryKind::inflow) q_in += sign * u[a][c] * area;
+    if (kind == BoundaryKind::outflow) q_out -= sign * u[a][c] * area, area_out += area;
+  });
+  q_in = halo_->sum(q_in);
+  q_out = halo_->sum(q_out);
+  area_out = halo_->sum(area_out);
+  const double scale = q_out > 1e-300 ? q_in / q_out : 0.0;
+  const double uniform = q_out > 1e-300 ? 0.0 : q_in / area_out;
+  each_face([&](BoundaryKind kind, int a, int s, std::ptrdiff_t c, double sign, double) {
+    if (kind != BoundaryKind::outflow) return;
+    const double v = scale > 0 ? u[a][c] * scale : -sign * uniform;
+    const std::ptrdiff_t sa = u[a].stride(a);
+    u[a][c] = v;
+    for (int m = 1; m <= (s == 0 ? kHalo : kHalo - 1); ++m) u[a][c + (s == 0 ? -m : m) * sa] = v;
+  });
+}
+
+}  // namespace movbed::fluid

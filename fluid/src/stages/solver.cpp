@@ -1,0 +1,205 @@
+// The fluid time step as an ordered list of stages (the list and equations are in solver.h).
+#include "movbed/fluid/solver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "../bc/boundary.h"
+#include "../kernels/kernels.h"
+
+namespace movbed::fluid {
+
+struct Solver::Work {
+  Field rho, mu_eff, div, phi, f_c, flux;
+  std::array<Field, 3> beta, u0, rhs;
+  explicit Work(const Index3& n)
+      : rho(n, kHalo), mu_eff(n, kHalo), div(n, kHalo), phi(n, kHalo), f_c(n, kHalo),
+        flux(n, kHalo) {
+    for (int a = 0; a < 3; ++a)
+      beta[a] = Field(n, kHalo, 0.0), u0[a] = Field(n, kHalo), rhs[a] = Field(n, kHalo);
+  }
+};
+
+namespace {
+std::array<bool, 3> periodic_axes(const Params& p) {
+  return {p.periodic(0), p.periodic(1), p.periodic(2)};
+}
+}  // namespace
+
+Solver::Solver(MPI_Comm comm, const Grid& grid, const Decomposition& decomposition,
+               const Params& params)
+    : params_(params) {
+  params_.check();
+  halo_ = std::make_unique<HaloExchange>(comm, decomposition, periodic_axes(params_));
+  geometry_ = BlockGeometry(grid, decomposition.block(halo_->coords()), params_);
+  state_ = State(geometry_.n);
+  work_ = std::make_unique<Work>(geometry_.n);
+  pressure_ = std::make_unique<PressureSolver>(halo_->comm(), grid, geometry_.block, params_);
+}
+
+Solver::~Solver() = default;
+
+void Solver::fill_velocity(std::array<Field, 3>& u) {
+  halo_->exchange("velocity", u);
+  bc::apply_velocity(geometry_, params_, u);
+  balance_outflow(u);
+}
+
+void Solver::update_mixture() {
+  Work& w = *work_;
+  kernels::mixture(params_, state_.f, state_.alpha_s, state_.nu_t, w.rho, w.mu_eff);
+  kernels::face_beta(geometry_, w.rho, w.beta);
+  pressure_->set_coefficients(w.beta);
+  matrix_ready_ = true;
+}
+
+void Solver::initialise() {
+  if (params_.vof == VofScheme::none)
+    for (std::size_t c = 0; c < state_.f.size(); ++c)
+      state_.f.data()[c] = 1.0 - state_.alpha_s.data()[c];
+  for (Field* q : {&state_.f, &state_.alpha_s, &state_.nu_t}) {
+    halo_->exchange("scalar", *q);
+    bc::apply_scalar(geometry_, params_, *q, q == &state_.f && params_.vof != VofScheme::none);
+  }
+  update_mixture();
+  fill_velocity(state_.u);
+  project(state_.u, 0.0);
+  fill_velocity(state_.u);
+}
+
+SolveStats Solver::project(std::array<Field, 3>& u, double weight_dt) {
+  Work& w = *work_;
+  kernels::divergence(geometry_, u, w.div);
+  if (pressure_->singular()) {  // pure Neumann: remove the (round-off) mean of the source
+    double sum = 0;
+    for_each(w.div, {0, 0, 0}, geometry_.n, [&](int, int, int, std::ptrdiff_t c) { sum += w.div[c]; });
+    const double mean = halo_->sum(sum) / static_cast<double>(geometry_.grid.cell_count());
+    for_each(w.div, {0, 0, 0}, geometry_.n, [&](int, int, int, std::ptrdiff_t c) { w.div[c] -= mean; });
+  }
+  for (std::size_t c = 0; c < w.phi.size(); ++c) w.phi.data()[c] = weight_dt * state_.p.data()[c];
+  const SolveStats stats = pressure_->solve(w.div, w.phi);
+  halo_->exchange("pressure", w.phi);
+  bc::apply_pressure(geometry_, params_, w.phi);
+  std::array<Index3, 3> lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = geometry_.face_lo(a);
+    hi[a] = geometry_.face_hi(a);
+    const bool open_lo = params_.boundary[face_id(a, 0)].kind == BoundaryKind::atmosphere;
+    const bool open_hi = params_.boundary[face_id(a, 1)].kind == BoundaryKind::atmosphere;
+    if (geometry_.physical[a][0] && open_lo) lo[a][a] = 0;
+    if (geometry_.physical[a][1] && open_hi) hi[a][a] = geometry_.n[a] + 1;
+  }
+  kernels::subtract_gradient(geometry_, w.phi, w.beta, lo, hi, u);
+  if (weight_dt > 0)
+    for (std::size_t c = 0; c < w.phi.size(); ++c) state_.p.data()[c] = w.phi.data()[c] / weight_dt;
+  return stats;
+}
+
+void Solver::momentum_rhs(std::array<Field, 3>& u, std::array<Field, 3>& rhs) {
+  for (Field& r : rhs) r.fill(0.0);
+  kernels::add_advection(geometry_, params_.momentum, u, rhs);
+  kernels::add_viscous(geometry_, u, work_->mu_eff, work_->beta, rhs);
+  kernels::add_body_force(geometry_, params_.gravity, state_.accel, rhs);
+}
+
+int Solver::advect_vof(double dt, double& clipped) {
+  const double courant = halo_->max(kernels::max_axis_courant(geometry_, state_.u, dt));
+  const int substeps = std::max(1, static_cast<int>(std::ceil(courant / 0.5 - 1e-12)));
+  const double h = dt / substeps;
+  Work& w = *work_;
+  double local = 0;
+  for (int sub = 0; sub < substeps; ++sub) {
+    for (std::size_t c = 0; c < w.f_c.size(); ++c)
+      w.f_c.data()[c] = state_.f.data()[c] > 0.5 * (1.0 - state_.alpha_s.data()[c]) ? 1.0 : 0.0;
+    const bool forward = (state_.step + sub) % 2 == 0;  // alternate x-y-z and z-y-x
+    for (int q = 0; q < 3; ++q) {
+      const int a = forward ? q : 2 - q;
+      if (!geometry_.active[a]) continue;
+      local += kernels::vof_sweep(geometry_, params_.vof, params_.thinc_beta, a, state_.u[a], h,
+                                  state_.alpha_s, w.f_c, state_.f, w.flux);
+      halo_->exchange("vof", state_.f);
+      bc::apply_scalar(geometry_, params_, state_.f, true);
+    }
+  }
+  clipped = halo_->sum(local) * geometry_.cell_volume();
+  return substeps;
+}
+
+double Solver::stable_dt() {
+  const double adv = halo_->max(kernels::advective_rate(geometry_, state_.u));
+  const double visc = halo_->max(kernels::viscous_rate(geometry_, work_->mu_eff, work_->rho));
+  double dt = params_.dt_max;
+  if (adv > 0) dt = std::min(dt, params_.cfl / adv);
+  if (visc > 0) dt = std::min(dt, 1.0 / visc);
+  double h_min = INFINITY, g = 0;
+  for (int a = 0; a < 3; ++a)
+    if (geometry_.active[a]) h_min = std::min(h_min, geometry_.grid.spacing[a]);
+  for (double ga : params_.gravity) g += ga * ga;
+  if (g > 0) dt = std::min(dt, params_.cfl * std::sqrt(h_min / std::sqrt(g)));
+  if (dt_previous_ > 0) dt = std::min(dt, 1.2 * dt_previous_);
+  return dt;
+}
+
+StepReport Solver::step(double dt) {
+  StepReport report;
+  report.dt = dt;
+  report.courant = dt * halo_->max(kernels::advective_rate(geometry_, state_.u));
+  // 1. vof
+  if (params_.vof != VofScheme::none) report.vof_substeps = advect_vof(dt, report.clipped);
+  // 2. sgs
+  if (params_.les == LesModel::smagorinsky) {
+    kernels::smagorinsky(geometry_, params_, state_.u, state_.nu_t);
+    halo_->exchange("scalar", state_.nu_t);
+    bc::apply_scalar(geometry_, params_, state_.nu_t);
+  }
+  // 3. mixture (the matrix only changes with rho)
+  if (!matrix_ready_ || params_.vof != VofScheme::none) update_mixture();
+  else kernels::mixture(params_, state_.f, state_.alpha_s, state_.nu_t, work_->rho, work_->mu_eff);
+  // 4-5. momentum in three SSP-RK3 stages, each projected
+  Work& w = *work_;
+  std::array<Field, 3>& u = state_.u;
+  for (int a = 0; a < 3; ++a) w.u0[a] = u[a];
+  static constexpr double kOld[3] = {0.0, 0.75, 1.0 / 3.0}, kNew[3] = {1.0, 0.25, 2.0 / 3.0};
+  for (int s = 0; s < 3; ++s) {
+    momentum_rhs(u, w.rhs);
+    for (int a = 0; a < 3; ++a) {
+      if (!geometry_.active[a]) continue;
+      for_each(u[a], geometry_.face_lo(a), geometry_.face_hi(a),
+               [&](int, int, int, std::ptrdiff_t c) {
+                 u[a][c] = kOld[s] * w.u0[a][c] + kNew[s] * (u[a][c] + dt * w.rhs[a][c]);
+               });
+    }
+    fill_velocity(u);
+    const SolveStats stats = project(u, kNew[s] * dt);
+    fill_velocity(u);
+    report.iterations += stats.iterations;
+    report.residual = std::max(report.residual, stats.residual);
+  }
+  state_.time += dt;
+  ++state_.step;
+  dt_previous_ = dt;
+  // 6. check
+  check_state(dt);
+  return report;
+}
+
+StepReport Solver::advance_to(double t_end) {
+  StepReport last;
+  while (state_.time < t_end * (1.0 - 1e-14)) {
+    double dt = stable_dt();
+    const double left = t_end - state_.time;
+    if (dt >= left) dt = left;
+    else if (dt > 0.5 * left) dt = 0.5 * left;  // avoid a sliver of a last step
+    last = step(dt);
+  }
+  return last;
+}
+
+double Solver::water_volume() {
+  double sum = 0;
+  for_each(state_.f, {0, 0, 0}, geometry_.n, [&](int, int, int, std::ptrdiff_t c) { sum += state_.f[c]; });
+  return halo_->sum(sum) * geometry_.cell_volume();
+}
+
+}  // namespace movbed::fluid
