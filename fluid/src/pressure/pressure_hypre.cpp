@@ -115,6 +115,12 @@ void PressureSolver::set_coefficients(const std::array<Field, 3>& beta) {
           }
         }
       }
+  // NOTE: without a Dirichlet face the operator is singular and PFMG's cycle breaks PCG down
+  // (hypre reports "did not converge" with gamma = 0). Adding the diagonal once more in global
+  // cell (0, 0, 0) makes it regular; for a zero-sum rhs the solution is then phi_000 = 0 and
+  // solves the singular system exactly (sum the rows: the extra term must vanish).
+  if (singular_ && m.block.lo[0] == 0 && m.block.lo[1] == 0 && m.block.lo[2] == 0)
+    m.values[0] *= 2.0;
   HYPRE_Int entries[7] = {0, 1, 2, 3, 4, 5, 6};
   HYPRE_StructMatrixSetBoxValues(m.A, m.lower, m.upper, 7, entries, m.values.data());
   HYPRE_StructMatrixAssemble(m.A);
@@ -160,6 +166,7 @@ SolveStats PressureSolver::solve(const Field& rhs, Field& phi) {
   copy_in(rhs, -1.0, m.b);
   copy_in(phi, 1.0, m.x);
   HYPRE_StructPCGSolve(m.pcg, m.A, m.b, m.x);
+  HYPRE_ClearAllErrors();  // not converging is reported through stats, not hypre's flag
   HYPRE_StructVectorGetBoxValues(m.x, m.lower, m.upper, m.cells.data());
   std::size_t q = 0;
   for_each(phi, {0, 0, 0}, n, [&](int, int, int, std::ptrdiff_t c) { phi[c] = m.cells[q++]; });
