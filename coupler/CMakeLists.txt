@@ -9,10 +9,18 @@ target_include_directories(movbed_coupler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(movbed_coupler PUBLIC LIGGGHTS::LIGGGHTS MPI::MPI_CXX)
 movbed_target_warnings(movbed_coupler)
 
+# LIGGGHTS styles of the coupler (the fluid fix; later the coupling).
+add_library(movbed_coupler_styles STATIC
+  src/styles/fix_movbed_fluid.cpp
+  src/styles/fix_movbed_fluid_args.cpp)
+target_include_directories(movbed_coupler_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(movbed_coupler_styles PUBLIC LIGGGHTS::LIGGGHTS movbed::fluid)
+movbed_target_warnings(movbed_coupler_styles)
+
 add_library(movbed_style_table STATIC app/style_table.cpp)
 add_library(movbed::style_table ALIAS movbed_style_table)
 target_include_directories(movbed_style_table PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
-target_link_libraries(movbed_style_table PUBLIC movbed::coupler movbed::styles)
+target_link_libraries(movbed_style_table PUBLIC movbed::coupler movbed::styles movbed_coupler_styles)
 movbed_target_warnings(movbed_style_table)
 
 add_executable(movbed app/movbed.cpp)

@@ -10,8 +10,9 @@ add_library(movbed_fluid STATIC
   src/kernels/vof.cpp
   src/pressure/pressure_hypre.cpp
   src/stages/solver.cpp
-  src/stages/checks.cpp)
+  src/stages/checks.cpp
+  src/io/hdf5_io.cpp)
 add_library(movbed::fluid ALIAS movbed_fluid)
 target_include_directories(movbed_fluid PUBLIC include)
-target_link_libraries(movbed_fluid PUBLIC MPI::MPI_CXX PRIVATE HYPRE::HYPRE)
+target_link_libraries(movbed_fluid PUBLIC MPI::MPI_CXX PRIVATE HYPRE::HYPRE HDF5::HDF5)
 movbed_target_warnings(movbed_fluid)

@@ -4,6 +4,7 @@
 #include "style_table.h"
 
 #include "styles/compute_clump_local.h"
+#include "styles/fix_movbed_fluid.h"
 #include "styles/fix_multisphere_pgs.h"
 
 namespace movbed::app {
@@ -15,6 +16,8 @@ const std::vector<coupler::StyleEntry>& movbed_styles() {
       fix_style<styles::FixMultispherePgs>(
           "multisphere/pgs",
           "clumps of spheres with PGS/FSC Hertz-Mindlin contacts (use pair_style none)"),
+      fix_style<styles::FixMovbedFluid>(
+          "movbed/fluid", "LES/VOF fluid on a uniform grid over the box (water from a region)"),
       compute_style<styles::ComputeClumpLocal>(
           "clump/local", "per-clump id, type, mass, xcm, vcm, omega, quat ... (local array)"),
   };

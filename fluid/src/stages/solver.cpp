@@ -54,7 +54,7 @@ void Solver::update_mixture() {
   matrix_ready_ = true;
 }
 
-void Solver::initialise() {
+void Solver::initialise(bool project_velocity) {
   if (params_.vof == VofScheme::none)
     for (std::size_t c = 0; c < state_.f.size(); ++c)
       state_.f.data()[c] = 1.0 - state_.alpha_s.data()[c];
@@ -64,6 +64,7 @@ void Solver::initialise() {
   }
   update_mixture();
   fill_velocity(state_.u);
+  if (!project_velocity) return;
   project(state_.u, 0.0);
   fill_velocity(state_.u);
 }

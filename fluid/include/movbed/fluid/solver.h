@@ -54,9 +54,10 @@ class Solver {
   const Params& params() const { return params_; }
   HaloExchange& comm() { return *halo_; }
 
-  // After the initial f, u (and alpha_s) are set: fills ghosts, makes u divergence free and
-  // sets the pressure. Call once before the first step (and after reading a restart).
-  void initialise();
+  // After the initial f, u (and alpha_s) are set: fills ghosts and, with `project_velocity`,
+  // makes u divergence free. Call once before the first step; after reading a restart call
+  // it with false, so that the run continues exactly.
+  void initialise(bool project_velocity = true);
   // Largest stable step: min(cfl / advective rate, viscous limit, sqrt-gravity limit, dt_max,
   // 1.2 dt_previous).
   double stable_dt();

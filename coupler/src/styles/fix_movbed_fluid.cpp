@@ -1,0 +1,226 @@
+// fix movbed/fluid: the LIGGGHTS driver of the fluid solver (see fix_movbed_fluid.h).
+#include "fix_movbed_fluid.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "region.h"
+#include "update.h"
+#include "movbed/fluid/io.h"
+
+namespace movbed::styles {
+
+using namespace LAMMPS_NS;
+
+FixMovbedFluid::FixMovbedFluid(LAMMPS* instance, int narg, char** arg) : Fix(instance, narg, arg) {
+  try {
+    settings_ = parse_fluid_fix_arguments(narg - 3, arg + 3, nevery);
+  } catch (const std::invalid_argument& e) {
+    error->all(FLERR, (std::string("Illegal fix movbed/fluid command: ") + e.what()).c_str());
+  }
+  vector_flag = 1;
+  size_vector = 6;
+  global_freq = nevery;
+  extvector = 0;
+}
+
+FixMovbedFluid::~FixMovbedFluid() = default;
+
+int FixMovbedFluid::setmask() { return FixConst::END_OF_STEP; }
+
+void FixMovbedFluid::fail(const std::string& message) {
+  error->all(FLERR, ("fix movbed/fluid: " + message).c_str());
+  throw std::logic_error("unreachable");  // error->all does not return
+}
+
+void FixMovbedFluid::init() {
+  if (!solver_) create_solver();
+}
+
+void FixMovbedFluid::create_solver() {
+  fluid::Params& p = settings_.params;
+  const int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
+  for (int a = 0; a < 3; ++a)
+    for (int s = 0; s < 2; ++s) {
+      const int face = fluid::face_id(a, s);
+      const bool fluid_periodic = p.boundary[face].kind == fluid::BoundaryKind::periodic;
+      if (!settings_.boundary_set[face])
+        p.boundary[face].kind = periodic[a] ? fluid::BoundaryKind::periodic : fluid::BoundaryKind::wall;
+      else if (fluid_periodic != (periodic[a] != 0))
+        fail(std::string("keyword 'boundary ") + fluid::face_name(face) + "': the face is " +
+             (periodic[a] ? "" : "not ") + "periodic in LIGGGHTS (boundary command); the fluid "
+             "must agree");
+    }
+  fluid::Grid grid;
+  const fluid::Real3 lo{domain->boxlo[0], domain->boxlo[1], domain->boxlo[2]};
+  const fluid::Real3 hi{domain->boxhi[0], domain->boxhi[1], domain->boxhi[2]};
+  try {
+    grid = settings_.dx > 0 ? fluid::Grid::with_spacing(lo, hi, settings_.dx)
+                            : fluid::Grid::on_box(lo, hi, settings_.cells);
+  } catch (const std::invalid_argument& e) {
+    fail(std::string("keyword '") + (settings_.dx > 0 ? "dx" : "cells") + "': " + e.what());
+  }
+  // the fluid blocks follow LIGGGHTS' subdomains, cut at the nearest cell faces
+  std::array<std::vector<double>, 3> planes;
+  const double* split[3] = {comm->xsplit, comm->ysplit, comm->zsplit};
+  for (int a = 0; a < 3; ++a)
+    for (int q = 1; q < comm->procgrid[a]; ++q)
+      planes[a].push_back(lo[a] + split[a][q] * (hi[a] - lo[a]));
+  try {
+    const fluid::Decomposition d = fluid::Decomposition::at_planes(grid, planes);
+    solver_ = std::make_unique<fluid::Solver>(world, grid, d, p);
+  } catch (const std::invalid_argument& e) {
+    fail(std::string("keyword 'cells': ") + e.what());
+  }
+  for (int a = 0; a < 3; ++a)
+    if (solver_->comm().coords()[a] != comm->myloc[a])
+      error->one(FLERR, "fix movbed/fluid: LIGGGHTS' processor map is not the Cartesian one; "
+                        "use 'processors * * * map cart'");
+}
+
+void FixMovbedFluid::fill_water_from_region() {
+  if (settings_.water_region.empty()) return;
+  const int index = domain->find_region(settings_.water_region.c_str());
+  if (index < 0)
+    fail("keyword 'water': region '" + settings_.water_region + "' does not exist");
+  Region* region = domain->regions[index];
+  region->prematch();
+  const fluid::BlockGeometry& g = solver_->geometry();
+  fluid::Field& f = solver_->state().f;
+  constexpr int kSub = 4;  // sample points per cell and axis
+  fluid::for_each(f, {0, 0, 0}, g.n, [&](int i, int j, int k, std::ptrdiff_t c) {
+    const fluid::Real3 x = g.centre(i, j, k);
+    int inside = 0;
+    for (int si = 0; si < kSub; ++si)
+      for (int sj = 0; sj < kSub; ++sj)
+        for (int sk = 0; sk < kSub; ++sk) {
+          const int s[3] = {si, sj, sk};
+          double q[3];
+          for (int a = 0; a < 3; ++a)
+            q[a] = x[a] + ((s[a] + 0.5) / kSub - 0.5) * (g.active[a] ? g.grid.spacing[a] : 0.0);
+          inside += region->match(q[0], q[1], q[2]);
+        }
+    f[c] = static_cast<double>(inside) / (kSub * kSub * kSub) * (1.0 - solver_->state().alpha_s[c]);
+  });
+}
+
+void FixMovbedFluid::setup(int /*vflag*/) {
+  if (wall_start_ != std::chrono::steady_clock::time_point{}) return;  // a later run: continue
+  try {
+    if (!settings_.read_restart.empty()) {
+      fluid::io::read_restart(settings_.read_restart, *solver_);
+      solver_->initialise(false);
+    } else {
+      fill_water_from_region();
+      solver_->initialise(true);
+    }
+  } catch (const std::runtime_error& e) {
+    fail(e.what());
+  }
+  water_volume_0_ = water_volume_ = solver_->water_volume();
+  wall_start_ = std::chrono::steady_clock::now();
+  const fluid::Grid& g = solver_->geometry().grid;
+  if (comm->me == 0) {
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "fix movbed/fluid: %d x %d x %d cells of %g x %g x %g m, %d x %d x %d blocks, "
+                  "every %d DEM steps, water %.6g m^3%s\n",
+                  g.cells[0], g.cells[1], g.cells[2], g.spacing[0], g.spacing[1], g.spacing[2],
+                  comm->procgrid[0], comm->procgrid[1], comm->procgrid[2], nevery, water_volume_0_,
+                  settings_.read_restart.empty() ? "" : " (from restart)");
+    if (screen) std::fputs(line, screen);
+    if (logfile) std::fputs(line, logfile);
+  }
+  if (settings_.output_every > 0) write_output();
+}
+
+void FixMovbedFluid::end_of_step() {
+  advance_interval();
+  const bigint step = update->ntimestep;
+  if (settings_.output_every > 0 && step % settings_.output_every == 0) write_output();
+  if (settings_.restart_every > 0 && step % settings_.restart_every == 0) {
+    char name[64];
+    std::snprintf(name, sizeof name, "_%010lld.h5", static_cast<long long>(step));
+    try {
+      fluid::io::write_restart(settings_.restart_prefix + name, *solver_);
+    } catch (const std::runtime_error& e) {
+      fail(e.what());
+    }
+  }
+}
+
+void FixMovbedFluid::advance_interval() {
+  fluid::Solver& s = *solver_;
+  const double t_end = s.state().time + nevery * update->dt;
+  try {
+    while (s.state().time < t_end - 1e-12 * std::fabs(t_end)) {
+      double dt = s.stable_dt();
+      const double left = t_end - s.state().time;
+      if (dt >= left) dt = left;
+      else if (dt > 0.5 * left) dt = 0.5 * left;
+      const auto start = std::chrono::steady_clock::now();
+      last_ = s.step(dt);
+      wall_in_fluid_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      ++steps_timed_;
+      time_timed_ += dt;
+      if (settings_.progress_every > 0 && s.state().step % settings_.progress_every == 0) {
+        water_volume_ = s.water_volume();
+        progress_line(last_);
+      }
+    }
+  } catch (const fluid::FluidError& e) {
+    fail(e.what());
+  }
+  water_volume_ = s.water_volume();
+}
+
+void FixMovbedFluid::progress_line(const fluid::StepReport& r) {
+  if (comm->me != 0) return;
+  const fluid::State& st = solver_->state();
+  const double remaining = (update->laststep - update->ntimestep) * update->dt;
+  const double eta = time_timed_ > 0 ? remaining * wall_in_fluid_ / time_timed_ : 0.0;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "fluid step %lld t %.6g s dt %.3g s CFL %.3f p-iter %d res %.1e water %.8g m^3 "
+                "(dV/V0 %+.1e) %.3g ms/step ETA %.0f s\n",
+                static_cast<long long>(st.step), st.time, r.dt, r.courant, r.iterations,
+                r.residual, water_volume_,
+                water_volume_0_ > 0 ? (water_volume_ - water_volume_0_) / water_volume_0_ : 0.0,
+                1e3 * wall_in_fluid_ / std::max<std::int64_t>(steps_timed_, 1), eta);
+  if (screen) std::fputs(line, screen);
+  if (logfile) std::fputs(line, logfile);
+}
+
+void FixMovbedFluid::write_output() {
+  char name[64];
+  std::snprintf(name, sizeof name, "_%010lld.h5", static_cast<long long>(update->ntimestep));
+  const std::string path = settings_.output_prefix + name;
+  try {
+    fluid::io::write_fields(path, *solver_);
+    const std::size_t slash = path.find_last_of('/');
+    outputs_.emplace_back(slash == std::string::npos ? path : path.substr(slash + 1),
+                          solver_->state().time);
+    if (comm->me == 0)
+      fluid::io::write_xdmf(settings_.output_prefix + ".xdmf", solver_->geometry().grid, outputs_);
+  } catch (const std::runtime_error& e) {
+    fail(e.what());
+  }
+}
+
+double FixMovbedFluid::compute_vector(int i) {
+  switch (i) {
+    case 0: return solver_ ? solver_->state().time : 0.0;
+    case 1: return last_.dt;
+    case 2: return last_.courant;
+    case 3: return last_.iterations;
+    case 4: return last_.residual;
+    case 5: return water_volume_;
+    default: return 0.0;
+  }
+}
+
+}  // namespace movbed::styles

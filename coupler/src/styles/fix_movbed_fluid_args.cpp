@@ -1,0 +1,170 @@
+// Keyword parsing of fix movbed/fluid (see fix_movbed_fluid.h); the keyword table is in
+// docs/commands/fix_movbed_fluid.md. Values are range-checked here or in fluid::Params::check.
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "fix_movbed_fluid.h"
+
+namespace movbed::styles {
+namespace {
+
+using fluid::BoundaryKind;
+
+class Reader {
+ public:
+  Reader(int narg, char** arg) : narg_(narg), arg_(arg) {}
+  bool done() const { return i_ >= narg_; }
+  std::string word() { return arg_[i_++]; }
+  bool peek(const char* w) const { return i_ < narg_ && std::strcmp(arg_[i_], w) == 0; }
+  std::string value(const std::string& key) {
+    if (i_ >= narg_) throw std::invalid_argument("keyword '" + key + "' needs a value");
+    return arg_[i_++];
+  }
+  double number(const std::string& key) {
+    const std::string v = value(key);
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    if (*end != '\0' || !std::isfinite(x))
+      throw std::invalid_argument("keyword '" + key + "' expects a number, got '" + v + "'");
+    return x;
+  }
+  int integer(const std::string& key, int lo, int hi) {
+    const std::string v = value(key);
+    char* end = nullptr;
+    const long x = std::strtol(v.c_str(), &end, 10);
+    if (*end != '\0' || x < lo || x > hi)
+      throw std::invalid_argument("keyword '" + key + "' expects an integer " +
+                                  std::to_string(lo) + ".." + std::to_string(hi) + ", got '" +
+                                  v + "'");
+    return static_cast<int>(x);
+  }
+  template <class E>
+  E choice(const std::string& key, std::initializer_list<std::pair<const char*, E>> options) {
+    const std::string v = value(key);
+    std::string allowed;
+    for (const auto& [name, e] : options) {
+      if (v == name) return e;
+      allowed += (allowed.empty() ? "" : "|") + std::string(name);
+    }
+    throw std::invalid_argument("keyword '" + key + "' expects " + allowed + ", got '" + v + "'");
+  }
+
+ private:
+  int narg_;
+  char** arg_;
+  int i_ = 0;
+};
+
+int face_of(const std::string& name) {
+  for (int f = 0; f < 6; ++f)
+    if (name == fluid::face_name(f)) return f;
+  throw std::invalid_argument("keyword 'boundary' expects a face xlo|xhi|ylo|yhi|zlo|zhi, got '" +
+                              name + "'");
+}
+
+void parse_boundary(Reader& r, FluidFixSettings& s) {
+  const int face = face_of(r.value("boundary"));
+  const std::string key = std::string("boundary ") + fluid::face_name(face);
+  fluid::BoundaryFace& b = s.params.boundary[face];
+  b = fluid::BoundaryFace{};
+  const std::string kind = r.value(key);
+  if (kind == "wall") b.kind = BoundaryKind::wall;
+  else if (kind == "slip") b.kind = BoundaryKind::slip;
+  else if (kind == "periodic") b.kind = BoundaryKind::periodic;
+  else if (kind == "outflow") b.kind = BoundaryKind::outflow;
+  else if (kind == "atmosphere") b.kind = BoundaryKind::atmosphere;
+  else if (kind == "lid") {
+    b.kind = BoundaryKind::wall;
+    for (double& v : b.wall_velocity) v = r.number(key + " lid");
+  } else if (kind == "inflow") {
+    b.kind = BoundaryKind::inflow;
+    const std::string how = r.value(key + " inflow");
+    if (how == "velocity") b.inflow_velocity = r.number(key + " inflow velocity");
+    else if (how == "discharge") b.discharge = r.number(key + " inflow discharge");
+    else
+      throw std::invalid_argument("keyword '" + key + " inflow' expects velocity U or discharge Q, got '" + how + "'");
+    if (r.peek("depth")) {
+      r.word();
+      b.depth = r.number(key + " inflow depth");
+    }
+    if (b.discharge > 0 && b.depth <= 0)
+      throw std::invalid_argument("keyword '" + key + " inflow discharge' needs 'depth h' (h > 0 m)");
+  } else {
+    throw std::invalid_argument("keyword '" + key +
+                                "' expects wall|lid ux uy uz|slip|periodic|inflow ...|outflow|"
+                                "atmosphere, got '" + kind + "'");
+  }
+  s.boundary_set[face] = true;
+}
+
+}  // namespace
+
+FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
+  FluidFixSettings s;
+  fluid::Params& p = s.params;
+  Reader r(narg, arg);
+  every = 1;
+  while (!r.done()) {
+    const std::string key = r.word();
+    if (key == "every") every = r.integer(key, 1, 1000000000);
+    else if (key == "cells")
+      for (int& n : s.cells) n = r.integer(key, 1, 1 << 20);
+    else if (key == "dx") {
+      s.dx = r.number(key);
+      if (!(s.dx > 0)) throw std::invalid_argument("keyword 'dx' must be > 0 m");
+    } else if (key == "water") s.water_region = r.value(key);
+    else if (key == "rho_water") p.water.rho = r.number(key);
+    else if (key == "mu_water") p.water.mu = r.number(key);
+    else if (key == "rho_air") p.air.rho = r.number(key);
+    else if (key == "mu_air") p.air.mu = r.number(key);
+    else if (key == "rho_solid") p.solid.rho = r.number(key);
+    else if (key == "mu_solid") p.solid.mu = r.number(key);
+    else if (key == "gravity")
+      for (double& g : p.gravity) g = r.number(key);
+    else if (key == "boundary") parse_boundary(r, s);
+    else if (key == "vof")
+      p.vof = r.choice<fluid::VofScheme>(key, {{"thinc", fluid::VofScheme::thinc},
+                                               {"donor", fluid::VofScheme::donor},
+                                               {"none", fluid::VofScheme::none}});
+    else if (key == "thinc_beta") p.thinc_beta = r.number(key);
+    else if (key == "les")
+      p.les = r.choice<fluid::LesModel>(
+          key, {{"none", fluid::LesModel::none}, {"smagorinsky", fluid::LesModel::smagorinsky}});
+    else if (key == "cs") p.c_s = r.number(key);
+    else if (key == "van_driest") p.van_driest = r.choice<bool>(key, {{"yes", true}, {"no", false}});
+    else if (key == "momentum")
+      p.momentum = r.choice<fluid::MomentumScheme>(
+          key, {{"quick", fluid::MomentumScheme::quick}, {"central", fluid::MomentumScheme::central}});
+    else if (key == "cfl") p.cfl = r.number(key);
+    else if (key == "dt_max") p.dt_max = r.number(key);
+    else if (key == "tolerance") p.tolerance = r.number(key);
+    else if (key == "max_iterations") p.max_iterations = r.integer(key, 1, 100000);
+    else if (key == "preconditioner")
+      p.preconditioner = r.choice<fluid::Preconditioner>(
+          key, {{"pfmg", fluid::Preconditioner::pfmg}, {"smg", fluid::Preconditioner::smg}});
+    else if (key == "output") {
+      s.output_every = r.integer(key, 0, 1000000000);
+      s.output_prefix = r.value(key);
+    } else if (key == "restart") {
+      s.restart_every = r.integer(key, 0, 1000000000);
+      s.restart_prefix = r.value(key);
+    } else if (key == "read_restart") s.read_restart = r.value(key);
+    else if (key == "progress") s.progress_every = r.integer(key, 0, 1000000000);
+    else
+      throw std::invalid_argument(
+          "unknown keyword '" + key +
+          "' (allowed: every, cells, dx, water, rho_water, mu_water, rho_air, mu_air, rho_solid, "
+          "mu_solid, gravity, boundary, vof, thinc_beta, les, cs, van_driest, momentum, cfl, "
+          "dt_max, tolerance, max_iterations, preconditioner, output, restart, read_restart, "
+          "progress)");
+  }
+  if (s.dx <= 0 && (s.cells[0] < 1 || s.cells[1] < 1 || s.cells[2] < 1))
+    throw std::invalid_argument("the grid is not set: give 'cells nx ny nz' or 'dx h'");
+  p.check();
+  return s;
+}
+
+}  // namespace movbed::styles

@@ -1,0 +1,213 @@
+// Parallel HDF5 field and restart files and the XDMF sidecar (see io.h). Every rank writes its
+// block as a hyperslab of a global (nz, ny, nx) dataset, collectively.
+#include <hdf5.h>
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include "movbed/fluid/io.h"
+
+namespace movbed::fluid::io {
+namespace {
+
+class File {
+ public:
+  File(const std::string& path, MPI_Comm comm, bool create) : path_(path) {
+    const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL);
+    id_ = create ? H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl)
+                 : H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl);
+    H5Pclose(fapl);
+    if (id_ < 0)
+      throw std::runtime_error("fluid: cannot " + std::string(create ? "create" : "open") +
+                               " HDF5 file '" + path + "'");
+  }
+  ~File() { H5Fclose(id_); }
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
+  hid_t id() const { return id_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  hid_t id_ = -1;
+};
+
+// Writes (or reads) this block's part of the global dataset `name`; `data` is x-fastest.
+void transfer(const File& file, const char* name, const BlockGeometry& g, std::vector<double>& data,
+              bool write) {
+  const hsize_t global[3] = {static_cast<hsize_t>(g.grid.cells[2]),
+                             static_cast<hsize_t>(g.grid.cells[1]),
+                             static_cast<hsize_t>(g.grid.cells[0])};
+  const hsize_t start[3] = {static_cast<hsize_t>(g.block.lo[2]), static_cast<hsize_t>(g.block.lo[1]),
+                            static_cast<hsize_t>(g.block.lo[0])};
+  const hsize_t count[3] = {static_cast<hsize_t>(g.n[2]), static_cast<hsize_t>(g.n[1]),
+                            static_cast<hsize_t>(g.n[0])};
+  hid_t space = H5Screate_simple(3, global, nullptr);
+  hid_t set = write ? H5Dcreate2(file.id(), name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
+                                 H5P_DEFAULT, H5P_DEFAULT)
+                    : H5Dopen2(file.id(), name, H5P_DEFAULT);
+  if (set < 0) {
+    H5Sclose(space);
+    throw std::runtime_error("fluid: dataset '" + std::string(name) + "' missing in '" +
+                             file.path() + "'");
+  }
+  H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  hid_t memory = H5Screate_simple(3, count, nullptr);
+  hid_t xfer = H5Pcreate(H5P_DATASET_XFER);
+  H5Pset_dxpl_mpio(xfer, H5FD_MPIO_COLLECTIVE);
+  const herr_t status = write ? H5Dwrite(set, H5T_NATIVE_DOUBLE, memory, space, xfer, data.data())
+                              : H5Dread(set, H5T_NATIVE_DOUBLE, memory, space, xfer, data.data());
+  H5Pclose(xfer);
+  H5Sclose(memory);
+  H5Sclose(space);
+  H5Dclose(set);
+  if (status < 0)
+    throw std::runtime_error("fluid: HDF5 transfer of '" + std::string(name) + "' failed in '" +
+                             file.path() + "'");
+}
+
+void attribute(const File& file, const char* name, double* value, bool write) {
+  if (write) {
+    hid_t space = H5Screate(H5S_SCALAR);
+    hid_t attr = H5Acreate2(file.id(), name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(attr, H5T_NATIVE_DOUBLE, value);
+    H5Aclose(attr);
+    H5Sclose(space);
+    return;
+  }
+  if (H5Aexists(file.id(), name) <= 0)
+    throw std::runtime_error("fluid: attribute '" + std::string(name) + "' missing in '" +
+                             file.path() + "'");
+  hid_t attr = H5Aopen(file.id(), name, H5P_DEFAULT);
+  H5Aread(attr, H5T_NATIVE_DOUBLE, value);
+  H5Aclose(attr);
+}
+
+std::vector<double> gather(const BlockGeometry& g, const Field& q) {
+  std::vector<double> out;
+  out.reserve(static_cast<std::size_t>(g.block.count()));
+  for_each(q, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) { out.push_back(q[c]); });
+  return out;
+}
+
+void scatter(const BlockGeometry& g, const std::vector<double>& in, Field& q) {
+  std::size_t m = 0;
+  for_each(q, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) { q[c] = in[m++]; });
+}
+
+}  // namespace
+
+void write_fields(const std::string& path, Solver& solver) {
+  const BlockGeometry& g = solver.geometry();
+  State& s = solver.state();
+  File file(path, solver.comm().comm(), true);
+  static const char* const kVelocity[3] = {"u", "v", "w"};
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> data;
+    data.reserve(static_cast<std::size_t>(g.block.count()));
+    const std::ptrdiff_t sa = s.u[a].stride(a);
+    for_each(s.u[a], {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) {
+      data.push_back(0.5 * (s.u[a][c] + s.u[a][c + sa]));
+    });
+    transfer(file, kVelocity[a], g, data, true);
+  }
+  const std::pair<const char*, Field*> scalars[4] = {
+      {"p", &s.p}, {"f", &s.f}, {"alpha_s", &s.alpha_s}, {"nu_t", &s.nu_t}};
+  for (const auto& [name, field] : scalars) {
+    std::vector<double> data = gather(g, *field);
+    transfer(file, name, g, data, true);
+  }
+  double time = s.time, step = static_cast<double>(s.step);
+  attribute(file, "time", &time, true);
+  attribute(file, "step", &step, true);
+}
+
+void write_xdmf(const std::string& xdmf_path, const Grid& grid,
+                const std::vector<std::pair<std::string, double>>& entries) {
+  std::ofstream out(xdmf_path);
+  if (!out) throw std::runtime_error("fluid: cannot write '" + xdmf_path + "'");
+  const int nx = grid.cells[0], ny = grid.cells[1], nz = grid.cells[2];
+  out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
+      << "<Grid Name=\"fluid\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const auto& [file, time] : entries) {
+    out << "<Grid Name=\"t\" GridType=\"Uniform\">\n<Time Value=\"" << time << "\"/>\n"
+        << "<Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << nz + 1 << ' ' << ny + 1
+        << ' ' << nx + 1 << "\"/>\n<Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
+        << "<DataItem Dimensions=\"3\" Format=\"XML\">" << grid.lower[2] << ' ' << grid.lower[1]
+        << ' ' << grid.lower[0] << "</DataItem>\n<DataItem Dimensions=\"3\" Format=\"XML\">"
+        << grid.spacing[2] << ' ' << grid.spacing[1] << ' ' << grid.spacing[0]
+        << "</DataItem>\n</Geometry>\n";
+    auto item = [&](const char* name) {
+      out << "<DataItem Dimensions=\"" << nz << ' ' << ny << ' ' << nx
+          << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << file << ":/" << name
+          << "</DataItem>\n";
+    };
+    out << "<Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Cell\">\n"
+        << "<DataItem ItemType=\"Function\" Function=\"JOIN($0, $1, $2)\" Dimensions=\"" << nz
+        << ' ' << ny << ' ' << nx << " 3\">\n";
+    item("u");
+    item("v");
+    item("w");
+    out << "</DataItem>\n</Attribute>\n";
+    for (const char* name : {"p", "f", "alpha_s", "nu_t"}) {
+      out << "<Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n";
+      item(name);
+      out << "</Attribute>\n";
+    }
+    out << "</Grid>\n";
+  }
+  out << "</Grid>\n</Domain>\n</Xdmf>\n";
+}
+
+void write_restart(const std::string& path, Solver& solver) {
+  const BlockGeometry& g = solver.geometry();
+  State& s = solver.state();
+  File file(path, solver.comm().comm(), true);
+  const std::pair<const char*, Field*> fields[7] = {
+      {"u_x", &s.u[0]}, {"u_y", &s.u[1]}, {"u_z", &s.u[2]}, {"p", &s.p},
+      {"f", &s.f},      {"alpha_s", &s.alpha_s}, {"nu_t", &s.nu_t}};
+  for (const auto& [name, field] : fields) {
+    std::vector<double> data = gather(g, *field);
+    transfer(file, name, g, data, true);
+  }
+  double values[6] = {s.time, static_cast<double>(s.step), solver.previous_dt(),
+                      static_cast<double>(g.grid.cells[0]), static_cast<double>(g.grid.cells[1]),
+                      static_cast<double>(g.grid.cells[2])};
+  const char* names[6] = {"time", "step", "dt_previous", "nx", "ny", "nz"};
+  for (int q = 0; q < 6; ++q) attribute(file, names[q], &values[q], true);
+}
+
+void read_restart(const std::string& path, Solver& solver) {
+  const BlockGeometry& g = solver.geometry();
+  State& s = solver.state();
+  if (std::FILE* probe = std::fopen(path.c_str(), "rb")) std::fclose(probe);
+  else throw std::runtime_error("fluid: restart file '" + path + "' does not exist");
+  File file(path, solver.comm().comm(), false);
+  double values[6] = {};
+  const char* names[6] = {"time", "step", "dt_previous", "nx", "ny", "nz"};
+  for (int q = 0; q < 6; ++q) attribute(file, names[q], &values[q], false);
+  for (int a = 0; a < 3; ++a)
+    if (static_cast<int>(values[3 + a]) != g.grid.cells[a])
+      throw std::runtime_error("fluid: restart file '" + path + "' has a grid of " +
+                               std::to_string(static_cast<int>(values[3])) + " x " +
+                               std::to_string(static_cast<int>(values[4])) + " x " +
+                               std::to_string(static_cast<int>(values[5])) +
+                               " cells, this run " + std::to_string(g.grid.cells[0]) + " x " +
+                               std::to_string(g.grid.cells[1]) + " x " +
+                               std::to_string(g.grid.cells[2]));
+  const std::pair<const char*, Field*> fields[7] = {
+      {"u_x", &s.u[0]}, {"u_y", &s.u[1]}, {"u_z", &s.u[2]}, {"p", &s.p},
+      {"f", &s.f},      {"alpha_s", &s.alpha_s}, {"nu_t", &s.nu_t}};
+  std::vector<double> data(static_cast<std::size_t>(g.block.count()));
+  for (const auto& [name, field] : fields) {
+    transfer(file, name, g, data, false);
+    scatter(g, data, *field);
+  }
+  s.time = values[0];
+  s.step = static_cast<std::int64_t>(values[1]);
+  solver.set_previous_dt(values[2]);
+}
+
+}  // namespace movbed::fluid::io
