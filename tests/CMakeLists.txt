@@ -75,3 +75,4 @@ add_subdirectory(regression)
 # Fluid verification against closed forms and manufactured solutions (tests/verification).
 movbed_add_gtest(fluid.taylor_green SOURCES verification/test_taylor_green.cpp LIBS movbed::fluid)
 movbed_add_gtest(fluid.poisson_mms SOURCES verification/test_poisson_mms.cpp LIBS movbed::fluid)
+movbed_add_gtest(fluid.still_water SOURCES verification/test_still_water.cpp LIBS movbed::fluid)

@@ -1,6 +1,7 @@
 // fix movbed/fluid: the LIGGGHTS driver of the fluid solver (see fix_movbed_fluid.h).
 #include "fix_movbed_fluid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -209,6 +210,33 @@ void FixMovbedFluid::write_output() {
   } catch (const std::runtime_error& e) {
     fail(e.what());
   }
+}
+
+// Cost summary of the run: per cell-step, the share of each stage, halo traffic.
+void FixMovbedFluid::post_run() {
+  if (!solver_) return;
+  const fluid::StageTimes& t = solver_->times();
+  const double total = std::max(t.total(), 1e-300);
+  std::int64_t messages = 0, bytes = 0;
+  for (const auto& [name, c] : solver_->comm().counters()) messages += c.messages, bytes += c.bytes;
+  messages = solver_->comm().sum(messages);
+  bytes = solver_->comm().sum(bytes);
+  if (comm->me != 0) return;
+  const double cells = static_cast<double>(solver_->geometry().grid.cell_count());
+  const auto steps = static_cast<double>(std::max<std::int64_t>(steps_timed_, 1));
+  char line[768];
+  std::snprintf(line, sizeof line,
+                "fix movbed/fluid: %lld fluid steps, %.4g s in the fluid, %.4g us per cell-step; "
+                "shares: vof %.1f%%, sgs %.1f%%, mixture %.1f%%, pressure setup %.1f%%, momentum "
+                "%.1f%%, pressure solve %.1f%%, projection %.1f%%, checks %.1f%%; halo %lld "
+                "messages, %.4g MB\n",
+                static_cast<long long>(steps_timed_), wall_in_fluid_,
+                1e6 * wall_in_fluid_ / (steps * cells), 100 * t.vof / total, 100 * t.sgs / total,
+                100 * t.mixture / total, 100 * t.pressure_setup / total, 100 * t.momentum / total,
+                100 * t.pressure_solve / total, 100 * t.projection / total, 100 * t.check / total,
+                static_cast<long long>(messages), bytes / 1e6);
+  if (screen) std::fputs(line, screen);
+  if (logfile) std::fputs(line, logfile);
 }
 
 double FixMovbedFluid::compute_vector(int i) {

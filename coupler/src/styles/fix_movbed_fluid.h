@@ -44,6 +44,7 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   void init() override;
   void setup(int vflag) override;
   void end_of_step() override;
+  void post_run() override;
   double compute_vector(int i) override;
 
   fluid::Solver& solver() { return *solver_; }

@@ -153,9 +153,10 @@ void PressureSolver::set_coefficients(const std::array<Field, 3>& beta) {
   HYPRE_StructPCGSetup(m.pcg, m.A, m.b, m.x);
 }
 
-SolveStats PressureSolver::solve(const Field& rhs, Field& phi) {
+SolveStats PressureSolver::solve(const Field& rhs, Field& phi, double tolerance) {
   Impl& m = *impl_;
   if (!m.pcg) throw std::logic_error("PressureSolver::solve before set_coefficients");
+  HYPRE_StructPCGSetTol(m.pcg, tolerance > 0 ? tolerance : m.params.tolerance);
   const Index3 n = rhs.n();
   auto copy_in = [&](const Field& src, double sign, HYPRE_StructVector v) {
     std::size_t q = 0;

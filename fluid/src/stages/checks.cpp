@@ -1,5 +1,6 @@
 // Stage 6 of the step (stop with step, cell and field on NaN or a Courant explosion) and the
 // outflow balance of the boundary conditions.
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -26,9 +27,13 @@ void Solver::check_state(double dt) {
   if (!bad) {
     Index3 where{};
     const double courant = dt * kernels::advective_rate(geometry_, state_.u, &where);
-    if (!(courant <= 1.0)) {
+    // NOTE: the step was taken at Courant number cfl with u^n; an explosion is u growing so
+    // fast that the same step would now exceed twice that (and 1).
+    const double limit = std::max(1.0, 2.0 * params_.cfl);
+    if (!(courant <= limit)) {
       const Real3 x = geometry_.centre(where[0], where[1], where[2]);
-      message << "fluid: Courant number " << courant << " > 1 after step " << state_.step
+      message << "fluid: Courant number " << courant << " > " << limit << " after step "
+              << state_.step
               << " (dt = " << dt << " s) in cell (" << geometry_.block.lo[0] + where[0] << ", "
               << geometry_.block.lo[1] + where[1] << ", " << geometry_.block.lo[2] + where[2]
               << ") at (" << x[0] << ", " << x[1] << ", " << x[2]

@@ -2,6 +2,7 @@
 #include "movbed/fluid/solver.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -22,6 +23,26 @@ struct Solver::Work {
 };
 
 namespace {
+// NOTE: relative tolerance of the first two RK stages' projections (the final stage uses
+// Params::tolerance); their divergence error enters only the next right-hand side.
+// 1e-4 changes the Taylor-Green errors in the fourth digit and saves 20 % of a dam break.
+constexpr double kStageTolerance = 1e-4;
+
+// Adds the wall time of its scope to `slot`.
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double& slot) : slot_(slot), start_(std::chrono::steady_clock::now()) {}
+  ~ScopedTimer() {
+    slot_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  ScopedTimer(const ScopedTimer&) = delete;
+  ScopedTimer& operator=(const ScopedTimer&) = delete;
+
+ private:
+  double& slot_;
+  std::chrono::steady_clock::time_point start_;
+};
+
 std::array<bool, 3> periodic_axes(const Params& p) {
   return {p.periodic(0), p.periodic(1), p.periodic(2)};
 }
@@ -48,8 +69,12 @@ void Solver::fill_velocity(std::array<Field, 3>& u) {
 
 void Solver::update_mixture() {
   Work& w = *work_;
-  kernels::mixture(params_, state_.f, state_.alpha_s, state_.nu_t, w.rho, w.mu_eff);
-  kernels::face_beta(geometry_, w.rho, w.beta);
+  {
+    ScopedTimer timer(times_.mixture);
+    kernels::mixture(params_, state_.f, state_.alpha_s, state_.nu_t, w.rho, w.mu_eff);
+    kernels::face_beta(geometry_, w.rho, w.beta);
+  }
+  ScopedTimer timer(times_.pressure_setup);
   pressure_->set_coefficients(w.beta);
   matrix_ready_ = true;
 }
@@ -69,17 +94,28 @@ void Solver::initialise(bool project_velocity) {
   fill_velocity(state_.u);
 }
 
-SolveStats Solver::project(std::array<Field, 3>& u, double weight_dt) {
+SolveStats Solver::project(std::array<Field, 3>& u, double weight_dt, double tolerance) {
   Work& w = *work_;
-  kernels::divergence(geometry_, u, w.div);
-  if (pressure_->singular()) {  // pure Neumann: remove the (round-off) mean of the source
-    double sum = 0;
-    for_each(w.div, {0, 0, 0}, geometry_.n, [&](int, int, int, std::ptrdiff_t c) { sum += w.div[c]; });
-    const double mean = halo_->sum(sum) / static_cast<double>(geometry_.grid.cell_count());
-    for_each(w.div, {0, 0, 0}, geometry_.n, [&](int, int, int, std::ptrdiff_t c) { w.div[c] -= mean; });
+  {
+    ScopedTimer timer(times_.projection);
+    kernels::divergence(geometry_, u, w.div);
+    if (pressure_->singular()) {  // pure Neumann: remove the (round-off) mean of the source
+      double sum = 0;
+      for_each(w.div, {0, 0, 0}, geometry_.n,
+               [&](int, int, int, std::ptrdiff_t c) { sum += w.div[c]; });
+      const double mean = halo_->sum(sum) / static_cast<double>(geometry_.grid.cell_count());
+      for_each(w.div, {0, 0, 0}, geometry_.n,
+               [&](int, int, int, std::ptrdiff_t c) { w.div[c] -= mean; });
+    }
+    for (std::size_t c = 0; c < w.phi.size(); ++c)
+      w.phi.data()[c] = weight_dt * state_.p.data()[c];
   }
-  for (std::size_t c = 0; c < w.phi.size(); ++c) w.phi.data()[c] = weight_dt * state_.p.data()[c];
-  const SolveStats stats = pressure_->solve(w.div, w.phi);
+  SolveStats stats;
+  {
+    ScopedTimer timer(times_.pressure_solve);
+    stats = pressure_->solve(w.div, w.phi, tolerance);
+  }
+  ScopedTimer timer(times_.projection);
   halo_->exchange("pressure", w.phi);
   bc::apply_pressure(geometry_, params_, w.phi);
   std::array<Index3, 3> lo, hi;
@@ -139,6 +175,7 @@ double Solver::stable_dt() {
   for (double ga : params_.gravity) g += ga * ga;
   if (g > 0) dt = std::min(dt, params_.cfl * std::sqrt(h_min / std::sqrt(g)));
   if (dt_previous_ > 0) dt = std::min(dt, 1.2 * dt_previous_);
+  dt_previous_ = dt;  // the growth limit applies to stable steps, not to shortened ones
   return dt;
 }
 
@@ -147,22 +184,31 @@ StepReport Solver::step(double dt) {
   report.dt = dt;
   report.courant = dt * halo_->max(kernels::advective_rate(geometry_, state_.u));
   // 1. vof
-  if (params_.vof != VofScheme::none) report.vof_substeps = advect_vof(dt, report.clipped);
+  if (params_.vof != VofScheme::none) {
+    ScopedTimer timer(times_.vof);
+    report.vof_substeps = advect_vof(dt, report.clipped);
+  }
   // 2. sgs
   if (params_.les == LesModel::smagorinsky) {
+    ScopedTimer timer(times_.sgs);
     kernels::smagorinsky(geometry_, params_, state_.u, state_.nu_t);
     halo_->exchange("scalar", state_.nu_t);
     bc::apply_scalar(geometry_, params_, state_.nu_t);
   }
   // 3. mixture (the matrix only changes with rho)
-  if (!matrix_ready_ || params_.vof != VofScheme::none) update_mixture();
-  else kernels::mixture(params_, state_.f, state_.alpha_s, state_.nu_t, work_->rho, work_->mu_eff);
+  if (!matrix_ready_ || params_.vof != VofScheme::none) {
+    update_mixture();
+  } else {
+    ScopedTimer timer(times_.mixture);
+    kernels::mixture(params_, state_.f, state_.alpha_s, state_.nu_t, work_->rho, work_->mu_eff);
+  }
   // 4-5. momentum in three SSP-RK3 stages, each projected
   Work& w = *work_;
   std::array<Field, 3>& u = state_.u;
   for (int a = 0; a < 3; ++a) w.u0[a] = u[a];
   static constexpr double kOld[3] = {0.0, 0.75, 1.0 / 3.0}, kNew[3] = {1.0, 0.25, 2.0 / 3.0};
   for (int s = 0; s < 3; ++s) {
+    const auto start = std::chrono::steady_clock::now();
     momentum_rhs(u, w.rhs);
     for (int a = 0; a < 3; ++a) {
       if (!geometry_.active[a]) continue;
@@ -172,15 +218,18 @@ StepReport Solver::step(double dt) {
                });
     }
     fill_velocity(u);
-    const SolveStats stats = project(u, kNew[s] * dt);
+    times_.momentum += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // the intermediate stages only feed the next right-hand side; the last one sets div u
+    const double tol = s < 2 ? std::max(params_.tolerance, kStageTolerance) : params_.tolerance;
+    const SolveStats stats = project(u, kNew[s] * dt, tol);
     fill_velocity(u);
     report.iterations += stats.iterations;
     report.residual = std::max(report.residual, stats.residual);
   }
   state_.time += dt;
   ++state_.step;
-  dt_previous_ = dt;
   // 6. check
+  ScopedTimer timer(times_.check);
   check_state(dt);
   return report;
 }

@@ -33,7 +33,8 @@ class PressureSolver {
   void set_coefficients(const std::array<Field, 3>& beta);
   // Solves for phi (its value on entry is the initial guess) given rhs on the block's cells.
   // Without a Dirichlet face the system is singular: rhs must then sum to zero.
-  SolveStats solve(const Field& rhs, Field& phi);
+  // `tolerance` (relative residual) overrides Params::tolerance when > 0.
+  SolveStats solve(const Field& rhs, Field& phi, double tolerance = 0);
   bool singular() const { return singular_; }
 
  private:

@@ -43,6 +43,15 @@ struct StepReport {
   double clipped = 0;   // water volume clipped to keep f bounded, m^3 (global)
 };
 
+// Wall time per stage, s, accumulated since construction (for the benchmark's cost shares).
+struct StageTimes {
+  double vof = 0, sgs = 0, mixture = 0, pressure_setup = 0, momentum = 0, pressure_solve = 0,
+         projection = 0, check = 0;
+  double total() const {
+    return vof + sgs + mixture + pressure_setup + momentum + pressure_solve + projection + check;
+  }
+};
+
 class Solver {
  public:
   Solver(MPI_Comm comm, const Grid& grid, const Decomposition& decomposition, const Params& params);
@@ -59,21 +68,22 @@ class Solver {
   // it with false, so that the run continues exactly.
   void initialise(bool project_velocity = true);
   // Largest stable step: min(cfl / advective rate, viscous limit, sqrt-gravity limit, dt_max,
-  // 1.2 dt_previous).
+  // 1.2 times the previous stable step). Remembers the result for the growth limit.
   double stable_dt();
   StepReport step(double dt);
   // Steps until time t_end (the last step shortened to land on it); returns the last report.
   StepReport advance_to(double t_end);
 
   double water_volume();                 // m^3, global
-  double previous_dt() const { return dt_previous_; }
+  const StageTimes& times() const { return times_; }
+  double previous_dt() const { return dt_previous_; }  // last stable step (restart)
   void set_previous_dt(double dt) { dt_previous_ = dt; }
 
  private:
   struct Work;
   void fill_velocity(std::array<Field, 3>& u);
   void update_mixture();
-  SolveStats project(std::array<Field, 3>& u, double weight_dt);
+  SolveStats project(std::array<Field, 3>& u, double weight_dt, double tolerance = 0);
   void momentum_rhs(std::array<Field, 3>& u, std::array<Field, 3>& rhs);
   int advect_vof(double dt, double& clipped);
   void check_state(double dt);
@@ -87,6 +97,7 @@ class Solver {
   std::unique_ptr<Work> work_;
   double dt_previous_ = 0;
   bool matrix_ready_ = false;
+  StageTimes times_;
 };
 
 }  // namespace movbed::fluid
