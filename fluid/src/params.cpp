@@ -32,6 +32,8 @@ void Params::check() const {
   require(cfl > 0 && cfl <= 1, "cfl", "Courant number must be in (0, 1]", cfl);
   require(dt_max > 0, "dt_max", "must be > 0 s", dt_max);
   require(tolerance > 0 && tolerance < 1, "tolerance", "must be in (0, 1)", tolerance);
+  require(stage_tolerance > 0 && stage_tolerance < 1, "stage_tolerance", "must be in (0, 1)",
+          stage_tolerance);
   require(max_iterations >= 1, "max_iterations", "must be >= 1", max_iterations);
   require(c_s >= 0 && c_s <= 1, "les smagorinsky", "C_s must be in [0, 1]", c_s);
   require(a_plus > 0, "van_driest", "A+ must be > 0", a_plus);

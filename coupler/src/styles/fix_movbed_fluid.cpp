@@ -237,6 +237,13 @@ void FixMovbedFluid::post_run() {
                 static_cast<long long>(messages), bytes / 1e6);
   if (screen) std::fputs(line, screen);
   if (logfile) std::fputs(line, logfile);
+  std::snprintf(line, sizeof line,
+                "fix movbed/fluid: water volume %.15g m^3, at setup %.15g m^3, relative change "
+                "%.3e\n",
+                water_volume_, water_volume_0_,
+                water_volume_0_ > 0 ? (water_volume_ - water_volume_0_) / water_volume_0_ : 0.0);
+  if (screen) std::fputs(line, screen);
+  if (logfile) std::fputs(line, logfile);
 }
 
 double FixMovbedFluid::compute_vector(int i) {

@@ -141,6 +141,7 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
     else if (key == "cfl") p.cfl = r.number(key);
     else if (key == "dt_max") p.dt_max = r.number(key);
     else if (key == "tolerance") p.tolerance = r.number(key);
+    else if (key == "stage_tolerance") p.stage_tolerance = r.number(key);
     else if (key == "max_iterations") p.max_iterations = r.integer(key, 1, 100000);
     else if (key == "preconditioner")
       p.preconditioner = r.choice<fluid::Preconditioner>(
@@ -158,7 +159,7 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
           "unknown keyword '" + key +
           "' (allowed: every, cells, dx, water, rho_water, mu_water, rho_air, mu_air, rho_solid, "
           "mu_solid, gravity, boundary, vof, thinc_beta, les, cs, van_driest, momentum, cfl, "
-          "dt_max, tolerance, max_iterations, preconditioner, output, restart, read_restart, "
+          "dt_max, tolerance, stage_tolerance, max_iterations, preconditioner, output, restart, read_restart, "
           "progress)");
   }
   if (s.dx <= 0 && (s.cells[0] < 1 || s.cells[1] < 1 || s.cells[2] < 1))

@@ -3,27 +3,44 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "../kernels/kernels.h"
 #include "movbed/fluid/solver.h"
 
 namespace movbed::fluid {
 
-void Solver::check_state(double dt) {
+bool Solver::find_non_finite(int fields, const char* when, std::ostringstream& message) {
   static const char* const kNames[5] = {"u_x", "u_y", "u_z", "p", "f"};
-  const Field* fields[5] = {&state_.u[0], &state_.u[1], &state_.u[2], &state_.p, &state_.f};
-  std::ostringstream message;
+  const Field* all[5] = {&state_.u[0], &state_.u[1], &state_.u[2], &state_.p, &state_.f};
   bool bad = false;
-  for (int q = 0; q < 5 && !bad; ++q)
-    for_each(*fields[q], {0, 0, 0}, geometry_.n, [&](int i, int j, int k, std::ptrdiff_t c) {
-      if (bad || std::isfinite((*fields[q])[c])) return;
+  for (int q = 0; q < fields && !bad; ++q)
+    for_each(*all[q], {0, 0, 0}, geometry_.n, [&](int i, int j, int k, std::ptrdiff_t c) {
+      if (bad || std::isfinite((*all[q])[c])) return;
       const Real3 x = geometry_.centre(i, j, k);
-      message << "fluid: non-finite " << kNames[q] << " after step " << state_.step
+      message << "fluid: non-finite " << kNames[q] << " " << when << " step " << state_.step + 1
               << " (t = " << state_.time << " s) in cell (" << geometry_.block.lo[0] + i << ", "
               << geometry_.block.lo[1] + j << ", " << geometry_.block.lo[2] + k << ") at ("
               << x[0] << ", " << x[1] << ", " << x[2] << ") m";
       bad = true;
     });
+  return bad;
+}
+
+void Solver::stop_if(bool bad, const std::ostringstream& message) {
+  const double first = halo_->min(bad ? halo_->rank() : 1e300);
+  if (first < 1e300) throw FluidError(halo_->broadcast(message.str(), static_cast<int>(first)));
+}
+
+void Solver::check_velocity(int stage) {
+  std::ostringstream message;
+  const std::string when = "in RK stage " + std::to_string(stage + 1) + " (before projection) of";
+  stop_if(find_non_finite(3, when.c_str(), message), message);
+}
+
+void Solver::check_state(double dt) {
+  std::ostringstream message;
+  bool bad = find_non_finite(5, "at the end of", message);
   if (!bad) {
     Index3 where{};
     const double courant = dt * kernels::advective_rate(geometry_, state_.u, &where);
@@ -33,16 +50,14 @@ void Solver::check_state(double dt) {
     if (!(courant <= limit)) {
       const Real3 x = geometry_.centre(where[0], where[1], where[2]);
       message << "fluid: Courant number " << courant << " > " << limit << " after step "
-              << state_.step
-              << " (dt = " << dt << " s) in cell (" << geometry_.block.lo[0] + where[0] << ", "
-              << geometry_.block.lo[1] + where[1] << ", " << geometry_.block.lo[2] + where[2]
-              << ") at (" << x[0] << ", " << x[1] << ", " << x[2]
-              << ") m, field u: the flow is blowing up; lower cfl or dt_max";
+              << state_.step << " (dt = " << dt << " s) in cell ("
+              << geometry_.block.lo[0] + where[0] << ", " << geometry_.block.lo[1] + where[1]
+              << ", " << geometry_.block.lo[2] + where[2] << ") at (" << x[0] << ", " << x[1]
+              << ", " << x[2] << ") m, field u: the flow is blowing up; lower cfl or dt_max";
       bad = true;
     }
   }
-  const double first = halo_->min(bad ? halo_->rank() : 1e300);
-  if (first < 1e300) throw FluidError(halo_->broadcast(message.str(), static_cast<int>(first)));
+  stop_if(bad, message);
 }
 
 void Solver::balance_outflow(std::array<Field, 3>& u) {

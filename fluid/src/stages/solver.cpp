@@ -23,11 +23,6 @@ struct Solver::Work {
 };
 
 namespace {
-// NOTE: relative tolerance of the first two RK stages' projections (the final stage uses
-// Params::tolerance); their divergence error enters only the next right-hand side.
-// 1e-4 changes the Taylor-Green errors in the fourth digit and saves 20 % of a dam break.
-constexpr double kStageTolerance = 1e-4;
-
 // Adds the wall time of its scope to `slot`.
 class ScopedTimer {
  public:
@@ -168,7 +163,9 @@ double Solver::stable_dt() {
   const double visc = halo_->max(kernels::viscous_rate(geometry_, work_->mu_eff, work_->rho));
   double dt = params_.dt_max;
   if (adv > 0) dt = std::min(dt, params_.cfl / adv);
-  if (visc > 0) dt = std::min(dt, 1.0 / visc);
+  // NOTE: SSP-RK3 is stable on the negative real axis to 2.51, explicit Euler to 2: the
+  // explicit-diffusion limit 1/visc (Euler's) is widened by 1.2.
+  if (visc > 0) dt = std::min(dt, 1.2 / visc);
   double h_min = INFINITY, g = 0;
   for (int a = 0; a < 3; ++a)
     if (geometry_.active[a]) h_min = std::min(h_min, geometry_.grid.spacing[a]);
@@ -218,9 +215,13 @@ StepReport Solver::step(double dt) {
                });
     }
     fill_velocity(u);
+    check_velocity(s);
     times_.momentum += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    // the intermediate stages only feed the next right-hand side; the last one sets div u
-    const double tol = s < 2 ? std::max(params_.tolerance, kStageTolerance) : params_.tolerance;
+    // NOTE: the first two stages only feed the next right-hand side, the last one sets div u;
+    // a looser stage_tolerance (1e-4) changes Taylor-Green errors in the fourth digit and
+    // saves about 20 % of a dam break.
+    const double tol =
+        s < 2 ? std::max(params_.tolerance, params_.stage_tolerance) : params_.tolerance;
     const SolveStats stats = project(u, kNew[s] * dt, tol);
     fill_velocity(u);
     report.iterations += stats.iterations;

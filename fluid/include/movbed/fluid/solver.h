@@ -11,12 +11,15 @@
 //                 particles act on the fluid;
 //   5. project    each stage: div(beta grad phi) = div u*,  u = u* - beta grad phi,
 //                 p = phi / (c_s dt) with c_s the stage weight (hypre PCG, pressure.h)
-//   6. check      NaN or Courant number above 1 stops the run with the step, cell and field.
+//   6. check      a NaN (also looked for in u* before each projection, where it still marks
+//                 its cell) or a Courant number above max(1, 2 cfl) after the step stops the
+//                 run with the step, cell and field.
 #pragma once
 
 #include <mpi.h>
 
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -87,6 +90,9 @@ class Solver {
   void momentum_rhs(std::array<Field, 3>& u, std::array<Field, 3>& rhs);
   int advect_vof(double dt, double& clipped);
   void check_state(double dt);
+  void check_velocity(int stage);
+  bool find_non_finite(int fields, const char* when, std::ostringstream& message);
+  void stop_if(bool bad, const std::ostringstream& message);
   void balance_outflow(std::array<Field, 3>& u);
 
   Params params_;

@@ -1,0 +1,175 @@
+#!/usr/bin/python3
+"""Fluid verification and regression through movbed input scripts, as a user runs them.
+
+  cavity      lid-driven cavity (cases/cavity) at --re for --cells N1 N2 ...: centre-line u
+              against Ghia, Ghia & Shin (1982) (tests/reference/ghia1982_centerline_u.csv):
+              max error at the finest grid <= --limit, the error against Ghia falls from the
+              coarsest to the next grid, and the grid-to-grid change of u falls (convergence).
+  dam_break   Martin & Moyce (1952) dam break (cases/dam_break) at --cells N for each --vof
+              scheme: mean front deviation (T offset 0.175, the usual gate-removal time) <=
+              --limit for the first scheme, all reported side by side; water volume conserved to
+              --volume relative (closed tank, open top never reached).
+  decompose   tests/regression/inputs/in.fluid_box3d on processor grids --grids "1 1 1" ...:
+              every field equal to the first grid's within --limit (pressure tolerance 1e-12 in all
+              stages), velocities relative to the largest speed, p to the largest |p|.
+  restart     the same box run for 2T straight and as T + restart + T (the second half at
+              --np-read ranks): fields identical bit for bit.
+Each prints its numbers; a failed check exits non-zero with the reason.
+"""
+import argparse
+import glob
+import os
+import re
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import cavity_centerlines  # noqa: E402
+import dam_break_front  # noqa: E402
+
+FIELDS = ("u", "v", "w", "p", "f")
+
+
+def run(args, script, np_, variables, cwd):
+    os.makedirs(cwd, exist_ok=True)
+    cmd = [args.mpiexec, "-np", str(np_)] if np_ > 1 else []
+    if np_ > 1 and os.cpu_count() and np_ > os.cpu_count():
+        cmd.append("--oversubscribe")
+    cmd += [args.movbed, "-in", script, "-echo", "none", "-log", "log.movbed"]
+    for k, v in variables.items():
+        cmd += ["-var", k, str(v)]
+    r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.stdout.write(r.stdout[-3000:] + r.stderr[-3000:])
+        raise SystemExit("FAIL: %s exited with %d" % (" ".join(cmd), r.returncode))
+    return r.stdout
+
+
+def last_fields(prefix):
+    files = sorted(glob.glob(prefix + "_*.h5"))
+    if not files:
+        raise SystemExit("FAIL: no field files %s_*.h5" % prefix)
+    with h5py.File(files[-1], "r") as f:
+        return {k: f[k][:] for k in FIELDS}, float(f.attrs["time"])
+
+
+def fail_if(condition, message):
+    print(("FAIL: " if condition else "ok: ") + message)
+    return condition
+
+
+def cavity(args):
+    yr, ur = cavity_centerlines.reference(args.re)
+    profiles, errors = [], []
+    for n in args.cells:
+        work = os.path.join(args.work, "cavity_re%g_n%d" % (args.re, n))
+        run(args, os.path.join(ROOT, "cases", "cavity", "in.cavity"), args.np,
+            {"Re": args.re, "N": n, "T": args.time, "out": "cavity"}, work)
+        files = sorted(glob.glob(os.path.join(work, "cavity_*.h5")))
+        yu, uu, _, _ = cavity_centerlines.centre_lines(files[-1])
+        profiles.append(np.interp(yr, yu, uu))
+        errors.append(np.abs(profiles[-1] - ur).max())
+        print("cavity Re %g N %d: max |u - u_Ghia| = %.4f U_lid" % (args.re, n, errors[-1]))
+    changes = [np.abs(profiles[i + 1] - profiles[i]).max() for i in range(len(profiles) - 1)]
+    print("cavity Re %g: grid-to-grid max change of u %s" % (args.re, " ".join("%.4f" % c for c in changes)))
+    bad = fail_if(errors[-1] > args.limit, "error at N = %d is %.4f (limit %.3f)" % (args.cells[-1], errors[-1], args.limit))
+    bad |= fail_if(len(errors) > 1 and errors[1] >= errors[0], "error falls from N = %d to %d" % tuple(args.cells[:2]))
+    bad |= fail_if(any(changes[i + 1] >= changes[i] for i in range(len(changes) - 1)), "grid-to-grid change falls")
+    return bad
+
+
+def volume_change(log):
+    m = re.findall(r"water volume \S+ m\^3, at setup \S+ m\^3, relative change (\S+)", log)
+    return abs(float(m[-1])) if m else float("nan")
+
+
+def dam_break(args):
+    bad = False
+    rows = []
+    for i, vof in enumerate(args.vof):
+        work = os.path.join(args.work, "dam_break_%s_n%d" % (vof, args.cells[0]))
+        for old in glob.glob(os.path.join(work, "dam_*.h5")):
+            os.remove(old)
+        out = run(args, os.path.join(ROOT, "cases", "dam_break", "in.dam_break"), args.np,
+                  {"N": args.cells[0], "vof": vof, "T": args.time, "out": "dam", "cfl": args.cfl,
+                   "tol": 1e-8}, work)
+        T, Z = dam_break_front.front_history(os.path.join(work, "dam"), 0.1461, 9.81)
+        d, n = dam_break_front.deviation(T, Z, 0.175)
+        d0, _ = dam_break_front.deviation(T, Z, 0.0)
+        dv = volume_change(out)
+        rows.append((vof, d, d0, n, dv))
+        if i == 0:
+            bad |= fail_if(d > args.limit, "%s: mean front deviation %.2f %% (limit %.1f %%)" % (vof, 100 * d, 100 * args.limit))
+        bad |= fail_if(not dv <= args.volume, "%s: water volume change %.2e (limit %.0e)" % (vof, dv, args.volume))
+    print("dam break N = %d: scheme, deviation (T + 0.175), deviation (no offset), points, volume change" % args.cells[0])
+    for vof, d, d0, n, dv in rows:
+        print("  %-6s %6.2f %% %6.2f %% %3d %9.2e" % (vof, 100 * d, 100 * d0, n, dv))
+    return bad
+
+
+def decompose(args):
+    script = os.path.join(HERE, "inputs", "in.fluid_box3d")
+    results = []
+    for grid in args.grids:
+        px, py, pz = (int(x) for x in grid.split())
+        work = os.path.join(args.work, "box3d_%d%d%d" % (px, py, pz))
+        run(args, script, px * py * pz, {"px": px, "py": py, "pz": pz, "T": args.time,
+                                         "extra": "output 10 box"}, work)
+        results.append((grid, last_fields(os.path.join(work, "box"))[0]))
+    bad = False
+    ref_grid, ref = results[0]
+    speed = max(np.abs(ref[k]).max() for k in ("u", "v", "w"))
+    scale = {"u": speed, "v": speed, "w": speed, "p": np.abs(ref["p"]).max(), "f": 1.0}
+    for grid, fields in results[1:]:
+        diff = max(np.abs(fields[k] - ref[k]).max() / scale[k] for k in FIELDS)
+        bad |= fail_if(diff > args.limit, "grid %s vs %s: largest relative field difference %.2e (limit %.0e)" % (grid, ref_grid, diff, args.limit))
+    return bad
+
+
+def restart(args):
+    script = os.path.join(HERE, "inputs", "in.fluid_box3d")
+    steps = int(round(args.time / 0.005))
+    straight = os.path.join(args.work, "restart_straight")
+    split = os.path.join(args.work, "restart_split")
+    run(args, script, args.np, {"T": 2 * args.time, "extra": "output %d box" % (2 * steps)}, straight)
+    run(args, script, args.np, {"T": args.time, "extra": "restart %d rs" % steps}, split)
+    rfile = "rs_%010d.h5" % steps
+    run(args, script, args.np_read or args.np,
+        {"T": args.time, "extra": "read_restart %s output %d box" % (rfile, steps)}, split)
+    a, ta = last_fields(os.path.join(straight, "box"))
+    b, tb = last_fields(os.path.join(split, "box"))
+    diff = max(np.abs(a[k] - b[k]).max() for k in FIELDS)
+    bad = fail_if(abs(ta - tb) > 1e-12, "time after restart %.9g vs straight %.9g" % (tb, ta))
+    bad |= fail_if(diff != 0.0, "restarted run equals the straight run bit for bit (max difference %.2e)" % diff)
+    return bad
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("case", choices=["cavity", "dam_break", "decompose", "restart"])
+    ap.add_argument("--movbed", required=True)
+    ap.add_argument("--mpiexec", default="mpiexec")
+    ap.add_argument("--np", type=int, default=1)
+    ap.add_argument("--np-read", type=int, default=0, help="restart: ranks of the continued run")
+    ap.add_argument("--work", default=".")
+    ap.add_argument("--re", type=float, default=100)
+    ap.add_argument("--cells", type=int, nargs="+", default=[32])
+    ap.add_argument("--time", type=float, default=1.0)
+    ap.add_argument("--limit", type=float, default=0.02)
+    ap.add_argument("--volume", type=float, default=1e-10)
+    ap.add_argument("--cfl", type=float, default=0.5)
+    ap.add_argument("--vof", nargs="+", default=["thinc", "donor"])
+    ap.add_argument("--grids", nargs="+", default=["1 1 1", "2 1 1", "1 2 1"])
+    args = ap.parse_args()
+    args.work = os.path.abspath(args.work)
+    bad = {"cavity": cavity, "dam_break": dam_break, "decompose": decompose, "restart": restart}[args.case](args)
+    sys.exit(1 if bad else 0)
+
+
+if __name__ == "__main__":
+    main()
