@@ -200,16 +200,18 @@ movbed_add_test(NAME styles.multisphere_pgs.template_warning NP 1 LABELS quick
 set(_fluid ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fluid_cases.py
     --movbed $<TARGET_FILE:movbed> --mpiexec ${MPIEXEC_EXECUTABLE})
 movbed_add_test(NAME fluid.cavity_re100 NP 1 LABELS quick TIMEOUT 1200
-  DRIVER ${_fluid} cavity --re 100 --cells 32 64 128 --time 20 --limit 0.02)
+  DRIVER ${_fluid} cavity --re 100 --cells 16 32 64 128 --time 20 --limit 0.02 --order 1.5)
 movbed_add_test(NAME fluid.cavity_re1000 NP 1 LABELS long TIMEOUT 3600
-  DRIVER ${_fluid} cavity --re 1000 --cells 32 64 128 --time 60 --limit 0.05)
+  DRIVER ${_fluid} cavity --re 1000 --cells 32 64 128 --time 60 --limit 0.05 --order 1.0)
 movbed_add_test(NAME fluid.dam_break NP 1 LABELS quick TIMEOUT 1200
   DRIVER ${_fluid} dam_break --cells 144 --time 0.26 --cfl 0.5 --limit 0.05 --volume 1e-10
          --vof thinc donor)
 movbed_add_test(NAME fluid.decompose NP 2 LABELS quick
   DRIVER ${_fluid} decompose --time 0.05 --limit 1e-10 --grids "1 1 1" "2 1 1" "1 2 1" "1 1 2")
 movbed_add_test(NAME fluid.restart NP 1 2 LABELS quick
-  DRIVER ${_fluid} restart --np @NP@ --np-read 1 --time 0.025)
+  DRIVER ${_fluid} restart --np @NP@ --time 0.025)
+movbed_add_test(NAME fluid.restart_np2_to_np1 NP 2 LABELS quick
+  DRIVER ${_fluid} restart --np 2 --np-read 1 --time 0.025 --limit 1e-10)
 
 set(_fluid_box "units si\\natom_style sphere\\natom_modify map array sort 0 0\\nboundary f f f\\nregion b block 0 1 0 1 0 1 units box\\ncreate_box 1 b\\nregion w block 0 0.5 0 1 0 0.5 units box")
 function(movbed_fluid_error name fix_args expect)
@@ -219,9 +221,9 @@ function(movbed_fluid_error name fix_args expect)
            --expect "${expect}"
            -- $<TARGET_FILE:movbed> -in in.bad)
 endfunction()
-movbed_fluid_error(keyword "cells 8 8 8 colour blue" "unknown keyword 'colour' [(]allowed: every, cells")
+movbed_fluid_error(keyword "cells 8 8 8 colour blue" "unknown keyword .colour. .allowed: every, cells")
 movbed_fluid_error(density "cells 8 8 8 rho_water -1" "rho_water: density must be > 0 kg/m.3, got -1")
-movbed_fluid_error(cfl "cells 8 8 8 cfl 1.5" "cfl: Courant number must be in [(]0, 1], got 1.5")
+movbed_fluid_error(cfl "cells 8 8 8 cfl 1.5" "cfl: Courant number must be in .0, 1., got 1.5")
 movbed_fluid_error(region "cells 8 8 8 water lake" "keyword 'water': region 'lake' does not exist")
 movbed_fluid_error(grid "dx 0.3" "keyword 'dx': grid: .*does not divide")
 movbed_fluid_error(no_grid "every 2" "the grid is not set: give 'cells nx ny nz' or 'dx h'")

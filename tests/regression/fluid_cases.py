@@ -4,7 +4,10 @@
   cavity      lid-driven cavity (cases/cavity) at --re for --cells N1 N2 ...: centre-line u
               against Ghia, Ghia & Shin (1982) (tests/reference/ghia1982_centerline_u.csv):
               max error at the finest grid <= --limit, the error against Ghia falls from the
-              coarsest to the next grid, and the grid-to-grid change of u falls (convergence).
+              coarsest to the next grid, and the solution converges: the grid-to-grid change of
+              u falls at an observed order >= --order. (Below a few 1e-3 the error against Ghia
+              stops falling: their own 129-point solution is no closer; the Richardson
+              extrapolation of the two finest grids is printed against the table.)
   dam_break   Martin & Moyce (1952) dam break (cases/dam_break) at --cells N for each --vof
               scheme: mean front deviation (T offset 0.175, the usual gate-removal time) <=
               --limit for the first scheme, all reported side by side; water volume conserved to
@@ -13,7 +16,8 @@
               every field equal to the first grid's within --limit (pressure tolerance 1e-12 in all
               stages), velocities relative to the largest speed, p to the largest |p|.
   restart     the same box run for 2T straight and as T + restart + T (the second half at
-              --np-read ranks): fields identical bit for bit.
+              --np-read ranks): fields identical bit for bit at the same rank count, within
+              --limit (solver tolerance) at another.
 Each prints its numbers; a failed check exits non-zero with the reason.
 """
 import argparse
@@ -76,10 +80,16 @@ def cavity(args):
         errors.append(np.abs(profiles[-1] - ur).max())
         print("cavity Re %g N %d: max |u - u_Ghia| = %.4f U_lid" % (args.re, n, errors[-1]))
     changes = [np.abs(profiles[i + 1] - profiles[i]).max() for i in range(len(profiles) - 1)]
-    print("cavity Re %g: grid-to-grid max change of u %s" % (args.re, " ".join("%.4f" % c for c in changes)))
+    orders = [np.log2(changes[i] / changes[i + 1]) for i in range(len(changes) - 1)]
+    print("cavity Re %g: grid-to-grid max change of u %s, observed orders %s"
+          % (args.re, " ".join("%.4f" % c for c in changes), " ".join("%.2f" % o for o in orders)))
+    if len(profiles) > 1:
+        extrapolated = profiles[-1] + (profiles[-1] - profiles[-2]) / 3.0
+        print("cavity Re %g: Richardson extrapolation minus Ghia: %s"
+              % (args.re, " ".join("%+.4f" % d for d in extrapolated - ur)))
     bad = fail_if(errors[-1] > args.limit, "error at N = %d is %.4f (limit %.3f)" % (args.cells[-1], errors[-1], args.limit))
     bad |= fail_if(len(errors) > 1 and errors[1] >= errors[0], "error falls from N = %d to %d" % tuple(args.cells[:2]))
-    bad |= fail_if(any(changes[i + 1] >= changes[i] for i in range(len(changes) - 1)), "grid-to-grid change falls")
+    bad |= fail_if(any(o < args.order for o in orders), "convergence order >= %.1f" % args.order)
     return bad
 
 
@@ -136,16 +146,23 @@ def restart(args):
     steps = int(round(args.time / 0.005))
     straight = os.path.join(args.work, "restart_straight")
     split = os.path.join(args.work, "restart_split")
-    run(args, script, args.np, {"T": 2 * args.time, "extra": "output %d box" % (2 * steps)}, straight)
-    run(args, script, args.np, {"T": args.time, "extra": "restart %d rs" % steps}, split)
+    grid = {"px": args.np}
+    run(args, script, args.np, dict(grid, T=2 * args.time, extra="output %d box" % (2 * steps)), straight)
+    run(args, script, args.np, dict(grid, T=args.time, extra="restart %d rs" % steps), split)
     rfile = "rs_%010d.h5" % steps
-    run(args, script, args.np_read or args.np,
-        {"T": args.time, "extra": "read_restart %s output %d box" % (rfile, steps)}, split)
+    np_read = args.np_read or args.np
+    run(args, script, np_read, {"px": np_read, "T": args.time,
+                                "extra": "read_restart %s output %d box" % (rfile, steps)}, split)
     a, ta = last_fields(os.path.join(straight, "box"))
     b, tb = last_fields(os.path.join(split, "box"))
-    diff = max(np.abs(a[k] - b[k]).max() for k in FIELDS)
+    diff = max(np.abs(a[k] - b[k]).max() / max(np.abs(a[k]).max(), 1e-30) for k in FIELDS)
     bad = fail_if(abs(ta - tb) > 1e-12, "time after restart %.9g vs straight %.9g" % (tb, ta))
-    bad |= fail_if(diff != 0.0, "restarted run equals the straight run bit for bit (max difference %.2e)" % diff)
+    if np_read == args.np:
+        bad |= fail_if(diff != 0.0, "restarted run equals the straight run bit for bit (largest "
+                       "relative difference %.2e)" % diff)
+    else:
+        bad |= fail_if(diff > args.limit, "restart written at %d ranks, continued at %d: largest "
+                       "relative difference %.2e (limit %.0e)" % (args.np, np_read, diff, args.limit))
     return bad
 
 
@@ -161,6 +178,7 @@ def main():
     ap.add_argument("--cells", type=int, nargs="+", default=[32])
     ap.add_argument("--time", type=float, default=1.0)
     ap.add_argument("--limit", type=float, default=0.02)
+    ap.add_argument("--order", type=float, default=1.5)
     ap.add_argument("--volume", type=float, default=1e-10)
     ap.add_argument("--cfl", type=float, default=0.5)
     ap.add_argument("--vof", nargs="+", default=["thinc", "donor"])

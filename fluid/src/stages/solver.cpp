@@ -159,7 +159,19 @@ int Solver::advect_vof(double dt, double& clipped) {
 }
 
 double Solver::stable_dt() {
-  const double adv = halo_->max(kernels::advective_rate(geometry_, state_.u));
+  // the boundaries' own speeds (lid, inflow) count from the first step on
+  double boundary = 0;
+  for (int face = 0; face < 6; ++face) {
+    const BoundaryFace& b = params_.boundary[face];
+    double speed = b.kind == BoundaryKind::inflow ? std::fabs(bc::inflow_speed(geometry_, params_, face)) : 0.0;
+    if (b.kind == BoundaryKind::wall)
+      speed = std::sqrt(b.wall_velocity[0] * b.wall_velocity[0] + b.wall_velocity[1] * b.wall_velocity[1] +
+                        b.wall_velocity[2] * b.wall_velocity[2]);
+    for (int a = 0; a < 3; ++a)
+      if (geometry_.active[a]) boundary = std::max(boundary, speed / geometry_.grid.spacing[a]);
+  }
+  const double adv =
+      std::max(halo_->max(kernels::advective_rate(geometry_, state_.u)), boundary);
   const double visc = halo_->max(kernels::viscous_rate(geometry_, work_->mu_eff, work_->rho));
   double dt = params_.dt_max;
   if (adv > 0) dt = std::min(dt, params_.cfl / adv);
