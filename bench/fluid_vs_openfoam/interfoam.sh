@@ -67,8 +67,9 @@ steps=$(grep -c '^Time = ' log.interFoam)
 exec_s=$(awk '/^ExecutionTime =/ {t = $3} END {print t}' log.interFoam)
 grep -q '^End' log.interFoam || { echo "interfoam.sh: interFoam did not finish (log.interFoam)" >&2; exit 1; }
 cost=$(awk -v t="$exec_s" -v c="$cells" -v s="$steps" 'BEGIN {printf "%.4g", t / (c * s)}')
-printf 'cells %s\nsteps %s\nexecution_time_s %s\ncost_per_cell_step_s %s\n' \
-  "$cells" "$steps" "$exec_s" "$cost" > summary.txt
+wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN {printf "%.3f", b - a}')
+printf 'cells %s\nsteps %s\nexecution_time_s %s\ncost_per_cell_step_s %s\nwall_s %s\n' \
+  "$cells" "$steps" "$exec_s" "$cost" "$wall" > summary.txt
 echo "interfoam.sh: $out/summary.txt (wall $(awk -v a="$t0" -v b="$t1" 'BEGIN {printf "%.1f", b - a}') s):"
 cat summary.txt
 /usr/bin/python3 "$here/interfoam_front.py" "$out" --mm

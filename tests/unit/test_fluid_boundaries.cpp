@@ -1,0 +1,97 @@
+// Boundary conditions and the subgrid model of the fluid, against closed forms:
+// - inflow by velocity at xlo, outflow at xhi, walls elsewhere (single phase): after 20 steps the
+//   volume flux through every x-plane equals U times the inlet area (div u = 0), to 1e-9;
+// - inflow by discharge Q and depth h (two phases, open top): the inlet face carries exactly Q,
+//   the inlet ghost cells hold water below h and air above;
+// - Smagorinsky on u = gamma z: nu_t = (C_s Delta)^2 gamma, and with van Driest damping
+//   nu_t (1 - exp(-y+/A+))^2, y+ = y sqrt(nu gamma) / nu.
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <cmath>
+
+#include "../../fluid/src/bc/boundary.h"
+#include "../../fluid/src/kernels/kernels.h"
+#include "movbed/fluid/solver.h"
+
+namespace movbed::fluid {
+namespace {
+
+int ranks() {
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return size;
+}
+
+TEST(FluidBoundaries, InflowVelocityOutflowKeepsTheFlux) {
+  const Grid grid = Grid::on_box({0, 0, 0}, {0.4, 0.1, 0.1}, {16, 4, 4});
+  Params p;
+  p.vof = VofScheme::none;
+  p.gravity = {0, 0, 0};
+  p.boundary[face_id(0, 0)].kind = BoundaryKind::inflow;
+  p.boundary[face_id(0, 0)].inflow_velocity = 0.2;
+  p.boundary[face_id(0, 1)].kind = BoundaryKind::outflow;
+  p.tolerance = 1e-12;
+  Solver s(MPI_COMM_WORLD, grid, Decomposition::even(grid, {ranks(), 1, 1}), p);
+  s.initialise();
+  for (int n = 0; n < 20; ++n) s.step(s.stable_dt());
+  const BlockGeometry& g = s.geometry();
+  const double area = grid.spacing[1] * grid.spacing[2];
+  const double expected = 0.2 * 0.1 * 0.1;
+  for (int i = 0; i <= g.n[0]; ++i) {
+    double flux = 0;
+    for (int k = 0; k < g.n[2]; ++k)
+      for (int j = 0; j < g.n[1]; ++j) flux += s.state().u[0](i, j, k) * area;
+    EXPECT_NEAR(flux, expected, 1e-9 * expected) << "x-plane " << g.block.lo[0] + i;
+  }
+}
+
+TEST(FluidBoundaries, InflowByDischargeAndDepth) {
+  const Grid grid = Grid::on_box({0, 0, 0}, {0.4, 0.1, 0.2}, {16, 2, 8});
+  Params p;
+  p.boundary[face_id(0, 0)].kind = BoundaryKind::inflow;
+  p.boundary[face_id(0, 0)].discharge = 0.002;  // m^3/s
+  p.boundary[face_id(0, 0)].depth = 0.0625;     // 2.5 cells of 0.025 m
+  p.boundary[face_id(0, 1)].kind = BoundaryKind::outflow;
+  p.boundary[face_id(2, 1)].kind = BoundaryKind::atmosphere;
+  Solver s(MPI_COMM_WORLD, grid, Decomposition::even(grid, {ranks(), 1, 1}), p);
+  s.initialise();
+  s.step(1e-3);
+  const BlockGeometry& g = s.geometry();
+  if (!g.physical[0][0]) return;  // the inlet lies on the first rank
+  double q = 0;
+  const double area = grid.spacing[1] * grid.spacing[2];
+  for (int k = 0; k < g.n[2]; ++k)
+    for (int j = 0; j < g.n[1]; ++j) q += s.state().u[0](0, j, k) * area;
+  EXPECT_NEAR(q, 0.002, 1e-12);
+  EXPECT_DOUBLE_EQ(s.state().f(-1, 0, 0), 1.0);
+  EXPECT_DOUBLE_EQ(s.state().f(-1, 0, 2), 0.5);
+  EXPECT_DOUBLE_EQ(s.state().f(-1, 0, 5), 0.0);
+}
+
+TEST(FluidSgs, SmagorinskyInSimpleShear) {
+  const Grid grid = Grid::on_box({0, 0, 0}, {1, 1, 1}, {8, 8, 8});
+  Params p;
+  p.les = LesModel::smagorinsky;
+  p.c_s = 0.17;
+  const BlockGeometry g(grid, Decomposition::even(grid, {1, 1, 1}).block({0, 0, 0}), p);
+  std::array<Field, 3> u;
+  for (Field& f : u) f = Field(g.n, kHalo);
+  const double gamma = 3.0, h = 1.0 / 8;
+  for (std::size_t c = 0; c < u[0].size(); ++c) u[0].data()[c] = 0;
+  for_each(u[0], {-2, -2, -2}, {10, 10, 10}, [&](int, int, int k, std::ptrdiff_t c) {
+    u[0][c] = gamma * (k + 0.5) * h;
+  });
+  Field nu_t(g.n, kHalo);
+  kernels::smagorinsky(g, p, u, nu_t);
+  const double plain = std::pow(p.c_s * h, 2) * gamma;
+  EXPECT_NEAR(nu_t(3, 4, 5), plain, 1e-12 * plain);
+  p.van_driest = true;
+  kernels::smagorinsky(g, p, u, nu_t);
+  const double nu = p.water.mu / p.water.rho, y = 2.5 * h;  // cell k = 2 from the floor
+  const double damping = 1.0 - std::exp(-(y * std::sqrt(nu * gamma) / nu) / p.a_plus);
+  EXPECT_NEAR(nu_t(3, 4, 2), plain * damping * damping, 1e-12 * plain);
+}
+
+}  // namespace
+}  // namespace movbed::fluid
