@@ -61,7 +61,8 @@ def main():
 
     foam = summary(os.path.join(w, "interfoam", "summary.txt"))
     rows = [("interFoam (OpenFOAM 1912, MULES)", foam["wall_s"], int(foam["steps"]),
-             1e6 * foam["cost_per_cell_step_s"]) + deviations(os.path.join(w, "interfoam", "front.csv"))]
+             1e6 * foam["cost_per_cell_step_s"]) + deviations(os.path.join(w, "interfoam", "front.csv"))
+            + (None,)]
     walls = {}
     for vof in ("thinc", "donor"):
         d = os.path.join(w, "movbed_" + vof)
@@ -69,19 +70,23 @@ def main():
         wall = summary(os.path.join(d, "summary.txt"))["wall_s"]
         walls[vof] = wall
         rows.append(("movbed, vof %s, cfl %g" % (vof, a.cfl), wall, s["steps"], s["us_per_cell_step"])
-                    + deviations(os.path.join(d, "front.csv")))
+                    + deviations(os.path.join(d, "front.csv"))
+                    + (dam_break_front.interface_width(os.path.join(d, "dam")),))
     n = a.cells
     emit("## Dam break, %d x %d cells (quasi-2-D), %.3g s simulated, serial" % (n, n, a.time))
     emit()
     emit("Tank 4a x 4a, a = 0.1461 m, column a x 2a (Martin & Moyce 1952, n^2 = 2), water/air "
          "1000/1 kg/m^3. Front = sum of the water fraction x dx over the bottom cell row, for both "
          "codes. Deviation = mean |Z - Z_MM| / Z_MM over the measured points, with the simulated "
-         "T + 0.175 (gate removal, common practice) and without.")
+         "T + 0.175 (gate removal, common practice) and without. Interface width: cells with "
+         "0.05 < f < 0.95 per cell of interface length, at the end (movbed only).")
     emit()
-    emit("| run | wall s | steps | us per cell-step | deviation (T+0.175) | deviation (no offset) |")
-    emit("|---|---|---|---|---|---|")
-    for name, wall, steps, cost, d1, d0 in rows:
-        emit("| %s | %.2f | %d | %.3f | %.2f %% | %.2f %% |" % (name, wall, steps, cost, 100 * d1, 100 * d0))
+    emit("| run | wall s | steps | us per cell-step | deviation (T+0.175) | deviation (no offset) "
+         "| interface width, cells |")
+    emit("|---|---|---|---|---|---|---|")
+    for name, wall, steps, cost, d1, d0, width in rows:
+        emit("| %s | %.2f | %d | %.3f | %.2f %% | %.2f %% | %s |" % (
+            name, wall, steps, cost, 100 * d1, 100 * d0, "-" if width is None else "%.1f" % width))
     emit()
     thinc = rows[1]
     better = thinc[4] <= rows[0][4] and thinc[5] <= rows[0][5]

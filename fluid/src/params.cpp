@@ -44,8 +44,7 @@ void Params::check() const {
     const bool hi = boundary[face_id(a, 1)].kind == BoundaryKind::periodic;
     if (lo != hi)
       throw std::invalid_argument(std::string("boundary: ") + face_name(face_id(a, 0)) + " and " +
-                                  face_name(face_id(a, 1)) +
-                                  " must both be periodic or neither");
+                                  face_name(face_id(a, 1)) + " must both be periodic or neither");
   }
   for (int face = 0; face < 6; ++face) {
     const BoundaryFace& b = boundary[face];

@@ -79,9 +79,8 @@ TEST(FluidSgs, SmagorinskyInSimpleShear) {
   for (Field& f : u) f = Field(g.n, kHalo);
   const double gamma = 3.0, h = 1.0 / 8;
   for (std::size_t c = 0; c < u[0].size(); ++c) u[0].data()[c] = 0;
-  for_each(u[0], {-2, -2, -2}, {10, 10, 10}, [&](int, int, int k, std::ptrdiff_t c) {
-    u[0][c] = gamma * (k + 0.5) * h;
-  });
+  for_each(u[0], {-2, -2, -2}, {10, 10, 10},
+           [&](int, int, int k, std::ptrdiff_t c) { u[0][c] = gamma * (k + 0.5) * h; });
   Field nu_t(g.n, kHalo);
   kernels::smagorinsky(g, p, u, nu_t);
   const double plain = std::pow(p.c_s * h, 2) * gamma;

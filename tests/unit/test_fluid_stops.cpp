@@ -39,8 +39,7 @@ TEST(FluidStops, NanNamesFieldStepAndCell) {
   const Block& b = s.geometry().block;
   if (5 >= b.lo[0] && 5 < b.hi[0]) s.state().accel[2](5 - b.lo[0], 3, 2) = NAN;
   const std::string m = message_of(s, 1e-3);
-  EXPECT_NE(m.find("non-finite u_z in RK stage 1 (before projection) of step 1"),
-            std::string::npos)
+  EXPECT_NE(m.find("non-finite u_z in RK stage 1 (before projection) of step 1"), std::string::npos)
       << m;
   EXPECT_NE(m.find("in cell (5, 3, 2)"), std::string::npos) << m;
 }

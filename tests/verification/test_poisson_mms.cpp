@@ -20,7 +20,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kWidth = 0.1;
 
-double rho_of(double x) { return 1.0 + 999.0 * 0.5 * (1.0 + std::tanh((x - 0.5) / kWidth)); }
+double rho_of(double x) {
+  return 1.0 + 999.0 * 0.5 * (1.0 + std::tanh((x - 0.5) / kWidth));
+}
 
 struct Result {
   double error;
@@ -71,7 +73,8 @@ Result solve_mms(int n, Preconditioner pre) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   double dsum = 0;
-  for_each(phi, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) { dsum += phi[c] - exact[c]; });
+  for_each(phi, {0, 0, 0}, g.n,
+           [&](int, int, int, std::ptrdiff_t c) { dsum += phi[c] - exact[c]; });
   const double shift = halo.sum(dsum) / static_cast<double>(grid.cell_count());
   double err = 0;
   for_each(phi, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) {
@@ -86,18 +89,22 @@ void check(Preconditioner pre, const char* name) {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank == 0)
-    std::printf("poisson_mms %s: max error %.3e %.3e %.3e (order %.2f), iterations %d %d %d, "
-                "setup+solve %.3f %.3f %.3f s\n",
-                name, r16.error, r32.error, r64.error, std::log2(r32.error / r64.error),
-                r16.iterations, r32.iterations, r64.iterations, r16.seconds, r32.seconds,
-                r64.seconds);
+    std::printf(
+        "poisson_mms %s: max error %.3e %.3e %.3e (order %.2f), iterations %d %d %d, "
+        "setup+solve %.3f %.3f %.3f s\n",
+        name, r16.error, r32.error, r64.error, std::log2(r32.error / r64.error), r16.iterations,
+        r32.iterations, r64.iterations, r16.seconds, r32.seconds, r64.seconds);
   EXPECT_GE(std::log2(r16.error / r64.error) / 2.0, 1.8);
   EXPECT_GE(std::log2(r32.error / r64.error), 1.8);
   EXPECT_LE(r64.iterations, 1.5 * r16.iterations + 2);
 }
 
-TEST(PoissonMms, PfmgSecondOrderBoundedIterations) { check(Preconditioner::pfmg, "pfmg"); }
-TEST(PoissonMms, SmgSecondOrderBoundedIterations) { check(Preconditioner::smg, "smg"); }
+TEST(PoissonMms, PfmgSecondOrderBoundedIterations) {
+  check(Preconditioner::pfmg, "pfmg");
+}
+TEST(PoissonMms, SmgSecondOrderBoundedIterations) {
+  check(Preconditioner::smg, "smg");
+}
 
 }  // namespace
 }  // namespace movbed::fluid

@@ -46,14 +46,18 @@ void still_water(VofScheme vof) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank == 0)
     std::printf("still_water %s: %lld steps, max |u| = %.3e m/s, volume drift %.2e\n",
-                vof == VofScheme::thinc ? "thinc" : "donor", static_cast<long long>(s.step),
-                u_max, drift);
+                vof == VofScheme::thinc ? "thinc" : "donor", static_cast<long long>(s.step), u_max,
+                drift);
   EXPECT_LT(u_max, 1e-6);
   EXPECT_LT(drift, 1e-12);
 }
 
-TEST(StillWater, ThincStaysStill) { still_water(VofScheme::thinc); }
-TEST(StillWater, DonorStaysStill) { still_water(VofScheme::donor); }
+TEST(StillWater, ThincStaysStill) {
+  still_water(VofScheme::thinc);
+}
+TEST(StillWater, DonorStaysStill) {
+  still_water(VofScheme::donor);
+}
 
 }  // namespace
 }  // namespace movbed::fluid

@@ -39,9 +39,8 @@ double taylor_green_error(int n, MomentumScheme scheme, double nu, double t_end)
   };
   State& s = solver.state();
   for (int a = 0; a < 2; ++a)
-    for_each(s.u[a], {0, 0, 0}, g.n, [&](int i, int j, int, std::ptrdiff_t c) {
-      s.u[a][c] = exact(a, i, j, 0.0);
-    });
+    for_each(s.u[a], {0, 0, 0}, g.n,
+             [&](int i, int j, int, std::ptrdiff_t c) { s.u[a][c] = exact(a, i, j, 0.0); });
   solver.initialise();
   solver.advance_to(t_end);
   double err = 0;
@@ -59,14 +58,17 @@ void expect_second_order(MomentumScheme scheme, const char* name) {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank == 0)
-    std::printf("taylor_green %s: max |u - u_exact| = %.3e %.3e %.3e, observed order %.2f "
-                "(%.2f, %.2f)\n",
-                name, e16, e32, e64, order, std::log2(e16 / e32), std::log2(e32 / e64));
+    std::printf(
+        "taylor_green %s: max |u - u_exact| = %.3e %.3e %.3e, observed order %.2f "
+        "(%.2f, %.2f)\n",
+        name, e16, e32, e64, order, std::log2(e16 / e32), std::log2(e32 / e64));
   EXPECT_GE(order, 1.8);
   EXPECT_GE(std::log2(e32 / e64), 1.8);
 }
 
-TEST(TaylorGreen, QuickIsSecondOrder) { expect_second_order(MomentumScheme::quick, "quick"); }
+TEST(TaylorGreen, QuickIsSecondOrder) {
+  expect_second_order(MomentumScheme::quick, "quick");
+}
 TEST(TaylorGreen, CentralIsSecondOrder) {
   expect_second_order(MomentumScheme::central, "central");
 }

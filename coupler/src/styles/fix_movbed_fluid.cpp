@@ -9,9 +9,9 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "movbed/fluid/io.h"
 #include "region.h"
 #include "update.h"
-#include "movbed/fluid/io.h"
 
 namespace movbed::styles {
 
@@ -31,7 +31,9 @@ FixMovbedFluid::FixMovbedFluid(LAMMPS* instance, int narg, char** arg) : Fix(ins
 
 FixMovbedFluid::~FixMovbedFluid() = default;
 
-int FixMovbedFluid::setmask() { return FixConst::END_OF_STEP; }
+int FixMovbedFluid::setmask() {
+  return FixConst::END_OF_STEP;
+}
 
 void FixMovbedFluid::fail(const std::string& message) {
   error->all(FLERR, ("fix movbed/fluid: " + message).c_str());
@@ -50,10 +52,12 @@ void FixMovbedFluid::create_solver() {
       const int face = fluid::face_id(a, s);
       const bool fluid_periodic = p.boundary[face].kind == fluid::BoundaryKind::periodic;
       if (!settings_.boundary_set[face])
-        p.boundary[face].kind = periodic[a] ? fluid::BoundaryKind::periodic : fluid::BoundaryKind::wall;
+        p.boundary[face].kind =
+            periodic[a] ? fluid::BoundaryKind::periodic : fluid::BoundaryKind::wall;
       else if (fluid_periodic != (periodic[a] != 0))
         fail(std::string("keyword 'boundary ") + fluid::face_name(face) + "': the face is " +
-             (periodic[a] ? "" : "not ") + "periodic in LIGGGHTS (boundary command); the fluid "
+             (periodic[a] ? "" : "not ") +
+             "periodic in LIGGGHTS (boundary command); the fluid "
              "must agree");
     }
   fluid::Grid grid;
@@ -79,15 +83,15 @@ void FixMovbedFluid::create_solver() {
   }
   for (int a = 0; a < 3; ++a)
     if (solver_->comm().coords()[a] != comm->myloc[a])
-      error->one(FLERR, "fix movbed/fluid: LIGGGHTS' processor map is not the Cartesian one; "
-                        "use 'processors * * * map cart'");
+      error->one(FLERR,
+                 "fix movbed/fluid: LIGGGHTS' processor map is not the Cartesian one; "
+                 "use 'processors * * * map cart'");
 }
 
 void FixMovbedFluid::fill_water_from_region() {
   if (settings_.water_region.empty()) return;
   const int index = domain->find_region(settings_.water_region.c_str());
-  if (index < 0)
-    fail("keyword 'water': region '" + settings_.water_region + "' does not exist");
+  if (index < 0) fail("keyword 'water': region '" + settings_.water_region + "' does not exist");
   Region* region = domain->regions[index];
   region->prematch();
   const fluid::BlockGeometry& g = solver_->geometry();
@@ -161,11 +165,14 @@ void FixMovbedFluid::advance_interval() {
     while (s.state().time < t_end - 1e-12 * std::fabs(t_end)) {
       double dt = s.stable_dt();
       const double left = t_end - s.state().time;
-      if (dt >= left) dt = left;
-      else if (dt > 0.5 * left) dt = 0.5 * left;
+      if (dt >= left)
+        dt = left;
+      else if (dt > 0.5 * left)
+        dt = 0.5 * left;
       const auto start = std::chrono::steady_clock::now();
       last_ = s.step(dt);
-      wall_in_fluid_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      wall_in_fluid_ +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       ++steps_timed_;
       time_timed_ += dt;
       if (settings_.progress_every > 0 && s.state().step % settings_.progress_every == 0) {
@@ -188,8 +195,8 @@ void FixMovbedFluid::progress_line(const fluid::StepReport& r) {
   std::snprintf(line, sizeof line,
                 "fluid step %lld t %.6g s dt %.3g s CFL %.3f p-iter %d res %.1e water %.8g m^3 "
                 "(dV/V0 %+.1e) %.3g ms/step ETA %.0f s\n",
-                static_cast<long long>(st.step), st.time, r.dt, r.courant, r.iterations,
-                r.residual, water_volume_,
+                static_cast<long long>(st.step), st.time, r.dt, r.courant, r.iterations, r.residual,
+                water_volume_,
                 water_volume_0_ > 0 ? (water_volume_ - water_volume_0_) / water_volume_0_ : 0.0,
                 1e3 * wall_in_fluid_ / std::max<std::int64_t>(steps_timed_, 1), eta);
   if (screen) std::fputs(line, screen);
@@ -248,13 +255,20 @@ void FixMovbedFluid::post_run() {
 
 double FixMovbedFluid::compute_vector(int i) {
   switch (i) {
-    case 0: return solver_ ? solver_->state().time : 0.0;
-    case 1: return last_.dt;
-    case 2: return last_.courant;
-    case 3: return last_.iterations;
-    case 4: return last_.residual;
-    case 5: return water_volume_;
-    default: return 0.0;
+    case 0:
+      return solver_ ? solver_->state().time : 0.0;
+    case 1:
+      return last_.dt;
+    case 2:
+      return last_.courant;
+    case 3:
+      return last_.iterations;
+    case 4:
+      return last_.residual;
+    case 5:
+      return water_volume_;
+    default:
+      return 0.0;
   }
 }
 

@@ -20,15 +20,15 @@ namespace movbed::styles {
 struct FluidFixSettings {
   fluid::Params params;
   fluid::Index3 cells{0, 0, 0};
-  double dx = 0;                 // cubic cells of edge dx instead of `cells`
+  double dx = 0;  // cubic cells of edge dx instead of `cells`
   std::array<bool, 6> boundary_set{};
-  std::string water_region;      // initial water: cells (fractions) inside this region
-  int output_every = 0;          // DEM steps between field files (0: none)
+  std::string water_region;  // initial water: cells (fractions) inside this region
+  int output_every = 0;      // DEM steps between field files (0: none)
   std::string output_prefix = "fluid";
-  int restart_every = 0;         // DEM steps between restart files (0: none)
+  int restart_every = 0;  // DEM steps between restart files (0: none)
   std::string restart_prefix = "fluid_restart";
-  std::string read_restart;      // continue from this restart file
-  int progress_every = 100;      // fluid steps between progress lines (0: none)
+  std::string read_restart;  // continue from this restart file
+  int progress_every = 100;  // fluid steps between progress lines (0: none)
 };
 
 // Parses the keywords after `fix ID group movbed/fluid`; throws std::invalid_argument with a
@@ -63,9 +63,9 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   double water_volume_0_ = 0, water_volume_ = 0;
   std::vector<std::pair<std::string, double>> outputs_;
   std::chrono::steady_clock::time_point wall_start_{};
-  double wall_in_fluid_ = 0;   // s spent in the fluid since the fix was set up
+  double wall_in_fluid_ = 0;  // s spent in the fluid since the fix was set up
   std::int64_t steps_timed_ = 0;
-  double time_timed_ = 0;      // fluid time advanced while timed
+  double time_timed_ = 0;  // fluid time advanced while timed
 };
 
 }  // namespace movbed::styles

@@ -36,9 +36,8 @@ class Reader {
     char* end = nullptr;
     const long x = std::strtol(v.c_str(), &end, 10);
     if (*end != '\0' || x < lo || x > hi)
-      throw std::invalid_argument("keyword '" + key + "' expects an integer " +
-                                  std::to_string(lo) + ".." + std::to_string(hi) + ", got '" +
-                                  v + "'");
+      throw std::invalid_argument("keyword '" + key + "' expects an integer " + std::to_string(lo) +
+                                  ".." + std::to_string(hi) + ", got '" + v + "'");
     return static_cast<int>(x);
   }
   template <class E>
@@ -71,31 +70,41 @@ void parse_boundary(Reader& r, FluidFixSettings& s) {
   fluid::BoundaryFace& b = s.params.boundary[face];
   b = fluid::BoundaryFace{};
   const std::string kind = r.value(key);
-  if (kind == "wall") b.kind = BoundaryKind::wall;
-  else if (kind == "slip") b.kind = BoundaryKind::slip;
-  else if (kind == "periodic") b.kind = BoundaryKind::periodic;
-  else if (kind == "outflow") b.kind = BoundaryKind::outflow;
-  else if (kind == "atmosphere") b.kind = BoundaryKind::atmosphere;
+  if (kind == "wall")
+    b.kind = BoundaryKind::wall;
+  else if (kind == "slip")
+    b.kind = BoundaryKind::slip;
+  else if (kind == "periodic")
+    b.kind = BoundaryKind::periodic;
+  else if (kind == "outflow")
+    b.kind = BoundaryKind::outflow;
+  else if (kind == "atmosphere")
+    b.kind = BoundaryKind::atmosphere;
   else if (kind == "lid") {
     b.kind = BoundaryKind::wall;
     for (double& v : b.wall_velocity) v = r.number(key + " lid");
   } else if (kind == "inflow") {
     b.kind = BoundaryKind::inflow;
     const std::string how = r.value(key + " inflow");
-    if (how == "velocity") b.inflow_velocity = r.number(key + " inflow velocity");
-    else if (how == "discharge") b.discharge = r.number(key + " inflow discharge");
+    if (how == "velocity")
+      b.inflow_velocity = r.number(key + " inflow velocity");
+    else if (how == "discharge")
+      b.discharge = r.number(key + " inflow discharge");
     else
-      throw std::invalid_argument("keyword '" + key + " inflow' expects velocity U or discharge Q, got '" + how + "'");
+      throw std::invalid_argument("keyword '" + key +
+                                  " inflow' expects velocity U or discharge Q, got '" + how + "'");
     if (r.peek("depth")) {
       r.word();
       b.depth = r.number(key + " inflow depth");
     }
     if (b.discharge > 0 && b.depth <= 0)
-      throw std::invalid_argument("keyword '" + key + " inflow discharge' needs 'depth h' (h > 0 m)");
+      throw std::invalid_argument("keyword '" + key +
+                                  " inflow discharge' needs 'depth h' (h > 0 m)");
   } else {
     throw std::invalid_argument("keyword '" + key +
                                 "' expects wall|lid ux uy uz|slip|periodic|inflow ...|outflow|"
-                                "atmosphere, got '" + kind + "'");
+                                "atmosphere, got '" +
+                                kind + "'");
   }
   s.boundary_set[face] = true;
 }
@@ -109,40 +118,58 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
   every = 1;
   while (!r.done()) {
     const std::string key = r.word();
-    if (key == "every") every = r.integer(key, 1, 1000000000);
+    if (key == "every")
+      every = r.integer(key, 1, 1000000000);
     else if (key == "cells")
       for (int& n : s.cells) n = r.integer(key, 1, 1 << 20);
     else if (key == "dx") {
       s.dx = r.number(key);
       if (!(s.dx > 0)) throw std::invalid_argument("keyword 'dx' must be > 0 m");
-    } else if (key == "water") s.water_region = r.value(key);
-    else if (key == "rho_water") p.water.rho = r.number(key);
-    else if (key == "mu_water") p.water.mu = r.number(key);
-    else if (key == "rho_air") p.air.rho = r.number(key);
-    else if (key == "mu_air") p.air.mu = r.number(key);
-    else if (key == "rho_solid") p.solid.rho = r.number(key);
-    else if (key == "mu_solid") p.solid.mu = r.number(key);
+    } else if (key == "water")
+      s.water_region = r.value(key);
+    else if (key == "rho_water")
+      p.water.rho = r.number(key);
+    else if (key == "mu_water")
+      p.water.mu = r.number(key);
+    else if (key == "rho_air")
+      p.air.rho = r.number(key);
+    else if (key == "mu_air")
+      p.air.mu = r.number(key);
+    else if (key == "rho_solid")
+      p.solid.rho = r.number(key);
+    else if (key == "mu_solid")
+      p.solid.mu = r.number(key);
     else if (key == "gravity")
       for (double& g : p.gravity) g = r.number(key);
-    else if (key == "boundary") parse_boundary(r, s);
+    else if (key == "boundary")
+      parse_boundary(r, s);
     else if (key == "vof")
       p.vof = r.choice<fluid::VofScheme>(key, {{"thinc", fluid::VofScheme::thinc},
                                                {"donor", fluid::VofScheme::donor},
                                                {"none", fluid::VofScheme::none}});
-    else if (key == "thinc_beta") p.thinc_beta = r.number(key);
+    else if (key == "thinc_beta")
+      p.thinc_beta = r.number(key);
     else if (key == "les")
       p.les = r.choice<fluid::LesModel>(
           key, {{"none", fluid::LesModel::none}, {"smagorinsky", fluid::LesModel::smagorinsky}});
-    else if (key == "cs") p.c_s = r.number(key);
-    else if (key == "van_driest") p.van_driest = r.choice<bool>(key, {{"yes", true}, {"no", false}});
+    else if (key == "cs")
+      p.c_s = r.number(key);
+    else if (key == "van_driest")
+      p.van_driest = r.choice<bool>(key, {{"yes", true}, {"no", false}});
     else if (key == "momentum")
       p.momentum = r.choice<fluid::MomentumScheme>(
-          key, {{"quick", fluid::MomentumScheme::quick}, {"central", fluid::MomentumScheme::central}});
-    else if (key == "cfl") p.cfl = r.number(key);
-    else if (key == "dt_max") p.dt_max = r.number(key);
-    else if (key == "tolerance") p.tolerance = r.number(key);
-    else if (key == "stage_tolerance") p.stage_tolerance = r.number(key);
-    else if (key == "max_iterations") p.max_iterations = r.integer(key, 1, 100000);
+          key,
+          {{"quick", fluid::MomentumScheme::quick}, {"central", fluid::MomentumScheme::central}});
+    else if (key == "cfl")
+      p.cfl = r.number(key);
+    else if (key == "dt_max")
+      p.dt_max = r.number(key);
+    else if (key == "tolerance")
+      p.tolerance = r.number(key);
+    else if (key == "stage_tolerance")
+      p.stage_tolerance = r.number(key);
+    else if (key == "max_iterations")
+      p.max_iterations = r.integer(key, 1, 100000);
     else if (key == "preconditioner")
       p.preconditioner = r.choice<fluid::Preconditioner>(
           key, {{"pfmg", fluid::Preconditioner::pfmg}, {"smg", fluid::Preconditioner::smg}});
@@ -152,14 +179,17 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
     } else if (key == "restart") {
       s.restart_every = r.integer(key, 0, 1000000000);
       s.restart_prefix = r.value(key);
-    } else if (key == "read_restart") s.read_restart = r.value(key);
-    else if (key == "progress") s.progress_every = r.integer(key, 0, 1000000000);
+    } else if (key == "read_restart")
+      s.read_restart = r.value(key);
+    else if (key == "progress")
+      s.progress_every = r.integer(key, 0, 1000000000);
     else
       throw std::invalid_argument(
           "unknown keyword '" + key +
           "' (allowed: every, cells, dx, water, rho_water, mu_water, rho_air, mu_air, rho_solid, "
           "mu_solid, gravity, boundary, vof, thinc_beta, les, cs, van_driest, momentum, cfl, "
-          "dt_max, tolerance, stage_tolerance, max_iterations, preconditioner, output, restart, read_restart, "
+          "dt_max, tolerance, stage_tolerance, max_iterations, preconditioner, output, restart, "
+          "read_restart, "
           "progress)");
   }
   if (s.dx <= 0 && (s.cells[0] < 1 || s.cells[1] < 1 || s.cells[2] < 1))

@@ -26,8 +26,7 @@ int vertical_axis(const Params& p) {
   return v;
 }
 
-double inflow_wet_fraction(const BlockGeometry& g, const Params& p, int face, int i, int j,
-                           int k) {
+double inflow_wet_fraction(const BlockGeometry& g, const Params& p, int face, int i, int j, int k) {
   const BoundaryFace& b = p.boundary[face];
   const int v = vertical_axis(p);
   if (b.depth <= 0 || v == face / 2) return 1.0;
@@ -55,8 +54,8 @@ void apply_velocity(const BlockGeometry& g, const Params& p, std::array<Field, 3
       const BoundaryFace& b = p.boundary[face];
       Field& un = u[a];
       const int h = un.halo(), n = g.n[a];
-      const int bf = s == 0 ? 0 : n;             // the boundary face
-      const int in = s == 0 ? 1 : n - 1;          // the first interior face
+      const int bf = s == 0 ? 0 : n;      // the boundary face
+      const int in = s == 0 ? 1 : n - 1;  // the first interior face
       Index3 lo{-h, -h, -h}, hi{g.n[0] + h, g.n[1] + h, g.n[2] + h};
       lo[a] = bf;
       hi[a] = bf + 1;
@@ -89,9 +88,15 @@ void apply_velocity(const BlockGeometry& g, const Params& p, std::array<Field, 3
           for_each(ut, glo, ghi, [&](int, int, int, std::ptrdiff_t c) {
             const double v = ut[c + shift];
             switch (b.kind) {
-              case BoundaryKind::wall: ut[c] = 2.0 * uw - v; break;
-              case BoundaryKind::inflow: ut[c] = -v; break;
-              default: ut[c] = v; break;
+              case BoundaryKind::wall:
+                ut[c] = 2.0 * uw - v;
+                break;
+              case BoundaryKind::inflow:
+                ut[c] = -v;
+                break;
+              default:
+                ut[c] = v;
+                break;
             }
           });
         }

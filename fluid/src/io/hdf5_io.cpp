@@ -40,7 +40,8 @@ void transfer(const File& file, const char* name, const BlockGeometry& g, std::v
   const hsize_t global[3] = {static_cast<hsize_t>(g.grid.cells[2]),
                              static_cast<hsize_t>(g.grid.cells[1]),
                              static_cast<hsize_t>(g.grid.cells[0])};
-  const hsize_t start[3] = {static_cast<hsize_t>(g.block.lo[2]), static_cast<hsize_t>(g.block.lo[1]),
+  const hsize_t start[3] = {static_cast<hsize_t>(g.block.lo[2]),
+                            static_cast<hsize_t>(g.block.lo[1]),
                             static_cast<hsize_t>(g.block.lo[0])};
   const hsize_t count[3] = {static_cast<hsize_t>(g.n[2]), static_cast<hsize_t>(g.n[1]),
                             static_cast<hsize_t>(g.n[0])};
@@ -133,8 +134,8 @@ void write_xdmf(const std::string& xdmf_path, const Grid& grid,
       << "<Grid Name=\"fluid\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const auto& [file, time] : entries) {
     out << "<Grid Name=\"t\" GridType=\"Uniform\">\n<Time Value=\"" << time << "\"/>\n"
-        << "<Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << nz + 1 << ' ' << ny + 1
-        << ' ' << nx + 1 << "\"/>\n<Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
+        << "<Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << nz + 1 << ' ' << ny + 1 << ' '
+        << nx + 1 << "\"/>\n<Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
         << "<DataItem Dimensions=\"3\" Format=\"XML\">" << grid.lower[2] << ' ' << grid.lower[1]
         << ' ' << grid.lower[0] << "</DataItem>\n<DataItem Dimensions=\"3\" Format=\"XML\">"
         << grid.spacing[2] << ' ' << grid.spacing[1] << ' ' << grid.spacing[0]
@@ -166,14 +167,17 @@ void write_restart(const std::string& path, Solver& solver) {
   State& s = solver.state();
   File file(path, solver.comm().comm(), true);
   const std::pair<const char*, Field*> fields[7] = {
-      {"u_x", &s.u[0]}, {"u_y", &s.u[1]}, {"u_z", &s.u[2]}, {"p", &s.p},
+      {"u_x", &s.u[0]}, {"u_y", &s.u[1]},        {"u_z", &s.u[2]}, {"p", &s.p},
       {"f", &s.f},      {"alpha_s", &s.alpha_s}, {"nu_t", &s.nu_t}};
   for (const auto& [name, field] : fields) {
     std::vector<double> data = gather(g, *field);
     transfer(file, name, g, data, true);
   }
-  double values[6] = {s.time, static_cast<double>(s.step), solver.previous_dt(),
-                      static_cast<double>(g.grid.cells[0]), static_cast<double>(g.grid.cells[1]),
+  double values[6] = {s.time,
+                      static_cast<double>(s.step),
+                      solver.previous_dt(),
+                      static_cast<double>(g.grid.cells[0]),
+                      static_cast<double>(g.grid.cells[1]),
                       static_cast<double>(g.grid.cells[2])};
   const char* names[6] = {"time", "step", "dt_previous", "nx", "ny", "nz"};
   for (int q = 0; q < 6; ++q) attribute(file, names[q], &values[q], true);
@@ -182,8 +186,10 @@ void write_restart(const std::string& path, Solver& solver) {
 void read_restart(const std::string& path, Solver& solver) {
   const BlockGeometry& g = solver.geometry();
   State& s = solver.state();
-  if (std::FILE* probe = std::fopen(path.c_str(), "rb")) std::fclose(probe);
-  else throw std::runtime_error("fluid: restart file '" + path + "' does not exist");
+  if (std::FILE* probe = std::fopen(path.c_str(), "rb"))
+    std::fclose(probe);
+  else
+    throw std::runtime_error("fluid: restart file '" + path + "' does not exist");
   File file(path, solver.comm().comm(), false);
   double values[6] = {};
   const char* names[6] = {"time", "step", "dt_previous", "nx", "ny", "nz"};
@@ -193,12 +199,12 @@ void read_restart(const std::string& path, Solver& solver) {
       throw std::runtime_error("fluid: restart file '" + path + "' has a grid of " +
                                std::to_string(static_cast<int>(values[3])) + " x " +
                                std::to_string(static_cast<int>(values[4])) + " x " +
-                               std::to_string(static_cast<int>(values[5])) +
-                               " cells, this run " + std::to_string(g.grid.cells[0]) + " x " +
+                               std::to_string(static_cast<int>(values[5])) + " cells, this run " +
+                               std::to_string(g.grid.cells[0]) + " x " +
                                std::to_string(g.grid.cells[1]) + " x " +
                                std::to_string(g.grid.cells[2]));
   const std::pair<const char*, Field*> fields[7] = {
-      {"u_x", &s.u[0]}, {"u_y", &s.u[1]}, {"u_z", &s.u[2]}, {"p", &s.p},
+      {"u_x", &s.u[0]}, {"u_y", &s.u[1]},        {"u_z", &s.u[2]}, {"p", &s.p},
       {"f", &s.f},      {"alpha_s", &s.alpha_s}, {"nu_t", &s.nu_t}};
   std::vector<double> data(static_cast<std::size_t>(g.block.count()));
   for (const auto& [name, field] : fields) {

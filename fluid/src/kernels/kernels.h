@@ -14,8 +14,8 @@ using Vec = std::array<Field, 3>;
 
 // rho = f rho_w + (1 - f - alpha_s) rho_a + alpha_s rho_s, likewise mu_mix; mu_eff = mu_mix +
 // rho nu_t; on every cell including ghosts.
-void mixture(const Params& p, const Field& f, const Field& alpha_s, const Field& nu_t,
-             Field& rho, Field& mu_eff);
+void mixture(const Params& p, const Field& f, const Field& alpha_s, const Field& nu_t, Field& rho,
+             Field& mu_eff);
 
 // beta_a = 1/rho on a-faces, rho of the face the mean of its two cells; faces 0..n.
 void face_beta(const BlockGeometry& g, const Field& rho, Vec& beta);
@@ -44,7 +44,8 @@ void divergence(const BlockGeometry& g, const Vec& u, Field& div);
 void subtract_gradient(const BlockGeometry& g, const Field& phi, const Vec& beta,
                        const std::array<Index3, 3>& lo, const std::array<Index3, 3>& hi, Vec& u);
 
-// Largest advective rate max_cell sum_a |u_a|/h_a (1/s) and viscous rate
+// Largest advective rate max_cell sum_a (|u_a,lo| + |u_a,hi|) / (2 h_a) (1/s; dt times it is the
+// Courant number as OpenFOAM defines it) and viscous rate
 // max_cell sum_a 2 nu/h_a^2 with nu = mu_eff / (smallest neighbouring rho), over owned cells.
 double advective_rate(const BlockGeometry& g, const Vec& u, Index3* where = nullptr);
 double viscous_rate(const BlockGeometry& g, const Field& mu_eff, const Field& rho);

@@ -47,8 +47,7 @@ void add_advection(const BlockGeometry& g, MomentumScheme scheme, const Vec& u, 
   }
 }
 
-void add_viscous(const BlockGeometry& g, const Vec& u, const Field& mu, const Vec& beta,
-                 Vec& rhs) {
+void add_viscous(const BlockGeometry& g, const Vec& u, const Field& mu, const Vec& beta, Vec& rhs) {
   for (int a = 0; a < 3; ++a) {
     if (!g.active[a]) continue;
     const Field& ua = u[a];
@@ -110,7 +109,7 @@ double advective_rate(const BlockGeometry& g, const Vec& u, Index3* where) {
     double r = 0;
     for (int a = 0; a < 3; ++a)
       if (g.active[a])
-        r += std::max(std::fabs(u[a][c]), std::fabs(u[a][c + u[a].stride(a)])) / g.grid.spacing[a];
+        r += 0.5 * (std::fabs(u[a][c]) + std::fabs(u[a][c + u[a].stride(a)])) / g.grid.spacing[a];
     if (!(r <= best)) {  // also catches NaN
       best = r;
       if (where) *where = {i, j, k};

@@ -6,8 +6,8 @@
 
 namespace movbed::fluid::kernels {
 
-void mixture(const Params& p, const Field& f, const Field& alpha_s, const Field& nu_t,
-             Field& rho, Field& mu_eff) {
+void mixture(const Params& p, const Field& f, const Field& alpha_s, const Field& nu_t, Field& rho,
+             Field& mu_eff) {
   const std::size_t n = f.size();
   for (std::size_t c = 0; c < n; ++c) {
     const double fw = f.data()[c], fs = alpha_s.data()[c], fa = 1.0 - fw - fs;
@@ -22,9 +22,8 @@ void face_beta(const BlockGeometry& g, const Field& rho, Vec& beta) {
     const std::ptrdiff_t s = rho.stride(a);
     Index3 hi = g.n;
     hi[a] += 1;
-    for_each(rho, {0, 0, 0}, hi, [&](int, int, int, std::ptrdiff_t c) {
-      beta[a][c] = 2.0 / (rho[c] + rho[c - s]);
-    });
+    for_each(rho, {0, 0, 0}, hi,
+             [&](int, int, int, std::ptrdiff_t c) { beta[a][c] = 2.0 / (rho[c] + rho[c - s]); });
   }
 }
 

@@ -34,8 +34,8 @@ struct PressureSolver::Impl {
 
 namespace {
 // Stencil entries: centre, then -x, +x, -y, +y, -z, +z.
-constexpr int kOffsets[7][3] = {{0, 0, 0},  {-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
-                                {0, 1, 0},  {0, 0, -1}, {0, 0, 1}};
+constexpr int kOffsets[7][3] = {{0, 0, 0}, {-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
+                                {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
 }  // namespace
 
 PressureSolver::PressureSolver(MPI_Comm cart, const Grid& grid, const Block& block,
@@ -160,7 +160,8 @@ SolveStats PressureSolver::solve(const Field& rhs, Field& phi, double tolerance)
   const Index3 n = rhs.n();
   auto copy_in = [&](const Field& src, double sign, HYPRE_StructVector v) {
     std::size_t q = 0;
-    for_each(src, {0, 0, 0}, n, [&](int, int, int, std::ptrdiff_t c) { m.cells[q++] = sign * src[c]; });
+    for_each(src, {0, 0, 0}, n,
+             [&](int, int, int, std::ptrdiff_t c) { m.cells[q++] = sign * src[c]; });
     HYPRE_StructVectorSetBoxValues(v, m.lower, m.upper, m.cells.data());
     HYPRE_StructVectorAssemble(v);
   };

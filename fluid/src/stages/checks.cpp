@@ -20,8 +20,8 @@ bool Solver::find_non_finite(int fields, const char* when, std::ostringstream& m
       const Real3 x = geometry_.centre(i, j, k);
       message << "fluid: non-finite " << kNames[q] << " " << when << " step " << state_.step + 1
               << " (t = " << state_.time << " s) in cell (" << geometry_.block.lo[0] + i << ", "
-              << geometry_.block.lo[1] + j << ", " << geometry_.block.lo[2] + k << ") at ("
-              << x[0] << ", " << x[1] << ", " << x[2] << ") m";
+              << geometry_.block.lo[1] + j << ", " << geometry_.block.lo[2] + k << ") at (" << x[0]
+              << ", " << x[1] << ", " << x[2] << ") m";
       bad = true;
     });
   return bad;
@@ -79,9 +79,8 @@ void Solver::balance_outflow(std::array<Field, 3>& u) {
         hi[a] = lo[a] + 1;
         const double area = geometry_.cell_volume() / geometry_.grid.spacing[a];
         const double sign = s == 0 ? 1.0 : -1.0;  // into the domain
-        for_each(u[a], lo, hi, [&](int, int, int, std::ptrdiff_t c) {
-          body(kind, a, s, c, sign, area);
-        });
+        for_each(u[a], lo, hi,
+                 [&](int, int, int, std::ptrdiff_t c) { body(kind, a, s, c, sign, area); });
       }
   };
   each_face([&](BoundaryKind kind, int a, int, std::ptrdiff_t c, double sign, double area) {

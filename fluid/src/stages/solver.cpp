@@ -15,7 +15,11 @@ struct Solver::Work {
   Field rho, mu_eff, div, phi, f_c, flux;
   std::array<Field, 3> beta, u0, rhs;
   explicit Work(const Index3& n)
-      : rho(n, kHalo), mu_eff(n, kHalo), div(n, kHalo), phi(n, kHalo), f_c(n, kHalo),
+      : rho(n, kHalo),
+        mu_eff(n, kHalo),
+        div(n, kHalo),
+        phi(n, kHalo),
+        f_c(n, kHalo),
         flux(n, kHalo) {
     for (int a = 0; a < 3; ++a)
       beta[a] = Field(n, kHalo, 0.0), u0[a] = Field(n, kHalo), rhs[a] = Field(n, kHalo);
@@ -102,8 +106,7 @@ SolveStats Solver::project(std::array<Field, 3>& u, double weight_dt, double tol
       for_each(w.div, {0, 0, 0}, geometry_.n,
                [&](int, int, int, std::ptrdiff_t c) { w.div[c] -= mean; });
     }
-    for (std::size_t c = 0; c < w.phi.size(); ++c)
-      w.phi.data()[c] = weight_dt * state_.p.data()[c];
+    for (std::size_t c = 0; c < w.phi.size(); ++c) w.phi.data()[c] = weight_dt * state_.p.data()[c];
   }
   SolveStats stats;
   {
@@ -163,21 +166,23 @@ double Solver::stable_dt() {
   double boundary = 0;
   for (int face = 0; face < 6; ++face) {
     const BoundaryFace& b = params_.boundary[face];
-    double speed = b.kind == BoundaryKind::inflow ? std::fabs(bc::inflow_speed(geometry_, params_, face)) : 0.0;
+    double speed = b.kind == BoundaryKind::inflow
+                       ? std::fabs(bc::inflow_speed(geometry_, params_, face))
+                       : 0.0;
     if (b.kind == BoundaryKind::wall)
-      speed = std::sqrt(b.wall_velocity[0] * b.wall_velocity[0] + b.wall_velocity[1] * b.wall_velocity[1] +
+      speed = std::sqrt(b.wall_velocity[0] * b.wall_velocity[0] +
+                        b.wall_velocity[1] * b.wall_velocity[1] +
                         b.wall_velocity[2] * b.wall_velocity[2]);
     for (int a = 0; a < 3; ++a)
       if (geometry_.active[a]) boundary = std::max(boundary, speed / geometry_.grid.spacing[a]);
   }
-  const double adv =
-      std::max(halo_->max(kernels::advective_rate(geometry_, state_.u)), boundary);
+  const double adv = std::max(halo_->max(kernels::advective_rate(geometry_, state_.u)), boundary);
   const double visc = halo_->max(kernels::viscous_rate(geometry_, work_->mu_eff, work_->rho));
   double dt = params_.dt_max;
   if (adv > 0) dt = std::min(dt, params_.cfl / adv);
-  // NOTE: SSP-RK3 is stable on the negative real axis to 2.51, explicit Euler to 2: the
-  // explicit-diffusion limit 1/visc (Euler's) is widened by 1.2.
-  if (visc > 0) dt = std::min(dt, 1.2 / visc);
+  // the explicit-diffusion limit of Euler; SSP-RK3 reaches 2.51 on the negative real axis, but
+  // 1.2 times this limit let a steady cavity drift (advection adds imaginary parts)
+  if (visc > 0) dt = std::min(dt, 1.0 / visc);
   double h_min = INFINITY, g = 0;
   for (int a = 0; a < 3; ++a)
     if (geometry_.active[a]) h_min = std::min(h_min, geometry_.grid.spacing[a]);
@@ -228,7 +233,8 @@ StepReport Solver::step(double dt) {
     }
     fill_velocity(u);
     check_velocity(s);
-    times_.momentum += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    times_.momentum +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     // NOTE: the first two stages only feed the next right-hand side, the last one sets div u;
     // a looser stage_tolerance (1e-4) changes Taylor-Green errors in the fourth digit and
     // saves about 20 % of a dam break.
@@ -252,8 +258,10 @@ StepReport Solver::advance_to(double t_end) {
   while (state_.time < t_end * (1.0 - 1e-14)) {
     double dt = stable_dt();
     const double left = t_end - state_.time;
-    if (dt >= left) dt = left;
-    else if (dt > 0.5 * left) dt = 0.5 * left;  // avoid a sliver of a last step
+    if (dt >= left)
+      dt = left;
+    else if (dt > 0.5 * left)
+      dt = 0.5 * left;  // avoid a sliver of a last step
     last = step(dt);
   }
   return last;
@@ -261,7 +269,8 @@ StepReport Solver::advance_to(double t_end) {
 
 double Solver::water_volume() {
   double sum = 0;
-  for_each(state_.f, {0, 0, 0}, geometry_.n, [&](int, int, int, std::ptrdiff_t c) { sum += state_.f[c]; });
+  for_each(state_.f, {0, 0, 0}, geometry_.n,
+           [&](int, int, int, std::ptrdiff_t c) { sum += state_.f[c]; });
   return halo_->sum(sum) * geometry_.cell_volume();
 }
 

@@ -13,8 +13,8 @@ namespace movbed::fluid {
 struct BlockGeometry {
   Grid grid;
   Block block;
-  Index3 n{};                                  // local cell counts
-  std::array<bool, 3> active{};                // axis has more than one global cell
+  Index3 n{};                                     // local cell counts
+  std::array<bool, 3> active{};                   // axis has more than one global cell
   std::array<std::array<bool, 2>, 3> physical{};  // block face on a non-periodic boundary
 
   BlockGeometry() = default;

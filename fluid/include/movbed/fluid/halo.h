@@ -23,7 +23,8 @@ class HaloExchange {
  public:
   // Ranks of `comm` are laid out as MPI_Cart_create(procs, periods, reorder = 0) does, the
   // layout LIGGGHTS uses for its own processor grid. Throws if the rank count differs.
-  HaloExchange(MPI_Comm comm, const Decomposition& decomposition, const std::array<bool, 3>& periodic);
+  HaloExchange(MPI_Comm comm, const Decomposition& decomposition,
+               const std::array<bool, 3>& periodic);
   ~HaloExchange();
   HaloExchange(const HaloExchange&) = delete;
   HaloExchange& operator=(const HaloExchange&) = delete;

@@ -19,7 +19,7 @@ enum class Preconditioner { pfmg, smg };
 
 struct BoundaryFace {
   BoundaryKind kind = BoundaryKind::wall;
-  Real3 wall_velocity{};      // m/s, tangential velocity of a moving wall (lid)
+  Real3 wall_velocity{};       // m/s, tangential velocity of a moving wall (lid)
   double inflow_velocity = 0;  // m/s into the domain, uniform over the wetted part
   double discharge = 0;        // m^3/s; > 0 selects inflow by discharge Q and depth
   double depth = 0;            // m above the lower box face along gravity's axis; 0: full face
@@ -31,7 +31,9 @@ struct Phase {
 };
 
 // Face order of Params::boundary: xlo, xhi, ylo, yhi, zlo, zhi (face = 2 axis + side).
-inline int face_id(int axis, int side) { return 2 * axis + side; }
+inline int face_id(int axis, int side) {
+  return 2 * axis + side;
+}
 const char* face_name(int face);
 
 struct Params {
@@ -44,21 +46,23 @@ struct Params {
   VofScheme vof = VofScheme::thinc;
   double thinc_beta = 3.5;  // interface steepness of THINC (Xiao et al. 2005)
   LesModel les = LesModel::none;
-  double c_s = 0.1;          // Smagorinsky constant
-  bool van_driest = false;   // wall damping 1 - exp(-y+/A+)
+  double c_s = 0.1;         // Smagorinsky constant
+  bool van_driest = false;  // wall damping 1 - exp(-y+/A+)
   double a_plus = 26.0;
   MomentumScheme momentum = MomentumScheme::quick;
 
   double cfl = 0.5;  // advective Courant number target (sum over axes), (0, 1]
   double dt_max = std::numeric_limits<double>::infinity();  // s, user cap
-  double tolerance = 1e-10;  // relative residual of the pressure solve (last RK stage)
+  double tolerance = 1e-10;       // relative residual of the pressure solve (last RK stage)
   double stage_tolerance = 1e-4;  // the same for the first two RK stages (max with tolerance)
   int max_iterations = 200;
   Preconditioner preconditioner = Preconditioner::pfmg;
 
   // Throws std::invalid_argument("<keyword>: ...") for the first value out of range.
   void check() const;
-  bool periodic(int axis) const { return boundary[face_id(axis, 0)].kind == BoundaryKind::periodic; }
+  bool periodic(int axis) const {
+    return boundary[face_id(axis, 0)].kind == BoundaryKind::periodic;
+  }
 };
 
 }  // namespace movbed::fluid

@@ -43,7 +43,7 @@ struct StepReport {
   int iterations = 0;   // pressure iterations, summed over the RK stages
   double residual = 0;  // largest final relative residual of the stages
   int vof_substeps = 0;
-  double clipped = 0;   // water volume clipped to keep f bounded, m^3 (global)
+  double clipped = 0;  // water volume clipped to keep f bounded, m^3 (global)
 };
 
 // Wall time per stage, s, accumulated since construction (for the benchmark's cost shares).
@@ -77,7 +77,7 @@ class Solver {
   // Steps until time t_end (the last step shortened to land on it); returns the last report.
   StepReport advance_to(double t_end);
 
-  double water_volume();                 // m^3, global
+  double water_volume();  // m^3, global
   const StageTimes& times() const { return times_; }
   double previous_dt() const { return dt_previous_; }  // last stable step (restart)
   void set_previous_dt(double dt) { dt_previous_ = dt; }
