@@ -200,9 +200,9 @@ movbed_add_test(NAME styles.multisphere_pgs.template_warning NP 1 LABELS quick
 set(_fluid ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fluid_cases.py
     --movbed $<TARGET_FILE:movbed> --mpiexec ${MPIEXEC_EXECUTABLE})
 movbed_add_test(NAME fluid.cavity_re100 NP 1 LABELS quick TIMEOUT 1200
-  DRIVER ${_fluid} cavity --re 100 --cells 16 32 64 128 --time 20 --limit 0.02 --order 1.5)
+  DRIVER ${_fluid} cavity --re 100 --cells 16 32 64 128 --time 20 --limit 0.02 --order 1.8)
 movbed_add_test(NAME fluid.cavity_re1000 NP 1 LABELS long TIMEOUT 3600
-  DRIVER ${_fluid} cavity --re 1000 --cells 32 64 128 --time 60 --limit 0.05 --order 1.0)
+  DRIVER ${_fluid} cavity --re 1000 --cells 32 64 128 --time 60 --limit 0.05 --order 1.5)
 movbed_add_test(NAME fluid.dam_break NP 1 LABELS quick TIMEOUT 1200
   DRIVER ${_fluid} dam_break --cells 144 --time 0.26 --cfl 0.5 --limit 0.05 --volume 1e-10
          --vof thinc donor)

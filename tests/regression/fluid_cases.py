@@ -5,7 +5,7 @@
               against Ghia, Ghia & Shin (1982) (tests/reference/ghia1982_centerline_u.csv):
               max error at the finest grid <= --limit, the error against Ghia falls from the
               coarsest to the next grid, and the solution converges: the grid-to-grid change of
-              u falls at an observed order >= --order. (Below a few 1e-3 the error against Ghia
+              u falls at every refinement, at an observed order >= --order on the finest three. (Below a few 1e-3 the error against Ghia
               stops falling: their own 129-point solution is no closer; the Richardson
               extrapolation of the two finest grids is printed against the table.)
   dam_break   Martin & Moyce (1952) dam break (cases/dam_break) at --cells N for each --vof
@@ -89,7 +89,9 @@ def cavity(args):
               % (args.re, " ".join("%+.4f" % d for d in extrapolated - ur)))
     bad = fail_if(errors[-1] > args.limit, "error at N = %d is %.4f (limit %.3f)" % (args.cells[-1], errors[-1], args.limit))
     bad |= fail_if(len(errors) > 1 and errors[1] >= errors[0], "error falls from N = %d to %d" % tuple(args.cells[:2]))
-    bad |= fail_if(any(o < args.order for o in orders), "convergence order >= %.1f" % args.order)
+    bad |= fail_if(any(o <= 0 for o in orders), "the grid-to-grid change falls at every refinement")
+    bad |= fail_if(bool(orders) and orders[-1] < args.order,
+                   "observed order of the finest three grids >= %.1f" % args.order)
     return bad
 
 
