@@ -6,7 +6,9 @@ Speed: wall time of each whole run (process start to end, output included), flui
 time per cell-step (interFoam: ExecutionTime / (cells x steps), as DESIGN.md defines it; movbed:
 its own fluid time per cell-step from the run summary). Error: mean relative front deviation
 against Martin & Moyce (1952) with the simulated T shifted by 0.175 (gate removal) and without.
-The last line is `speedup_vs_interfoam: X`, X = interFoam wall / movbed (THINC) wall.
+The last line is `speedup_vs_interfoam: X`, X = interFoam wall / the wall of the fastest movbed run
+whose front deviation is at or below interFoam's on both measures (the issue's "at equal or
+better error"); if none is, the THINC run's ratio, marked as not at equal error.
 """
 import argparse
 import os
@@ -88,10 +90,15 @@ def main():
         emit("| %s | %.2f | %d | %.3f | %.2f %% | %.2f %% | %s |" % (
             name, wall, steps, cost, 100 * d1, 100 * d0, "-" if width is None else "%.1f" % width))
     emit()
-    thinc = rows[1]
-    better = thinc[4] <= rows[0][4] and thinc[5] <= rows[0][5]
-    emit("movbed THINC deviation %s interFoam's on both measures."
-         % ("is at or below" if better else "is NOT at or below"))
+    emit("Wall-time ratio interFoam / movbed: " + ", ".join(
+        "%s %.2f" % (r[0].split(",")[1].strip(), foam["wall_s"] / r[1]) for r in rows[1:]) + ".")
+    for r in rows[1:]:
+        emit("%s: %.2f x interFoam's steps, cost per cell-step %.2f x lower." % (
+            r[0], r[2] / rows[0][2], rows[0][3] / r[3]))
+    qualified = [r for r in rows[1:] if r[4] <= rows[0][4] and r[5] <= rows[0][5]]
+    for r in rows[1:]:
+        emit("%s: deviation %s interFoam's on both measures." % (
+            r[0], "at or below" if r in qualified else "NOT at or below"))
     if a.box:
         emit()
         emit("## 3-D box, 40 fixed steps of 1e-4 s (in.box3d), serial")
@@ -105,7 +112,13 @@ def main():
                  % (nb, s["us_per_cell_step"], sh.get("pressure solve", 0), sh.get("pressure setup", 0),
                     sh.get("momentum", 0), sh.get("vof", 0)))
     emit()
-    emit("speedup_vs_interfoam: %.2f" % (foam["wall_s"] / walls["thinc"]))
+    if qualified:
+        best = min(qualified, key=lambda r: r[1])
+        emit("speedup at equal or better front error: %s" % best[0])
+        emit("speedup_vs_interfoam: %.2f" % (foam["wall_s"] / best[1]))
+    else:
+        emit("no movbed run reaches interFoam's front error; ratio of the THINC run:")
+        emit("speedup_vs_interfoam: %.2f (not at equal error)" % (foam["wall_s"] / walls["thinc"]))
     if a.markdown:
         with open(a.markdown, "w") as f:
             f.write("# Fluid benchmark: movbed against OpenFOAM interFoam\n\n")

@@ -2,9 +2,12 @@
 // open top, the interface in the middle of a cell row (f = 0.5 there). Oracle: hydrostatic
 // equilibrium, u = 0; after 1 s max |u| < 1e-6 m/s (issue 4) and the water volume unchanged to
 // 1e-12 relative, with THINC and donor-cell VOF, at np1 and np2 (split along x).
+// And a water column collapsing in a fully closed box (walls on all faces): the water volume is
+// conserved to 1e-12 relative and f stays in [0, 1] without clipping more than 1e-12 of it.
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -51,6 +54,52 @@ void still_water(VofScheme vof) {
   EXPECT_LT(u_max, 1e-6);
   EXPECT_LT(drift, 1e-12);
 }
+
+void closed_box(VofScheme vof) {
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const int n = 32;
+  const Grid grid = Grid::on_box({0, 0, 0}, {0.2, 0.02, 0.2}, {n, 1, n});
+  Params p;
+  p.water = {1000.0, 1e-3};
+  p.air = {1.0, 1.8e-5};
+  p.vof = vof;
+  p.cfl = 0.9;
+  p.tolerance = 1e-12;
+  p.boundary[face_id(1, 0)].kind = p.boundary[face_id(1, 1)].kind = BoundaryKind::periodic;
+  Solver solver(MPI_COMM_WORLD, grid, Decomposition::even(grid, {size, 1, 1}), p);
+  const BlockGeometry& g = solver.geometry();
+  State& s = solver.state();
+  for_each(s.f, {0, 0, 0}, g.n, [&](int i, int, int k, std::ptrdiff_t c) {
+    s.f[c] = (g.block.lo[0] + i < n / 4 && k < n / 2) ? 1.0 : 0.0;
+  });
+  solver.initialise();
+  const double v0 = solver.water_volume();
+  double clipped = 0;
+  while (s.time < 0.3) clipped += solver.step(solver.stable_dt()).clipped;
+  double lo = 1, hi = 0;
+  for_each(s.f, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) {
+    lo = std::min(lo, s.f[c]);
+    hi = std::max(hi, s.f[c]);
+  });
+  lo = solver.comm().min(lo);
+  hi = solver.comm().max(hi);
+  const double drift = std::fabs(solver.water_volume() - v0) / v0;
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank == 0)
+    std::printf("closed_box %s: %lld steps, volume drift %.2e, min f %.3g, 1 - max f %.3g, "
+                "clipped %.2e\n",
+                vof == VofScheme::thinc ? "thinc" : "donor", static_cast<long long>(s.step), drift,
+                lo, 1 - hi, clipped / v0);
+  EXPECT_LT(drift, 1e-12);
+  EXPECT_GE(lo, 0.0);
+  EXPECT_LE(hi, 1.0);
+  EXPECT_LT(clipped / v0, 1e-12);
+}
+
+TEST(ClosedBox, ThincConservesWater) { closed_box(VofScheme::thinc); }
+TEST(ClosedBox, DonorConservesWater) { closed_box(VofScheme::donor); }
 
 TEST(StillWater, ThincStaysStill) {
   still_water(VofScheme::thinc);
