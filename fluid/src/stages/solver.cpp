@@ -243,7 +243,7 @@ StepReport Solver::step(double dt) {
     const SolveStats stats = project(u, kNew[s] * dt, tol);
     fill_velocity(u);
     report.iterations += stats.iterations;
-    report.residual = std::max(report.residual, stats.residual);
+    if (s == 2) report.residual = stats.residual;  // the solve that sets div u
   }
   state_.time += dt;
   ++state_.step;

@@ -41,7 +41,7 @@ struct StepReport {
   double dt = 0;        // s
   double courant = 0;   // advective Courant number of the step (sum over axes)
   int iterations = 0;   // pressure iterations, summed over the RK stages
-  double residual = 0;  // largest final relative residual of the stages
+  double residual = 0;  // final relative residual of the last stage's solve
   int vof_substeps = 0;
   double clipped = 0;  // water volume clipped to keep f bounded, m^3 (global)
 };
