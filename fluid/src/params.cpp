@@ -35,10 +35,9 @@ void Params::check() const {
   require(stage_tolerance > 0 && stage_tolerance < 1, "stage_tolerance", "must be in (0, 1)",
           stage_tolerance);
   require(max_iterations >= 1, "max_iterations", "must be >= 1", max_iterations);
-  require(c_s >= 0 && c_s <= 1, "les smagorinsky", "C_s must be in [0, 1]", c_s);
+  require(c_s >= 0 && c_s <= 1, "cs", "the Smagorinsky constant must be in [0, 1]", c_s);
   require(a_plus > 0, "van_driest", "A+ must be > 0", a_plus);
-  require(thinc_beta >= 0.5 && thinc_beta <= 10, "vof thinc", "beta must be in [0.5, 10]",
-          thinc_beta);
+  require(thinc_beta >= 0.5 && thinc_beta <= 10, "thinc_beta", "must be in [0.5, 10]", thinc_beta);
   for (int a = 0; a < 3; ++a) {
     const bool lo = boundary[face_id(a, 0)].kind == BoundaryKind::periodic;
     const bool hi = boundary[face_id(a, 1)].kind == BoundaryKind::periodic;
@@ -46,6 +45,14 @@ void Params::check() const {
       throw std::invalid_argument(std::string("boundary: ") + face_name(face_id(a, 0)) + " and " +
                                   face_name(face_id(a, 1)) + " must both be periodic or neither");
   }
+  bool inflow = false, outlet = false;
+  for (const BoundaryFace& b : boundary) {
+    inflow = inflow || b.kind == BoundaryKind::inflow;
+    outlet = outlet || b.kind == BoundaryKind::outflow || b.kind == BoundaryKind::atmosphere;
+  }
+  if (inflow && !outlet)
+    throw std::invalid_argument(
+        "boundary: an inflow face needs an outflow or atmosphere face (the volume must leave)");
   for (int face = 0; face < 6; ++face) {
     const BoundaryFace& b = boundary[face];
     const std::string key = std::string("boundary ") + face_name(face);

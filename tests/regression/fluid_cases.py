@@ -10,7 +10,7 @@
               extrapolation of the two finest grids is printed against the table.)
   dam_break   Martin & Moyce (1952) dam break (cases/dam_break) at --cells N for each --vof
               scheme: mean front deviation (T offset 0.175, the usual gate-removal time) <=
-              --limit for the first scheme, all reported side by side; water volume conserved to
+              --limit for every scheme, reported side by side; water volume conserved to
               --volume relative (closed tank, open top never reached).
   decompose   tests/regression/inputs/in.fluid_box3d on processor grids --grids "1 1 1" ...:
               every field equal to the first grid's within --limit (pressure tolerance 1e-12 in all
@@ -115,8 +115,8 @@ def dam_break(args):
         d0, _ = dam_break_front.deviation(T, Z, 0.0)
         dv = volume_change(out)
         rows.append((vof, d, d0, n, dv))
-        if i == 0:
-            bad |= fail_if(d > args.limit, "%s: mean front deviation %.2f %% (limit %.1f %%)" % (vof, 100 * d, 100 * args.limit))
+        bad |= fail_if(d > args.limit, "%s: mean front deviation %.2f %% (limit %.1f %%)"
+                       % (vof, 100 * d, 100 * args.limit))
         bad |= fail_if(not dv <= args.volume, "%s: water volume change %.2e (limit %.0e)" % (vof, dv, args.volume))
     print("dam break N = %d: scheme, deviation (T + 0.175), deviation (no offset), points, volume change" % args.cells[0])
     for vof, d, d0, n, dv in rows:

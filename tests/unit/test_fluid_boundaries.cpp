@@ -1,6 +1,7 @@
 // Boundary conditions and the subgrid model of the fluid, against closed forms:
-// - inflow by velocity at xlo, outflow at xhi, walls elsewhere (single phase): after 20 steps the
-//   volume flux through every x-plane equals U times the inlet area (div u = 0), to 1e-9;
+// - inflow by velocity at xlo, outflow (or an open atmosphere face) at xhi, walls elsewhere
+//   (single phase): after 20 steps the volume flux through every x-plane equals U times the inlet
+//   area, and |div u| h / U < 1e-9 in every cell, the boundary cells included;
 // - inflow by discharge Q and depth h (two phases, open top): the inlet face carries exactly Q,
 //   the inlet ghost cells hold water below h and air above;
 // - Smagorinsky on u = gamma z: nu_t = (C_s Delta)^2 gamma, and with van Driest damping
@@ -8,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "../../fluid/src/bc/boundary.h"
@@ -23,14 +25,28 @@ int ranks() {
   return size;
 }
 
-TEST(FluidBoundaries, InflowVelocityOutflowKeepsTheFlux) {
+double max_divergence(Solver& s) {
+  const BlockGeometry& g = s.geometry();
+  double worst = 0;
+  for_each(s.state().p, {0, 0, 0}, g.n, [&](int i, int j, int k, std::ptrdiff_t) {
+    double d = 0;
+    for (int a = 0; a < 3; ++a) {
+      const int hi[3] = {i + (a == 0), j + (a == 1), k + (a == 2)};
+      d += (s.state().u[a](hi[0], hi[1], hi[2]) - s.state().u[a](i, j, k)) / g.grid.spacing[a];
+    }
+    worst = std::max(worst, std::fabs(d) * g.grid.spacing[0]);
+  });
+  return s.comm().max(worst);
+}
+
+void through_flow(BoundaryKind outlet) {
   const Grid grid = Grid::on_box({0, 0, 0}, {0.4, 0.1, 0.1}, {16, 4, 4});
   Params p;
   p.vof = VofScheme::none;
   p.gravity = {0, 0, 0};
   p.boundary[face_id(0, 0)].kind = BoundaryKind::inflow;
   p.boundary[face_id(0, 0)].inflow_velocity = 0.2;
-  p.boundary[face_id(0, 1)].kind = BoundaryKind::outflow;
+  p.boundary[face_id(0, 1)].kind = outlet;
   p.tolerance = 1e-12;
   Solver s(MPI_COMM_WORLD, grid, Decomposition::even(grid, {ranks(), 1, 1}), p);
   s.initialise();
@@ -44,6 +60,14 @@ TEST(FluidBoundaries, InflowVelocityOutflowKeepsTheFlux) {
       for (int j = 0; j < g.n[1]; ++j) flux += s.state().u[0](i, j, k) * area;
     EXPECT_NEAR(flux, expected, 1e-9 * expected) << "x-plane " << g.block.lo[0] + i;
   }
+  EXPECT_LT(max_divergence(s) / 0.2, 1e-9);
+}
+
+TEST(FluidBoundaries, InflowVelocityOutflowKeepsTheFlux) {
+  through_flow(BoundaryKind::outflow);
+}
+TEST(FluidBoundaries, InflowThroughAnOpenFace) {
+  through_flow(BoundaryKind::atmosphere);
 }
 
 TEST(FluidBoundaries, InflowByDischargeAndDepth) {

@@ -53,6 +53,8 @@ TEST(FluidStops, CourantExplosionNamesCell) {
   EXPECT_NE(m.find("fluid: Courant number"), std::string::npos) << m;
   EXPECT_NE(m.find("after step 1"), std::string::npos) << m;
   EXPECT_NE(m.find("lower cfl or dt_max"), std::string::npos) << m;
+  // the forced face is the lower x-face of cell (2, 4, 4), where the flow is fastest
+  EXPECT_NE(m.find("in cell (2, 4, 4)"), std::string::npos) << m;
 }
 
 }  // namespace

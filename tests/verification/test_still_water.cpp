@@ -3,7 +3,8 @@
 // equilibrium, u = 0; after 1 s max |u| < 1e-6 m/s (issue 4) and the water volume unchanged to
 // 1e-12 relative, with THINC and donor-cell VOF, at np1 and np2 (split along x).
 // And a water column collapsing in a fully closed box (walls on all faces): the water volume is
-// conserved to 1e-12 relative and f stays in [0, 1] without clipping more than 1e-12 of it.
+// conserved to 1e-12 relative, and keeping f in [0, 1] clips less than 1e-12 of it (the sweeps
+// clamp f, so the clipped volume is what shows whether the scheme itself stays bounded).
 #include <gtest/gtest.h>
 #include <mpi.h>
 
@@ -88,18 +89,21 @@ void closed_box(VofScheme vof) {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank == 0)
-    std::printf("closed_box %s: %lld steps, volume drift %.2e, min f %.3g, 1 - max f %.3g, "
-                "clipped %.2e\n",
-                vof == VofScheme::thinc ? "thinc" : "donor", static_cast<long long>(s.step), drift,
-                lo, 1 - hi, clipped / v0);
+    std::printf(
+        "closed_box %s: %lld steps, volume drift %.2e, min f %.3g, 1 - max f %.3g, "
+        "clipped %.2e\n",
+        vof == VofScheme::thinc ? "thinc" : "donor", static_cast<long long>(s.step), drift, lo,
+        1 - hi, clipped / v0);
   EXPECT_LT(drift, 1e-12);
-  EXPECT_GE(lo, 0.0);
-  EXPECT_LE(hi, 1.0);
   EXPECT_LT(clipped / v0, 1e-12);
 }
 
-TEST(ClosedBox, ThincConservesWater) { closed_box(VofScheme::thinc); }
-TEST(ClosedBox, DonorConservesWater) { closed_box(VofScheme::donor); }
+TEST(ClosedBox, ThincConservesWater) {
+  closed_box(VofScheme::thinc);
+}
+TEST(ClosedBox, DonorConservesWater) {
+  closed_box(VofScheme::donor);
+}
 
 TEST(StillWater, ThincStaysStill) {
   still_water(VofScheme::thinc);

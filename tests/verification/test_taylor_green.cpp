@@ -1,7 +1,8 @@
 // Taylor-Green vortex, quasi-2-D (one cell thick, periodic everywhere), single phase:
 //   u = sin x cos y e^{-2 nu t},  v = -cos x sin y e^{-2 nu t},  box [0, 2 pi]^2.
 // Oracle: the exact decaying solution. The observed order of the max error of u over three
-// resolutions (16, 32, 64 cells) must be >= 1.8 (issue 4), for QUICK and central advection;
+// resolutions (16, 32, 64 cells) must be >= 1.8 (issue 4), for QUICK, TVD-limited QUICK and
+// central advection;
 // and the decomposed run (np2) gives the same error as np1 to solver tolerance.
 #include <gtest/gtest.h>
 #include <mpi.h>
@@ -68,6 +69,9 @@ void expect_second_order(MomentumScheme scheme, const char* name) {
 
 TEST(TaylorGreen, QuickIsSecondOrder) {
   expect_second_order(MomentumScheme::quick, "quick");
+}
+TEST(TaylorGreen, TvdIsSecondOrder) {
+  expect_second_order(MomentumScheme::tvd, "tvd");
 }
 TEST(TaylorGreen, CentralIsSecondOrder) {
   expect_second_order(MomentumScheme::central, "central");

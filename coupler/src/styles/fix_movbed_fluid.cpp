@@ -209,13 +209,17 @@ void FixMovbedFluid::write_output() {
   const std::string path = settings_.output_prefix + name;
   try {
     fluid::io::write_fields(path, *solver_);
-    const std::size_t slash = path.find_last_of('/');
-    outputs_.emplace_back(slash == std::string::npos ? path : path.substr(slash + 1),
-                          solver_->state().time);
-    if (comm->me == 0)
-      fluid::io::write_xdmf(settings_.output_prefix + ".xdmf", solver_->geometry().grid, outputs_);
   } catch (const std::runtime_error& e) {
     fail(e.what());
+  }
+  const std::size_t slash = path.find_last_of('/');
+  outputs_.emplace_back(slash == std::string::npos ? path : path.substr(slash + 1),
+                        solver_->state().time);
+  if (comm->me != 0) return;
+  try {  // rank 0 alone: error->one, not error->all
+    fluid::io::write_xdmf(settings_.output_prefix + ".xdmf", solver_->geometry().grid, outputs_);
+  } catch (const std::runtime_error& e) {
+    error->one(FLERR, (std::string("fix movbed/fluid: ") + e.what()).c_str());
   }
 }
 

@@ -109,92 +109,113 @@ void parse_boundary(Reader& r, FluidFixSettings& s) {
   s.boundary_set[face] = true;
 }
 
+// Grid, water, material and boundary keywords; false if `key` is not one of them.
+bool parse_grid_and_physics(const std::string& key, Reader& r, FluidFixSettings& s, int& every) {
+  fluid::Params& p = s.params;
+  if (key == "every")
+    every = r.integer(key, 1, 1000000000);
+  else if (key == "cells")
+    for (int& n : s.cells) n = r.integer(key, 1, 1 << 20);
+  else if (key == "dx") {
+    s.dx = r.number(key);
+    if (!(s.dx > 0)) throw std::invalid_argument("keyword 'dx' must be > 0 m");
+  } else if (key == "water")
+    s.water_region = r.value(key);
+  else if (key == "rho_water")
+    p.water.rho = r.number(key);
+  else if (key == "mu_water")
+    p.water.mu = r.number(key);
+  else if (key == "rho_air")
+    p.air.rho = r.number(key);
+  else if (key == "mu_air")
+    p.air.mu = r.number(key);
+  else if (key == "rho_solid")
+    p.solid.rho = r.number(key);
+  else if (key == "mu_solid")
+    p.solid.mu = r.number(key);
+  else if (key == "gravity")
+    for (double& g : p.gravity) g = r.number(key);
+  else if (key == "boundary")
+    parse_boundary(r, s);
+  else
+    return false;
+  return true;
+}
+
+// Scheme, solver and output keywords; false if `key` is not one of them.
+bool parse_numerics_and_output(const std::string& key, Reader& r, FluidFixSettings& s) {
+  fluid::Params& p = s.params;
+  if (key == "vof")
+    p.vof = r.choice<fluid::VofScheme>(key, {{"thinc", fluid::VofScheme::thinc},
+                                             {"donor", fluid::VofScheme::donor},
+                                             {"none", fluid::VofScheme::none}});
+  else if (key == "thinc_beta")
+    p.thinc_beta = r.number(key);
+  else if (key == "les")
+    p.les = r.choice<fluid::LesModel>(
+        key, {{"none", fluid::LesModel::none}, {"smagorinsky", fluid::LesModel::smagorinsky}});
+  else if (key == "cs")
+    p.c_s = r.number(key);
+  else if (key == "van_driest")
+    p.van_driest = r.choice<bool>(key, {{"yes", true}, {"no", false}});
+  else if (key == "momentum")
+    p.momentum =
+        r.choice<fluid::MomentumScheme>(key, {{"quick", fluid::MomentumScheme::quick},
+                                              {"tvd", fluid::MomentumScheme::tvd},
+                                              {"central", fluid::MomentumScheme::central}});
+  else if (key == "cfl")
+    p.cfl = r.number(key);
+  else if (key == "dt_max")
+    p.dt_max = r.number(key);
+  else if (key == "tolerance")
+    p.tolerance = r.number(key);
+  else if (key == "stage_tolerance")
+    p.stage_tolerance = r.number(key);
+  else if (key == "max_iterations")
+    p.max_iterations = r.integer(key, 1, 100000);
+  else if (key == "preconditioner")
+    p.preconditioner = r.choice<fluid::Preconditioner>(
+        key, {{"pfmg", fluid::Preconditioner::pfmg}, {"smg", fluid::Preconditioner::smg}});
+  else if (key == "output") {
+    s.output_every = r.integer(key, 0, 1000000000);
+    s.output_prefix = r.value(key);
+  } else if (key == "restart") {
+    s.restart_every = r.integer(key, 0, 1000000000);
+    s.restart_prefix = r.value(key);
+  } else if (key == "read_restart")
+    s.read_restart = r.value(key);
+  else if (key == "progress")
+    s.progress_every = r.integer(key, 0, 1000000000);
+  else
+    return false;
+  return true;
+}
+
 }  // namespace
 
 FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
   FluidFixSettings s;
-  fluid::Params& p = s.params;
   Reader r(narg, arg);
   every = 1;
   while (!r.done()) {
     const std::string key = r.word();
-    if (key == "every")
-      every = r.integer(key, 1, 1000000000);
-    else if (key == "cells")
-      for (int& n : s.cells) n = r.integer(key, 1, 1 << 20);
-    else if (key == "dx") {
-      s.dx = r.number(key);
-      if (!(s.dx > 0)) throw std::invalid_argument("keyword 'dx' must be > 0 m");
-    } else if (key == "water")
-      s.water_region = r.value(key);
-    else if (key == "rho_water")
-      p.water.rho = r.number(key);
-    else if (key == "mu_water")
-      p.water.mu = r.number(key);
-    else if (key == "rho_air")
-      p.air.rho = r.number(key);
-    else if (key == "mu_air")
-      p.air.mu = r.number(key);
-    else if (key == "rho_solid")
-      p.solid.rho = r.number(key);
-    else if (key == "mu_solid")
-      p.solid.mu = r.number(key);
-    else if (key == "gravity")
-      for (double& g : p.gravity) g = r.number(key);
-    else if (key == "boundary")
-      parse_boundary(r, s);
-    else if (key == "vof")
-      p.vof = r.choice<fluid::VofScheme>(key, {{"thinc", fluid::VofScheme::thinc},
-                                               {"donor", fluid::VofScheme::donor},
-                                               {"none", fluid::VofScheme::none}});
-    else if (key == "thinc_beta")
-      p.thinc_beta = r.number(key);
-    else if (key == "les")
-      p.les = r.choice<fluid::LesModel>(
-          key, {{"none", fluid::LesModel::none}, {"smagorinsky", fluid::LesModel::smagorinsky}});
-    else if (key == "cs")
-      p.c_s = r.number(key);
-    else if (key == "van_driest")
-      p.van_driest = r.choice<bool>(key, {{"yes", true}, {"no", false}});
-    else if (key == "momentum")
-      p.momentum = r.choice<fluid::MomentumScheme>(
-          key,
-          {{"quick", fluid::MomentumScheme::quick}, {"central", fluid::MomentumScheme::central}});
-    else if (key == "cfl")
-      p.cfl = r.number(key);
-    else if (key == "dt_max")
-      p.dt_max = r.number(key);
-    else if (key == "tolerance")
-      p.tolerance = r.number(key);
-    else if (key == "stage_tolerance")
-      p.stage_tolerance = r.number(key);
-    else if (key == "max_iterations")
-      p.max_iterations = r.integer(key, 1, 100000);
-    else if (key == "preconditioner")
-      p.preconditioner = r.choice<fluid::Preconditioner>(
-          key, {{"pfmg", fluid::Preconditioner::pfmg}, {"smg", fluid::Preconditioner::smg}});
-    else if (key == "output") {
-      s.output_every = r.integer(key, 0, 1000000000);
-      s.output_prefix = r.value(key);
-    } else if (key == "restart") {
-      s.restart_every = r.integer(key, 0, 1000000000);
-      s.restart_prefix = r.value(key);
-    } else if (key == "read_restart")
-      s.read_restart = r.value(key);
-    else if (key == "progress")
-      s.progress_every = r.integer(key, 0, 1000000000);
-    else
+    if (!parse_grid_and_physics(key, r, s, every) && !parse_numerics_and_output(key, r, s))
       throw std::invalid_argument(
           "unknown keyword '" + key +
           "' (allowed: every, cells, dx, water, rho_water, mu_water, rho_air, mu_air, rho_solid, "
           "mu_solid, gravity, boundary, vof, thinc_beta, les, cs, van_driest, momentum, cfl, "
           "dt_max, tolerance, stage_tolerance, max_iterations, preconditioner, output, restart, "
-          "read_restart, "
-          "progress)");
+          "read_restart, progress)");
   }
+  for (const auto& [key, n] : {std::pair<const char*, int>{"output", s.output_every},
+                               std::pair<const char*, int>{"restart", s.restart_every}})
+    if (n % every != 0)
+      throw std::invalid_argument("keyword '" + std::string(key) + "': every " + std::to_string(n) +
+                                  " DEM steps is not a multiple of 'every " +
+                                  std::to_string(every) + "'");
   if (s.dx <= 0 && (s.cells[0] < 1 || s.cells[1] < 1 || s.cells[2] < 1))
     throw std::invalid_argument("the grid is not set: give 'cells nx ny nz' or 'dx h'");
-  p.check();
+  s.params.check();
   return s;
 }
 

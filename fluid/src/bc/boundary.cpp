@@ -46,61 +46,69 @@ double inflow_speed(const BlockGeometry& g, const Params& p, int face) {
   return b.discharge / area;
 }
 
-void apply_velocity(const BlockGeometry& g, const Params& p, std::array<Field, 3>& u) {
+namespace {
+
+// The normal velocity on face (a, s) and the ghost faces beyond it.
+void normal_velocity(const BlockGeometry& g, const Params& p, int a, int s, Field& un,
+                     bool projected) {
+  const int face = face_id(a, s);
+  const BoundaryFace& b = p.boundary[face];
+  const int h = un.halo(), n = g.n[a];
+  const int bf = s == 0 ? 0 : n;      // the boundary face
+  const int in = s == 0 ? 1 : n - 1;  // the first interior face
+  Index3 lo{-h, -h, -h}, hi{g.n[0] + h, g.n[1] + h, g.n[2] + h};
+  lo[a] = bf;
+  hi[a] = bf + 1;
+  const std::ptrdiff_t sa = un.stride(a);
+  const double speed = b.kind == BoundaryKind::inflow ? inflow_speed(g, p, face) : 0.0;
+  const bool odd = b.kind == BoundaryKind::wall || b.kind == BoundaryKind::slip;
+  for_each(un, lo, hi, [&](int i, int j, int k, std::ptrdiff_t c) {
+    double v = 0;
+    if (b.kind == BoundaryKind::inflow)
+      v = (s == 0 ? speed : -speed) * inflow_wet_fraction(g, p, face, i, j, k);
+    else if (b.kind == BoundaryKind::outflow || b.kind == BoundaryKind::atmosphere)
+      v = projected ? un[c] : un[c + (in - bf) * sa];
+    un[c] = v;
+    // ghost faces beyond: odd mirror about a closed face, constant on an open one
+    for (int m = 1; m <= h; ++m) {
+      const int ghost = s == 0 ? -m : m;
+      if (s == 1 && m == h) break;  // face n + h is outside the array
+      un[c + ghost * sa] = odd ? -un[c - ghost * sa] : v;
+    }
+  });
+}
+
+// The ghost cells of tangential component t beyond face (a, s).
+void tangential_velocity(const Params& p, int a, int s, int t, Field& ut) {
+  const BoundaryFace& b = p.boundary[face_id(a, s)];
+  const double uw = b.kind == BoundaryKind::wall ? b.wall_velocity[t] : 0.0;
+  for (int m = 1; m <= ut.halo(); ++m) {
+    Index3 lo, hi;
+    int mirror = 0;
+    layer(ut, a, s, m, lo, hi, mirror);
+    const std::ptrdiff_t shift = static_cast<std::ptrdiff_t>(mirror - lo[a]) * ut.stride(a);
+    for_each(ut, lo, hi, [&](int, int, int, std::ptrdiff_t c) {
+      const double v = ut[c + shift];
+      if (b.kind == BoundaryKind::wall)
+        ut[c] = 2.0 * uw - v;  // no slip
+      else if (b.kind == BoundaryKind::inflow)
+        ut[c] = -v;  // no tangential inflow
+      else
+        ut[c] = v;  // zero shear / gradient
+    });
+  }
+}
+
+}  // namespace
+
+void apply_velocity(const BlockGeometry& g, const Params& p, std::array<Field, 3>& u,
+                    bool projected) {
   for (int a = 0; a < 3; ++a)
     for (int s = 0; s < 2; ++s) {
       if (!g.physical[a][s]) continue;
-      const int face = face_id(a, s);
-      const BoundaryFace& b = p.boundary[face];
-      Field& un = u[a];
-      const int h = un.halo(), n = g.n[a];
-      const int bf = s == 0 ? 0 : n;      // the boundary face
-      const int in = s == 0 ? 1 : n - 1;  // the first interior face
-      Index3 lo{-h, -h, -h}, hi{g.n[0] + h, g.n[1] + h, g.n[2] + h};
-      lo[a] = bf;
-      hi[a] = bf + 1;
-      const std::ptrdiff_t sa = un.stride(a);
-      const double speed = b.kind == BoundaryKind::inflow ? inflow_speed(g, p, face) : 0.0;
-      for_each(un, lo, hi, [&](int i, int j, int k, std::ptrdiff_t c) {
-        double v = 0;
-        if (b.kind == BoundaryKind::inflow)
-          v = (s == 0 ? speed : -speed) * inflow_wet_fraction(g, p, face, i, j, k);
-        else if (b.kind == BoundaryKind::outflow || b.kind == BoundaryKind::atmosphere)
-          v = un[c + (in - bf) * sa];
-        un[c] = v;
-        const bool odd = b.kind == BoundaryKind::wall || b.kind == BoundaryKind::slip;
-        // ghost faces beyond: odd mirror about a closed face, constant on an open one
-        for (int m = 1; m <= h; ++m) {
-          const int ghost = s == 0 ? -m : m;
-          if (s == 1 && m == h) break;  // face n + h is outside the array
-          un[c + ghost * sa] = odd ? -un[c - ghost * sa] : v;
-        }
-      });
-      for (int t = 0; t < 3; ++t) {
-        if (t == a) continue;
-        Field& ut = u[t];
-        const double uw = b.kind == BoundaryKind::wall ? b.wall_velocity[t] : 0.0;
-        for (int m = 1; m <= h; ++m) {
-          Index3 glo, ghi;
-          int mirror = 0;
-          layer(ut, a, s, m, glo, ghi, mirror);
-          const std::ptrdiff_t shift = static_cast<std::ptrdiff_t>(mirror - glo[a]) * ut.stride(a);
-          for_each(ut, glo, ghi, [&](int, int, int, std::ptrdiff_t c) {
-            const double v = ut[c + shift];
-            switch (b.kind) {
-              case BoundaryKind::wall:
-                ut[c] = 2.0 * uw - v;
-                break;
-              case BoundaryKind::inflow:
-                ut[c] = -v;
-                break;
-              default:
-                ut[c] = v;
-                break;
-            }
-          });
-        }
-      }
+      normal_velocity(g, p, a, s, u[a], projected);
+      for (int t = 0; t < 3; ++t)
+        if (t != a) tangential_velocity(p, a, s, t, u[t]);
     }
 }
 

@@ -22,7 +22,10 @@ namespace movbed::fluid::bc {
 double inflow_wet_fraction(const BlockGeometry& g, const Params& p, int face, int i, int j, int k);
 double inflow_speed(const BlockGeometry& g, const Params& p, int face);
 
-void apply_velocity(const BlockGeometry& g, const Params& p, std::array<Field, 3>& u);
+// With `projected` (u just projected), the normal velocity on outflow and atmosphere faces is
+// kept (the projection made it consistent with div u = 0); only the ghosts beyond are filled.
+void apply_velocity(const BlockGeometry& g, const Params& p, std::array<Field, 3>& u,
+                    bool projected = false);
 // Zero-gradient mirror of a cell field on every physical face; with `water` the inflow faces
 // get the inflow's wetted fraction instead.
 void apply_scalar(const BlockGeometry& g, const Params& p, Field& q, bool water = false);

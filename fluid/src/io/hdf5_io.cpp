@@ -34,17 +34,25 @@ class File {
   hid_t id_ = -1;
 };
 
+// The index range [0, hi) of the block's part of a dataset: its cells, or for the faces normal
+// to `face_axis` also the last face of the domain when the block ends there.
+Index3 extent(const BlockGeometry& g, int face_axis) {
+  Index3 hi = g.n;
+  if (face_axis >= 0 && g.block.hi[face_axis] == g.grid.cells[face_axis]) hi[face_axis] += 1;
+  return hi;
+}
+
 // Writes (or reads) this block's part of the global dataset `name`; `data` is x-fastest.
+// With face_axis >= 0 the dataset holds the N + 1 faces along that axis.
 void transfer(const File& file, const char* name, const BlockGeometry& g, std::vector<double>& data,
-              bool write) {
-  const hsize_t global[3] = {static_cast<hsize_t>(g.grid.cells[2]),
-                             static_cast<hsize_t>(g.grid.cells[1]),
-                             static_cast<hsize_t>(g.grid.cells[0])};
-  const hsize_t start[3] = {static_cast<hsize_t>(g.block.lo[2]),
-                            static_cast<hsize_t>(g.block.lo[1]),
-                            static_cast<hsize_t>(g.block.lo[0])};
-  const hsize_t count[3] = {static_cast<hsize_t>(g.n[2]), static_cast<hsize_t>(g.n[1]),
-                            static_cast<hsize_t>(g.n[0])};
+              bool write, int face_axis = -1) {
+  const Index3 hi = extent(g, face_axis);
+  hsize_t global[3], start[3], count[3];
+  for (int a = 0; a < 3; ++a) {  // HDF5 order (z, y, x)
+    global[2 - a] = static_cast<hsize_t>(g.grid.cells[a] + (a == face_axis ? 1 : 0));
+    start[2 - a] = static_cast<hsize_t>(g.block.lo[a]);
+    count[2 - a] = static_cast<hsize_t>(hi[a]);
+  }
   hid_t space = H5Screate_simple(3, global, nullptr);
   hid_t set = write ? H5Dcreate2(file.id(), name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
                                  H5P_DEFAULT, H5P_DEFAULT)
@@ -86,16 +94,18 @@ void attribute(const File& file, const char* name, double* value, bool write) {
   H5Aclose(attr);
 }
 
-std::vector<double> gather(const BlockGeometry& g, const Field& q) {
+std::vector<double> gather(const BlockGeometry& g, const Field& q, int face_axis = -1) {
   std::vector<double> out;
   out.reserve(static_cast<std::size_t>(g.block.count()));
-  for_each(q, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) { out.push_back(q[c]); });
+  for_each(q, {0, 0, 0}, extent(g, face_axis),
+           [&](int, int, int, std::ptrdiff_t c) { out.push_back(q[c]); });
   return out;
 }
 
-void scatter(const BlockGeometry& g, const std::vector<double>& in, Field& q) {
+void scatter(const BlockGeometry& g, const std::vector<double>& in, Field& q, int face_axis = -1) {
   std::size_t m = 0;
-  for_each(q, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) { q[c] = in[m++]; });
+  for_each(q, {0, 0, 0}, extent(g, face_axis),
+           [&](int, int, int, std::ptrdiff_t c) { q[c] = in[m++]; });
 }
 
 }  // namespace
@@ -169,9 +179,10 @@ void write_restart(const std::string& path, Solver& solver) {
   const std::pair<const char*, Field*> fields[7] = {
       {"u_x", &s.u[0]}, {"u_y", &s.u[1]},        {"u_z", &s.u[2]}, {"p", &s.p},
       {"f", &s.f},      {"alpha_s", &s.alpha_s}, {"nu_t", &s.nu_t}};
-  for (const auto& [name, field] : fields) {
-    std::vector<double> data = gather(g, *field);
-    transfer(file, name, g, data, true);
+  for (int q = 0; q < 7; ++q) {  // the velocities with the domain's last face (open faces)
+    const int axis = q < 3 ? q : -1;
+    std::vector<double> data = gather(g, *fields[q].second, axis);
+    transfer(file, fields[q].first, g, data, true, axis);
   }
   double values[6] = {s.time,
                       static_cast<double>(s.step),
@@ -186,9 +197,9 @@ void write_restart(const std::string& path, Solver& solver) {
 void read_restart(const std::string& path, Solver& solver) {
   const BlockGeometry& g = solver.geometry();
   State& s = solver.state();
-  if (std::FILE* probe = std::fopen(path.c_str(), "rb"))
-    std::fclose(probe);
-  else
+  bool missing = true;
+  if (std::FILE* probe = std::fopen(path.c_str(), "rb")) missing = false, std::fclose(probe);
+  if (solver.comm().max(missing ? 1.0 : 0.0) > 0)  // the same verdict on every rank
     throw std::runtime_error("fluid: restart file '" + path + "' does not exist");
   File file(path, solver.comm().comm(), false);
   double values[6] = {};
@@ -206,10 +217,12 @@ void read_restart(const std::string& path, Solver& solver) {
   const std::pair<const char*, Field*> fields[7] = {
       {"u_x", &s.u[0]}, {"u_y", &s.u[1]},        {"u_z", &s.u[2]}, {"p", &s.p},
       {"f", &s.f},      {"alpha_s", &s.alpha_s}, {"nu_t", &s.nu_t}};
-  std::vector<double> data(static_cast<std::size_t>(g.block.count()));
-  for (const auto& [name, field] : fields) {
-    transfer(file, name, g, data, false);
-    scatter(g, data, *field);
+  for (int q = 0; q < 7; ++q) {
+    const int axis = q < 3 ? q : -1;
+    const Index3 hi = extent(g, axis);
+    std::vector<double> data(static_cast<std::size_t>(hi[0]) * hi[1] * hi[2]);
+    transfer(file, fields[q].first, g, data, false, axis);
+    scatter(g, data, *fields[q].second, axis);
   }
   s.time = values[0];
   s.step = static_cast<std::int64_t>(values[1]);

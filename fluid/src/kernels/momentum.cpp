@@ -8,13 +8,20 @@
 namespace movbed::fluid::kernels {
 namespace {
 
-// Face value of the transported quantity between q[p] and q[p + s] for transport velocity v:
-// QUICK uses the upwind pair and the next value upstream, (6 C + 3 D - U) / 8.
+// Face value of the transported quantity between q[p] and q[p + s] for transport velocity v,
+// from the upwind value C, the downwind D and the next upstream U: QUICK (Leonard 1979)
+// (6 C + 3 D - U) / 8 = C + (C - U) psi(r) / 2 with psi = (1 + 3 r) / 4, r = (D - C) / (C - U);
+// tvd: the same psi limited to Sweby's (1984) TVD region, max(0, min(2 r, (1 + 3 r) / 4, 2)).
 inline double face_value(const Field& q, std::ptrdiff_t p, std::ptrdiff_t s, double v,
                          MomentumScheme scheme) {
   if (scheme == MomentumScheme::central) return 0.5 * (q[p] + q[p + s]);
-  if (v >= 0) return 0.125 * (6.0 * q[p] + 3.0 * q[p + s] - q[p - s]);
-  return 0.125 * (6.0 * q[p + s] + 3.0 * q[p] - q[p + 2 * s]);
+  const double c = v >= 0 ? q[p] : q[p + s], d = v >= 0 ? q[p + s] : q[p];
+  const double u = v >= 0 ? q[p - s] : q[p + 2 * s];
+  if (scheme == MomentumScheme::quick) return 0.125 * (6.0 * c + 3.0 * d - u);
+  const double up = c - u, down = d - c;
+  if (up * down <= 0.0) return c;  // local extremum: first order
+  const double r = down / up;
+  return c + 0.5 * up * std::max(0.0, std::min({2.0 * r, 0.25 * (1.0 + 3.0 * r), 2.0}));
 }
 
 }  // namespace

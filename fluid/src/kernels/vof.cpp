@@ -30,43 +30,47 @@ inline double thinc_volume(double g, double gamma, double beta, double x1, doubl
   return 0.5 * ((x2 - x1) + gamma / beta * (ln_cosh(beta * (x2 - xc)) - ln_cosh(beta * (x1 - xc))));
 }
 
+// Volume (cell units, signed like u) crossing the face c - sa | c in the sweep along a, for
+// Courant number `courant`: donor-cell or THINC/WLIC in the donor cell.
+inline double face_flux(const BlockGeometry& g, VofScheme scheme, double beta, int a,
+                        std::ptrdiff_t c, double courant, const Field& alpha_s, const Field& f) {
+  const std::ptrdiff_t sa = f.stride(a);
+  // water fraction of the cell's fluid part (0 in a cell full of solid)
+  auto frac = [&](std::ptrdiff_t q) {
+    const double cap = 1.0 - alpha_s[q];
+    return cap > kEps ? f[q] / cap : 0.0;
+  };
+  const std::ptrdiff_t d = courant >= 0 ? c - sa : c;
+  const double upwind = f[d] * courant;
+  const double gd = frac(d);
+  if (scheme == VofScheme::donor || gd < kEps || gd > 1.0 - kEps || courant == 0.0) return upwind;
+  double norm_a = 0, total = 0;
+  for (int b = 0; b < 3; ++b)
+    if (g.active[b]) {
+      const std::ptrdiff_t sb = f.stride(b);
+      const double n = std::fabs(frac(d + sb) - frac(d - sb));
+      total += n;
+      if (b == a) norm_a = n;
+    }
+  const double slope = frac(d + sa) - frac(d - sa);
+  if (total == 0.0 || slope == 0.0) return upwind;
+  const double w = norm_a / total;  // WLIC weight
+  const double x1 = courant >= 0 ? 1.0 - courant : 0.0;
+  const double x2 = courant >= 0 ? 1.0 : -courant;
+  const double volume = (1.0 - alpha_s[d]) * thinc_volume(gd, slope > 0 ? 1.0 : -1.0, beta, x1, x2);
+  return w * (courant >= 0 ? volume : -volume) + (1.0 - w) * upwind;
+}
+
 }  // namespace
 
 double vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta, int a, const Field& u_a,
                  double dt, const Field& alpha_s, const Field& f_c, Field& f, Field& flux) {
   const std::ptrdiff_t sa = f.stride(a);
   const double dt_h = dt / g.grid.spacing[a];
-  auto frac = [&](std::ptrdiff_t c) { return f[c] / (1.0 - alpha_s[c]); };
   Index3 hi = g.n;
   hi[a] += 1;
-  // face fluxes F (cell units, signed like u_a)
   for_each(f, {0, 0, 0}, hi, [&](int, int, int, std::ptrdiff_t c) {
-    const double courant = u_a[c] * dt_h;
-    const std::ptrdiff_t d = courant >= 0 ? c - sa : c;
-    const double upwind = f[d] * courant;
-    const double gd = frac(d);
-    if (scheme == VofScheme::donor || gd < kEps || gd > 1.0 - kEps || courant == 0.0) {
-      flux[c] = upwind;
-      return;
-    }
-    double norm[3] = {0, 0, 0}, total = 0;
-    for (int b = 0; b < 3; ++b)
-      if (g.active[b]) {
-        const std::ptrdiff_t sb = f.stride(b);
-        norm[b] = std::fabs(frac(d + sb) - frac(d - sb));
-        total += norm[b];
-      }
-    const double slope = frac(d + sa) - frac(d - sa);
-    if (total == 0.0 || slope == 0.0) {
-      flux[c] = upwind;
-      return;
-    }
-    const double w = norm[a] / total;
-    const double gamma = slope > 0 ? 1.0 : -1.0;
-    const double x1 = courant >= 0 ? 1.0 - courant : 0.0;
-    const double x2 = courant >= 0 ? 1.0 : -courant;
-    const double volume = (1.0 - alpha_s[d]) * thinc_volume(gd, gamma, beta, x1, x2);
-    flux[c] = w * (courant >= 0 ? volume : -volume) + (1.0 - w) * upwind;
+    flux[c] = face_flux(g, scheme, beta, a, c, u_a[c] * dt_h, alpha_s, f);
   });
   double clipped = 0;
   for_each(f, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) {

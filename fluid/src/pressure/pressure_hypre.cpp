@@ -85,7 +85,8 @@ PressureSolver::~PressureSolver() {
   HYPRE_StructGridDestroy(m.hgrid);
 }
 
-void PressureSolver::set_coefficients(const std::array<Field, 3>& beta) {
+// Stencil values of A = -div(beta grad) on the block, boundary faces folded into the diagonal.
+void PressureSolver::assemble(const std::array<Field, 3>& beta) {
   Impl& m = *impl_;
   const Index3 n = beta[0].n();
   m.values.assign(static_cast<std::size_t>(m.block.count()) * 7, 0.0);
@@ -124,7 +125,11 @@ void PressureSolver::set_coefficients(const std::array<Field, 3>& beta) {
   HYPRE_Int entries[7] = {0, 1, 2, 3, 4, 5, 6};
   HYPRE_StructMatrixSetBoxValues(m.A, m.lower, m.upper, 7, entries, m.values.data());
   HYPRE_StructMatrixAssemble(m.A);
+}
 
+// PCG with one PFMG or SMG cycle as preconditioner, set up on the assembled matrix.
+void PressureSolver::create_solver() {
+  Impl& m = *impl_;
   m.destroy_solver();
   HYPRE_StructPCGCreate(m.comm, &m.pcg);
   HYPRE_StructPCGSetTol(m.pcg, m.params.tolerance);
@@ -151,6 +156,11 @@ void PressureSolver::set_coefficients(const std::array<Field, 3>& beta) {
     HYPRE_StructPCGSetPrecond(m.pcg, HYPRE_StructSMGSolve, HYPRE_StructSMGSetup, m.pre);
   }
   HYPRE_StructPCGSetup(m.pcg, m.A, m.b, m.x);
+}
+
+void PressureSolver::set_coefficients(const std::array<Field, 3>& beta) {
+  assemble(beta);
+  create_solver();
 }
 
 SolveStats PressureSolver::solve(const Field& rhs, Field& phi, double tolerance) {

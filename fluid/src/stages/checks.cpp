@@ -38,6 +38,16 @@ void Solver::check_velocity(int stage) {
   stop_if(find_non_finite(3, when.c_str(), message), message);
 }
 
+void Solver::check_pressure(const SolveStats& stats) {
+  if (stats.residual <= params_.tolerance) return;  // the same numbers on every rank
+  std::ostringstream message;
+  message << "fluid: the pressure solve of step " << state_.step + 1 << " stopped at relative "
+          << "residual " << stats.residual << " after " << stats.iterations
+          << " iterations (tolerance " << params_.tolerance << "); raise max_iterations or "
+          << "tolerance, or lower cfl";
+  throw FluidError(message.str());
+}
+
 void Solver::check_state(double dt) {
   std::ostringstream message;
   bool bad = find_non_finite(5, "at the end of", message);
@@ -60,13 +70,13 @@ void Solver::check_state(double dt) {
   stop_if(bad, message);
 }
 
-void Solver::balance_outflow(std::array<Field, 3>& u) {
+bool Solver::balance_outflow(std::array<Field, 3>& u) {
   bool outflow = false, open = false;
   for (const BoundaryFace& b : params_.boundary) {
     outflow = outflow || b.kind == BoundaryKind::outflow;
     open = open || b.kind == BoundaryKind::atmosphere;
   }
-  if (!outflow || open) return;
+  if (!outflow || open) return false;
   // inflow and outflow volume fluxes through the physical faces, m^3/s
   double q_in = 0, q_out = 0, area_out = 0;
   auto each_face = [&](auto&& body) {
@@ -99,6 +109,7 @@ void Solver::balance_outflow(std::array<Field, 3>& u) {
     u[a][c] = v;
     for (int m = 1; m <= (s == 0 ? kHalo : kHalo - 1); ++m) u[a][c + (s == 0 ? -m : m) * sa] = v;
   });
+  return true;
 }
 
 }  // namespace movbed::fluid

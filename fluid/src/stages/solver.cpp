@@ -60,10 +60,13 @@ Solver::Solver(MPI_Comm comm, const Grid& grid, const Decomposition& decompositi
 
 Solver::~Solver() = default;
 
-void Solver::fill_velocity(std::array<Field, 3>& u) {
+// Ghosts and boundary faces of u. Before a projection the outflow is balanced against the
+// inflow (and the ghosts exchanged once more, since balancing rescales the boundary faces);
+// after one, open faces keep the projected normal velocity.
+void Solver::fill_velocity(std::array<Field, 3>& u, bool projected) {
   halo_->exchange("velocity", u);
-  bc::apply_velocity(geometry_, params_, u);
-  balance_outflow(u);
+  bc::apply_velocity(geometry_, params_, u, projected);
+  if (!projected && balance_outflow(u)) halo_->exchange("velocity", u);
 }
 
 void Solver::update_mixture() {
@@ -87,10 +90,10 @@ void Solver::initialise(bool project_velocity) {
     bc::apply_scalar(geometry_, params_, *q, q == &state_.f && params_.vof != VofScheme::none);
   }
   update_mixture();
-  fill_velocity(state_.u);
+  fill_velocity(state_.u, !project_velocity);  // a restart holds a projected field
   if (!project_velocity) return;
   project(state_.u, 0.0);
-  fill_velocity(state_.u);
+  fill_velocity(state_.u, true);
 }
 
 SolveStats Solver::project(std::array<Field, 3>& u, double weight_dt, double tolerance) {
@@ -241,9 +244,12 @@ StepReport Solver::step(double dt) {
     const double tol =
         s < 2 ? std::max(params_.tolerance, params_.stage_tolerance) : params_.tolerance;
     const SolveStats stats = project(u, kNew[s] * dt, tol);
-    fill_velocity(u);
+    fill_velocity(u, true);
     report.iterations += stats.iterations;
-    if (s == 2) report.residual = stats.residual;  // the solve that sets div u
+    if (s == 2) {  // the solve that sets div u
+      report.residual = stats.residual;
+      check_pressure(stats);
+    }
   }
   state_.time += dt;
   ++state_.step;

@@ -14,7 +14,7 @@ namespace movbed::fluid {
 enum class BoundaryKind { wall, slip, periodic, inflow, outflow, atmosphere };
 enum class VofScheme { none, donor, thinc };
 enum class LesModel { none, smagorinsky };
-enum class MomentumScheme { quick, central };
+enum class MomentumScheme { quick, tvd, central };
 enum class Preconditioner { pfmg, smg };
 
 struct BoundaryFace {
@@ -49,7 +49,7 @@ struct Params {
   double c_s = 0.1;         // Smagorinsky constant
   bool van_driest = false;  // wall damping 1 - exp(-y+/A+)
   double a_plus = 26.0;
-  MomentumScheme momentum = MomentumScheme::quick;
+  MomentumScheme momentum = MomentumScheme::tvd;
 
   double cfl = 0.5;  // advective Courant number target (sum over axes), (0, 1]
   double dt_max = std::numeric_limits<double>::infinity();  // s, user cap

@@ -38,6 +38,8 @@ class PressureSolver {
   bool singular() const { return singular_; }
 
  private:
+  void assemble(const std::array<Field, 3>& beta);
+  void create_solver();
   struct Impl;
   std::unique_ptr<Impl> impl_;
   bool singular_ = true;

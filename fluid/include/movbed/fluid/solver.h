@@ -84,16 +84,17 @@ class Solver {
 
  private:
   struct Work;
-  void fill_velocity(std::array<Field, 3>& u);
+  void fill_velocity(std::array<Field, 3>& u, bool projected = false);
   void update_mixture();
   SolveStats project(std::array<Field, 3>& u, double weight_dt, double tolerance = 0);
   void momentum_rhs(std::array<Field, 3>& u, std::array<Field, 3>& rhs);
   int advect_vof(double dt, double& clipped);
   void check_state(double dt);
   void check_velocity(int stage);
+  void check_pressure(const SolveStats& stats);
   bool find_non_finite(int fields, const char* when, std::ostringstream& message);
   void stop_if(bool bad, const std::ostringstream& message);
-  void balance_outflow(std::array<Field, 3>& u);
+  bool balance_outflow(std::array<Field, 3>& u);  // true if it changed u
 
   Params params_;
   BlockGeometry geometry_;
