@@ -23,7 +23,9 @@ def centre_lines(path):
     ny, nx = u.shape
     # x = 0.5 and y = 0.5 are cell faces for even N: mean of the two neighbouring columns/rows
     def mid(a, axis, n):
-        return a.take(n // 2, axis) if n % 2 else 0.5 * (a.take(n // 2 - 1, axis) + a.take(n // 2, axis))
+        if n % 2:
+            return a.take(n // 2, axis)
+        return 0.5 * (a.take(n // 2 - 1, axis) + a.take(n // 2, axis))
     y = (np.arange(ny) + 0.5) / ny
     x = (np.arange(nx) + 0.5) / nx
     # walls: u = 0 at y = 0, the lid u = 1 at y = 1; v = 0 at both side walls

@@ -75,7 +75,8 @@ def check_order(out, n):
     c, _ = internal_field(path, ncomp=3)
     x = (np.arange(n) + 0.5) * L / n
     xs, ys = np.meshgrid(x, x)  # ys[j, i], xs[j, i]: flattened row-major = i + N*j
-    assert np.allclose(c[:, 0], xs.ravel(), atol=1e-9) and np.allclose(c[:, 1], ys.ravel(), atol=1e-9), \
+    assert np.allclose(c[:, 0], xs.ravel(), atol=1e-9) and \
+        np.allclose(c[:, 1], ys.ravel(), atol=1e-9), \
         "cell centres are not in i + N*j order"
 
 

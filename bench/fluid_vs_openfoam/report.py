@@ -63,15 +63,19 @@ def main():
 
     foam = summary(os.path.join(w, "interfoam", "summary.txt"))
     rows = [("interFoam (OpenFOAM 1912, MULES)", foam["wall_s"], int(foam["steps"]),
-             1e6 * foam["cost_per_cell_step_s"]) + deviations(os.path.join(w, "interfoam", "front.csv"))
+             1e6 * foam["cost_per_cell_step_s"])
+            + deviations(os.path.join(w, "interfoam", "front.csv"))
             + (None,)]
     walls = {}
-    for vof in ("thinc", "donor"):
-        d = os.path.join(w, "movbed_" + vof)
+    for run in ("thinc_tvd", "donor_tvd", "thinc_quick"):
+        vof, momentum = run.split("_")
+        d = os.path.join(w, "movbed_" + run)
         s = movbed_summary(os.path.join(d, "stdout.txt"))
         wall = summary(os.path.join(d, "summary.txt"))["wall_s"]
-        walls[vof] = wall
-        rows.append(("movbed, vof %s, cfl %g" % (vof, a.cfl), wall, s["steps"], s["us_per_cell_step"])
+        walls[run] = wall
+        rows.append(("movbed, vof %s, momentum %s, cfl %g" % (vof, momentum, a.cfl), wall,
+                     s["steps"],
+                     s["us_per_cell_step"])
                     + deviations(os.path.join(d, "front.csv"))
                     + (dam_break_front.interface_width(os.path.join(d, "dam")),))
     n = a.cells
@@ -91,7 +95,7 @@ def main():
             name, wall, steps, cost, 100 * d1, 100 * d0, "-" if width is None else "%.1f" % width))
     emit()
     emit("Wall-time ratio interFoam / movbed: " + ", ".join(
-        "%s %.2f" % (r[0].split(",")[1].strip(), foam["wall_s"] / r[1]) for r in rows[1:]) + ".")
+        "%s %.2f" % (r[0][len("movbed, "):], foam["wall_s"] / r[1]) for r in rows[1:]) + ".")
     for r in rows[1:]:
         emit("%s: %.2f x interFoam's steps, cost per cell-step %.2f x lower." % (
             r[0], r[2] / rows[0][2], rows[0][3] / r[3]))
@@ -109,7 +113,8 @@ def main():
             s = movbed_summary(os.path.join(w, "box_%d" % nb, "stdout.txt"))
             sh = s["shares"]
             emit("| %d^3 | %.3f | %.1f %% | %.1f %% | %.1f %% | %.1f %% |"
-                 % (nb, s["us_per_cell_step"], sh.get("pressure solve", 0), sh.get("pressure setup", 0),
+                 % (nb, s["us_per_cell_step"], sh.get("pressure solve", 0),
+                    sh.get("pressure setup", 0),
                     sh.get("momentum", 0), sh.get("vof", 0)))
     emit()
     if qualified:
@@ -118,7 +123,8 @@ def main():
         emit("speedup_vs_interfoam: %.2f" % (foam["wall_s"] / best[1]))
     else:
         emit("no movbed run reaches interFoam's front error; ratio of the THINC run:")
-        emit("speedup_vs_interfoam: %.2f (not at equal error)" % (foam["wall_s"] / walls["thinc"]))
+        emit("speedup_vs_interfoam: %.2f (not at equal error)"
+             % (foam["wall_s"] / walls["thinc_tvd"]))
     if a.markdown:
         with open(a.markdown, "w") as f:
             f.write("# Fluid benchmark: movbed against OpenFOAM interFoam\n\n")

@@ -213,21 +213,30 @@ movbed_add_test(NAME fluid.restart NP 1 2 LABELS quick
 movbed_add_test(NAME fluid.restart_np2_to_np1 NP 2 LABELS quick
   DRIVER ${_fluid} restart --np 2 --np-read 1 --time 0.025 --limit 1e-10)
 
-set(_fluid_box "units si\\natom_style sphere\\natom_modify map array sort 0 0\\nboundary f f f\\nregion b block 0 1 0 1 0 1 units box\\ncreate_box 1 b\\nregion w block 0 0.5 0 1 0 0.5 units box")
+string(CONCAT _fluid_box "units si\\natom_style sphere\\natom_modify map array sort 0 0\\n"
+  "boundary f f f\\nregion b block 0 1 0 1 0 1 units box\\ncreate_box 1 b\\n"
+  "region w block 0 0.5 0 1 0 0.5 units box")
+set(_fluid_run "\\ntimestep 0.01\\nrun 1")
 function(movbed_fluid_error name fix_args expect)
   movbed_add_test(NAME fluid.error.${name} NP 1 LABELS quick
     DRIVER ${_check} --rc nonzero
-           --input "in.bad=${_fluid_box}\\nfix f all movbed/fluid ${fix_args}\\ntimestep 0.01\\nrun 1"
+           --input "in.bad=${_fluid_box}\\nfix f all movbed/fluid ${fix_args}${_fluid_run}"
            --expect "${expect}"
            -- $<TARGET_FILE:movbed> -in in.bad)
 endfunction()
-movbed_fluid_error(keyword "cells 8 8 8 colour blue" "unknown keyword .colour. .allowed: every, cells")
-movbed_fluid_error(density "cells 8 8 8 rho_water -1" "rho_water: density must be > 0 kg/m.3, got -1")
+movbed_fluid_error(keyword "cells 8 8 8 colour blue"
+  "unknown keyword .colour. .allowed: every, cells")
+movbed_fluid_error(density "cells 8 8 8 rho_water -1"
+  "rho_water: density must be > 0 kg/m.3, got -1")
 movbed_fluid_error(cfl "cells 8 8 8 cfl 1.5" "cfl: Courant number must be in .0, 1., got 1.5")
 movbed_fluid_error(region "cells 8 8 8 water lake" "keyword 'water': region 'lake' does not exist")
 movbed_fluid_error(grid "dx 0.3" "keyword 'dx': grid: .*does not divide")
 movbed_fluid_error(no_grid "every 2" "the grid is not set: give 'cells nx ny nz' or 'dx h'")
-movbed_fluid_error(boundary "cells 8 8 8 boundary zhi ocean" "keyword 'boundary zhi' expects wall.lid ux uy uz.slip")
-movbed_fluid_error(periodic "cells 8 8 8 boundary xlo periodic boundary xhi periodic" "the face is not periodic in LIGGGHTS")
-movbed_fluid_error(output_every "cells 8 8 8 every 4 output 6 f" "keyword 'output': every 6 DEM steps is not a multiple of 'every 4'")
-movbed_fluid_error(inflow "cells 8 8 8 boundary xlo inflow velocity 1" "boundary: an inflow face needs an outflow or atmosphere face")
+movbed_fluid_error(boundary "cells 8 8 8 boundary zhi ocean"
+  "keyword 'boundary zhi' expects wall.lid ux uy uz.slip")
+movbed_fluid_error(periodic "cells 8 8 8 boundary xlo periodic boundary xhi periodic"
+  "the face is not periodic in LIGGGHTS")
+movbed_fluid_error(output_every "cells 8 8 8 every 4 output 6 f"
+  "keyword 'output': every 6 DEM steps is not a multiple of 'every 4'")
+movbed_fluid_error(inflow "cells 8 8 8 boundary xlo inflow velocity 1"
+  "boundary: an inflow face needs an outflow or atmosphere face")

@@ -5,9 +5,10 @@
               against Ghia, Ghia & Shin (1982) (tests/reference/ghia1982_centerline_u.csv):
               max error at the finest grid <= --limit, the error against Ghia falls from the
               coarsest to the next grid, and the solution converges: the grid-to-grid change of
-              u falls at every refinement, at an observed order >= --order on the finest three. (Below a few 1e-3 the error against Ghia
-              stops falling: their own 129-point solution is no closer; the Richardson
-              extrapolation of the two finest grids is printed against the table.)
+              u falls at every refinement, at an observed order >= --order on the finest
+              three. (Below a few 1e-3 the error against Ghia stops falling: their own
+              129-point solution is no closer; the Richardson extrapolation of the two finest
+              grids is printed against the table.)
   dam_break   Martin & Moyce (1952) dam break (cases/dam_break) at --cells N for each --vof
               scheme: mean front deviation (T offset 0.175, the usual gate-removal time) <=
               --limit for every scheme, reported side by side; water volume conserved to
@@ -87,8 +88,10 @@ def cavity(args):
         extrapolated = profiles[-1] + (profiles[-1] - profiles[-2]) / 3.0
         print("cavity Re %g: Richardson extrapolation minus Ghia: %s"
               % (args.re, " ".join("%+.4f" % d for d in extrapolated - ur)))
-    bad = fail_if(errors[-1] > args.limit, "error at N = %d is %.4f (limit %.3f)" % (args.cells[-1], errors[-1], args.limit))
-    bad |= fail_if(len(errors) > 1 and errors[1] >= errors[0], "error falls from N = %d to %d" % tuple(args.cells[:2]))
+    bad = fail_if(errors[-1] > args.limit, "error at N = %d is %.4f (limit %.3f)"
+                  % (args.cells[-1], errors[-1], args.limit))
+    bad |= fail_if(len(errors) > 1 and errors[1] >= errors[0],
+                   "error falls from N = %d to %d" % tuple(args.cells[:2]))
     bad |= fail_if(any(o <= 0 for o in orders), "the grid-to-grid change falls at every refinement")
     bad |= fail_if(bool(orders) and orders[-1] < args.order,
                    "observed order of the finest three grids >= %.1f" % args.order)
@@ -117,8 +120,10 @@ def dam_break(args):
         rows.append((vof, d, d0, n, dv))
         bad |= fail_if(d > args.limit, "%s: mean front deviation %.2f %% (limit %.1f %%)"
                        % (vof, 100 * d, 100 * args.limit))
-        bad |= fail_if(not dv <= args.volume, "%s: water volume change %.2e (limit %.0e)" % (vof, dv, args.volume))
-    print("dam break N = %d: scheme, deviation (T + 0.175), deviation (no offset), points, volume change" % args.cells[0])
+        bad |= fail_if(not dv <= args.volume, "%s: water volume change %.2e (limit %.0e)"
+                       % (vof, dv, args.volume))
+    print("dam break N = %d: scheme, deviation (T + 0.175), deviation (no offset), points, "
+          "volume change" % args.cells[0])
     for vof, d, d0, n, dv in rows:
         print("  %-6s %6.2f %% %6.2f %% %3d %9.2e" % (vof, 100 * d, 100 * d0, n, dv))
     return bad
@@ -139,7 +144,8 @@ def decompose(args):
     scale = {"u": speed, "v": speed, "w": speed, "p": np.abs(ref["p"]).max(), "f": 1.0}
     for grid, fields in results[1:]:
         diff = max(np.abs(fields[k] - ref[k]).max() / scale[k] for k in FIELDS)
-        bad |= fail_if(diff > args.limit, "grid %s vs %s: largest relative field difference %.2e (limit %.0e)" % (grid, ref_grid, diff, args.limit))
+        bad |= fail_if(diff > args.limit, "grid %s vs %s: largest relative field difference "
+                       "%.2e (limit %.0e)" % (grid, ref_grid, diff, args.limit))
     return bad
 
 
@@ -149,7 +155,8 @@ def restart(args):
     straight = os.path.join(args.work, "restart_straight")
     split = os.path.join(args.work, "restart_split")
     grid = {"px": args.np}
-    run(args, script, args.np, dict(grid, T=2 * args.time, extra="output %d box" % (2 * steps)), straight)
+    run(args, script, args.np, dict(grid, T=2 * args.time, extra="output %d box" % (2 * steps)),
+        straight)
     run(args, script, args.np, dict(grid, T=args.time, extra="restart %d rs" % steps), split)
     rfile = "rs_%010d.h5" % steps
     np_read = args.np_read or args.np
@@ -164,7 +171,8 @@ def restart(args):
                        "relative difference %.2e)" % diff)
     else:
         bad |= fail_if(diff > args.limit, "restart written at %d ranks, continued at %d: largest "
-                       "relative difference %.2e (limit %.0e)" % (args.np, np_read, diff, args.limit))
+                       "relative difference %.2e (limit %.0e)"
+                       % (args.np, np_read, diff, args.limit))
     return bad
 
 
@@ -187,7 +195,8 @@ def main():
     ap.add_argument("--grids", nargs="+", default=["1 1 1", "2 1 1", "1 2 1"])
     args = ap.parse_args()
     args.work = os.path.abspath(args.work)
-    bad = {"cavity": cavity, "dam_break": dam_break, "decompose": decompose, "restart": restart}[args.case](args)
+    cases = {"cavity": cavity, "dam_break": dam_break, "decompose": decompose, "restart": restart}
+    bad = cases[args.case](args)
     sys.exit(1 if bad else 0)
 
 

@@ -2,8 +2,8 @@
 //   u = sin x cos y e^{-2 nu t},  v = -cos x sin y e^{-2 nu t},  box [0, 2 pi]^2.
 // Oracle: the exact decaying solution. The observed order of the max error of u over three
 // resolutions (16, 32, 64 cells) must be >= 1.8 (issue 4), for QUICK, TVD-limited QUICK and
-// central advection;
-// and the decomposed run (np2) gives the same error as np1 to solver tolerance.
+// central advection (at np2 the same, split along x; decomposition independence itself is
+// asserted by fluid.decompose).
 #include <gtest/gtest.h>
 #include <mpi.h>
 

@@ -2,8 +2,8 @@
 // (solver.cpp, Solver::step):
 //   1. vof        advance f with u^n (directional THINC/WLIC or donor-cell sweeps, sub-cycled
 //                 so that every sweep has Courant number <= 0.5), f in [0, 1 - alpha_s]
-//   2. mixture    rho, mu from f^{n+1} and alpha_s; beta = 1/rho on faces; matrix set up
-//   3. sgs        nu_t (Smagorinsky) from u^n
+//   2. sgs        nu_t (Smagorinsky) from u^n
+//   3. mixture    rho, mu_eff from f^{n+1}, alpha_s and nu_t; beta = 1/rho on faces; matrix
 //   4. momentum   three SSP-RK3 stages (Shu & Osher 1988), each
 //                   u* = combination of u^n and u^(s-1) + dt L(u^(s-1)),
 //                   L(u) = -div(u u) + (1/rho) div(mu_eff (grad u + grad u^T)) + g + accel
