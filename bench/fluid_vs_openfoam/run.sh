@@ -13,14 +13,15 @@
 #      `speedup_vs_interfoam: X`: interFoam's wall time over that of the fastest movbed run at
 #      equal or better front error (report.py).
 # Usage: bench/fluid_vs_openfoam/run.sh [work-folder]   (default build/bench/fluid_vs_openfoam)
-# Environment: N (default 144), T (default 0.26 s), CFL (movbed, default 0.9), BOX ("32 64 128"),
+# Environment: N (default 144), T (default 0.26 s), CFL (movbed, default 1.0: interFoam's maxCo, same
+# definition), BOX ("32 64 128"),
 # MOVBED (default build/bin/movbed).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 work=${1:-$root/build/bench/fluid_vs_openfoam}
 movbed=${MOVBED:-$root/build/bin/movbed}
-n=${N:-144} t_end=${T:-0.26} cfl=${CFL:-0.9} box=${BOX:-32 64 128}
+n=${N:-144} t_end=${T:-0.26} cfl=${CFL:-1.0} box=${BOX:-32 64 128}
 [[ -x "$movbed" ]] || { echo "run.sh: no movbed at $movbed (scripts/build.sh first)" >&2; exit 1; }
 bash "$root/scripts/install-deps.sh" --bench
 export OMP_NUM_THREADS=1

@@ -135,7 +135,8 @@ SolveStats Solver::project(std::array<Field, 3>& u, double weight_dt, double tol
 }
 
 void Solver::momentum_rhs(std::array<Field, 3>& u, std::array<Field, 3>& rhs) {
-  for (Field& r : rhs) r.fill(0.0);
+  for (int a = 0; a < 3; ++a)
+    if (geometry_.active[a]) rhs[a].fill(0.0);
   kernels::add_advection(geometry_, params_.momentum, u, rhs);
   kernels::add_viscous(geometry_, u, work_->mu_eff, work_->beta, rhs);
   kernels::add_body_force(geometry_, params_.gravity, state_.accel, rhs);

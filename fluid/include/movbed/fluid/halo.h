@@ -30,7 +30,8 @@ class HaloExchange {
   HaloExchange& operator=(const HaloExchange&) = delete;
 
   // Fills every ghost layer (faces, edges and corners) shared with a neighbour rank or a
-  // periodic image; ghosts on a physical boundary are left to the boundary conditions.
+  // periodic image; ghosts on a physical boundary are left to the boundary conditions, and so
+  // are those of a periodic axis one cell wide (inactive: no stencil reads them).
   void exchange(const char* name, Field& f);
   void exchange(const char* name, std::array<Field, 3>& u);
 
