@@ -13,9 +13,8 @@
 #      `speedup_vs_interfoam: X`: interFoam's wall time over that of the fastest movbed run at
 #      equal or better front error (report.py).
 # Usage: bench/fluid_vs_openfoam/run.sh [work-folder]   (default build/bench/fluid_vs_openfoam)
-# Environment: N (default 144), T (default 0.26 s), CFL (movbed, default 1.0: interFoam's maxCo, same
-# definition), BOX ("32 64 128"),
-# MOVBED (default build/bin/movbed).
+# Environment: N (default 144), T (default 0.26 s), CFL (movbed; default 1.0, interFoam's maxCo
+# with the same definition), BOX ("32 64 128"), MOVBED (default build/bin/movbed).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
