@@ -206,6 +206,8 @@ movbed_add_test(NAME fluid.cavity_re1000 NP 1 LABELS long TIMEOUT 3600
 movbed_add_test(NAME fluid.dam_break NP 1 LABELS quick TIMEOUT 1200
   DRIVER ${_fluid} dam_break --cells 144 --time 0.26 --cfl 0.5 --limit 0.05 --volume 1e-10
          --vof thinc donor)
+movbed_add_test(NAME fluid.reference_dam_break NP 1 2 LABELS quick
+  DRIVER ${_fluid} reference --np @NP@ --cells 48 --time 0.26 --limit 1e-6 --vof thinc donor)
 movbed_add_test(NAME fluid.decompose NP 2 LABELS quick
   DRIVER ${_fluid} decompose --time 0.05 --limit 1e-10 --grids "1 1 1" "2 1 1" "1 2 1" "1 1 2")
 movbed_add_test(NAME fluid.restart NP 1 2 LABELS quick
@@ -240,3 +242,5 @@ movbed_fluid_error(output_every "cells 8 8 8 every 4 output 6 f"
   "keyword 'output': every 6 DEM steps is not a multiple of 'every 4'")
 movbed_fluid_error(inflow "cells 8 8 8 boundary xlo inflow velocity 1"
   "boundary: an inflow face needs an outflow or atmosphere face")
+movbed_fluid_error(depth "cells 8 8 8 boundary xlo inflow discharge 1 depth 2 boundary xhi outflow"
+  "keyword 'boundary xlo inflow depth': 2.000000 m exceeds the box height 1.000000 m")

@@ -69,6 +69,15 @@ void FixMovbedFluid::create_solver() {
   } catch (const std::invalid_argument& e) {
     fail(std::string("keyword '") + (settings_.dx > 0 ? "dx" : "cells") + "': " + e.what());
   }
+  int vertical = 2;  // gravity's axis, along which an inflow depth is measured
+  for (int a = 0; a < 3; ++a)
+    if (std::fabs(p.gravity[a]) > std::fabs(p.gravity[vertical])) vertical = a;
+  for (int face = 0; face < 6; ++face) {
+    const double depth = p.boundary[face].depth, height = hi[vertical] - lo[vertical];
+    if (p.boundary[face].kind == fluid::BoundaryKind::inflow && depth > height)
+      fail(std::string("keyword 'boundary ") + fluid::face_name(face) + " inflow depth': " +
+           std::to_string(depth) + " m exceeds the box height " + std::to_string(height) + " m");
+  }
   // the fluid blocks follow LIGGGHTS' subdomains, cut at the nearest cell faces
   std::array<std::vector<double>, 3> planes;
   const double* split[3] = {comm->xsplit, comm->ysplit, comm->zsplit};
