@@ -6,8 +6,8 @@ of the N x N single-block mesh and writes OUTDIR/front.csv with T = t sqrt(2 g /
 Z = x_front / a (a = 0.1461 m, g = 9.81 m/s^2). x_front is the sum of alpha * dx over the
 bottom row: the water volume of that row per unit depth and height, which equals the front
 position while the water layer on the floor is contiguous from the left wall.
-With --mm it also prints the mean relative deviation |Zsim - Zref| / Zref from the Martin &
-Moyce (1952) n^2 = 2 data, over the data points inside the simulated time range.
+With --mm it also prints the mean relative deviation from the Martin & Moyce (1952) n^2 = 2
+data, with and without the 0.175 T offset, as tools/dam_break_front.py computes it for movbed.
 Usage: interfoam_front.py OUTDIR [--mm]
 """
 import os
@@ -15,9 +15,10 @@ import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+import dam_break_front  # noqa: E402  (Martin & Moyce data and the deviation measure)
+
 A, G, L = 0.1461, 9.81, 0.584  # column width, gravity, tank width (m)
-MM_T = [0, 0.41, 0.84, 1.19, 1.43, 1.63, 1.82, 1.97, 2.20, 2.32, 2.50, 2.64, 2.82, 2.96]
-MM_Z = [1, 1.11, 1.23, 1.44, 1.67, 1.89, 2.11, 2.33, 2.56, 2.78, 3.00, 3.22, 3.44, 3.67]
 
 
 def internal_field(path, ncomp=1):
@@ -80,14 +81,6 @@ def check_order(out, n):
         "cell centres are not in i + N*j order"
 
 
-def mm_deviation(T, Z):
-    """Mean |Zsim - Zref| / Zref at the Martin & Moyce points with T inside the run."""
-    tref, zref = np.array(MM_T), np.array(MM_Z)
-    keep = (tref <= T[-1]) & (zref <= 3.67)
-    zsim = np.interp(tref[keep], T, Z)
-    return np.mean(np.abs(zsim - zref[keep]) / zref[keep]), int(keep.sum())
-
-
 def main():
     args = [a for a in sys.argv[1:] if a != "--mm"]
     if len(args) != 1:
@@ -100,8 +93,10 @@ def main():
             f.write(f"{t:.5f},{z:.5f}\n")
     print(f"interfoam_front.py: {out}/front.csv ({len(T)} times)")
     if "--mm" in sys.argv[1:]:
-        dev, npts = mm_deviation(T, Z)
-        print(f"Martin & Moyce mean relative deviation: {dev:.4f} over {npts} points")
+        d1, n1 = dam_break_front.deviation(T, Z, 0.175)
+        d0, n0 = dam_break_front.deviation(T, Z, 0.0)
+        print(f"Martin & Moyce mean relative deviation: {100 * d1:.2f} % (T + 0.175, {n1} "
+              f"points), {100 * d0:.2f} % (no offset, {n0} points)")
 
 
 if __name__ == "__main__":

@@ -22,6 +22,13 @@ const char* face_name(int face) {
   return face >= 0 && face < 6 ? kNames[face] : "?";
 }
 
+int Params::vertical_axis() const {
+  int v = 2;
+  for (int a = 0; a < 3; ++a)
+    if (std::fabs(gravity[a]) > std::fabs(gravity[v])) v = a;
+  return v;
+}
+
 void Params::check() const {
   require(water.rho > 0, "rho_water", "density must be > 0 kg/m^3", water.rho);
   require(air.rho > 0, "rho_air", "density must be > 0 kg/m^3", air.rho);

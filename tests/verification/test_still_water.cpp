@@ -17,19 +17,31 @@
 namespace movbed::fluid {
 namespace {
 
-void still_water(VofScheme vof) {
-  int size = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  const int n = 32;
-  const Grid grid = Grid::on_box({0, 0, 0}, {0.1, 0.01, 0.1}, {n, 1, n});
+constexpr int kCells = 32;
+
+// Water 1000 / air 1 kg/m^3, quasi-2-D in x-z (one cell, periodic in y), walls elsewhere.
+Params tank(VofScheme vof, double tolerance) {
   Params p;
   p.water = {1000.0, 1e-3};
   p.air = {1.0, 1.8e-5};
   p.vof = vof;
-  p.tolerance = 1e-10;
+  p.tolerance = tolerance;
   p.boundary[face_id(1, 0)].kind = p.boundary[face_id(1, 1)].kind = BoundaryKind::periodic;
+  return p;
+}
+
+Solver make_tank(double width, const Params& p) {
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const Grid grid = Grid::on_box({0, 0, 0}, {width, 0.1 * width, width}, {kCells, 1, kCells});
+  return Solver(MPI_COMM_WORLD, grid, Decomposition::even(grid, {size, 1, 1}), p);
+}
+
+void still_water(VofScheme vof) {
+  const int n = kCells;
+  Params p = tank(vof, 1e-10);
   p.boundary[face_id(2, 1)].kind = BoundaryKind::atmosphere;
-  Solver solver(MPI_COMM_WORLD, grid, Decomposition::even(grid, {size, 1, 1}), p);
+  Solver solver = make_tank(0.1, p);
   const BlockGeometry& g = solver.geometry();
   State& s = solver.state();
   const int k_interface = n / 2;  // water below the row's centre
@@ -57,18 +69,10 @@ void still_water(VofScheme vof) {
 }
 
 void closed_box(VofScheme vof) {
-  int size = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  const int n = 32;
-  const Grid grid = Grid::on_box({0, 0, 0}, {0.2, 0.02, 0.2}, {n, 1, n});
-  Params p;
-  p.water = {1000.0, 1e-3};
-  p.air = {1.0, 1.8e-5};
-  p.vof = vof;
+  const int n = kCells;
+  Params p = tank(vof, 1e-12);
   p.cfl = 0.9;
-  p.tolerance = 1e-12;
-  p.boundary[face_id(1, 0)].kind = p.boundary[face_id(1, 1)].kind = BoundaryKind::periodic;
-  Solver solver(MPI_COMM_WORLD, grid, Decomposition::even(grid, {size, 1, 1}), p);
+  Solver solver = make_tank(0.2, p);
   const BlockGeometry& g = solver.geometry();
   State& s = solver.state();
   for_each(s.f, {0, 0, 0}, g.n, [&](int i, int, int k, std::ptrdiff_t c) {

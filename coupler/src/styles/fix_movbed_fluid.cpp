@@ -69,9 +69,7 @@ void FixMovbedFluid::create_solver() {
   } catch (const std::invalid_argument& e) {
     fail(std::string("keyword '") + (settings_.dx > 0 ? "dx" : "cells") + "': " + e.what());
   }
-  int vertical = 2;  // gravity's axis, along which an inflow depth is measured
-  for (int a = 0; a < 3; ++a)
-    if (std::fabs(p.gravity[a]) > std::fabs(p.gravity[vertical])) vertical = a;
+  const int vertical = p.vertical_axis();
   for (int face = 0; face < 6; ++face) {
     const double depth = p.boundary[face].depth, height = hi[vertical] - lo[vertical];
     if (p.boundary[face].kind == fluid::BoundaryKind::inflow && depth > height)
@@ -170,25 +168,21 @@ void FixMovbedFluid::end_of_step() {
 void FixMovbedFluid::advance_interval() {
   fluid::Solver& s = *solver_;
   const double t_end = s.state().time + nevery * update->dt;
+  auto mark = std::chrono::steady_clock::now();
   try {
-    while (s.state().time < t_end - 1e-12 * std::fabs(t_end)) {
-      double dt = s.stable_dt();
-      const double left = t_end - s.state().time;
-      if (dt >= left)
-        dt = left;
-      else if (dt > 0.5 * left)
-        dt = 0.5 * left;
-      const auto start = std::chrono::steady_clock::now();
-      last_ = s.step(dt);
-      wall_in_fluid_ +=
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    s.advance_to(t_end, [&](const fluid::StepReport& report) {
+      const auto now = std::chrono::steady_clock::now();
+      wall_in_fluid_ += std::chrono::duration<double>(now - mark).count();
+      mark = now;
+      last_ = report;
       ++steps_timed_;
-      time_timed_ += dt;
+      time_timed_ += report.dt;
       if (settings_.progress_every > 0 && s.state().step % settings_.progress_every == 0) {
         water_volume_ = s.water_volume();
         progress_line(last_);
+        mark = std::chrono::steady_clock::now();  // the progress line is not fluid time
       }
-    }
+    });
   } catch (const fluid::FluidError& e) {
     fail(e.what());
   }

@@ -7,28 +7,28 @@
 namespace movbed::fluid::bc {
 namespace {
 
-// Index box of the ghost layer `m` (1..h) beyond face side s of axis a, full range elsewhere.
-void layer(const Field& q, int a, int s, int m, Index3& lo, Index3& hi, int& mirror) {
+// Sets every ghost cell beyond face side s of axis a (all layers, full range along the other
+// axes) to value(mirrored interior value, i, j, k); the mirror of ghost -m is cell m - 1, of
+// ghost n - 1 + m cell n - m.
+template <class Value>
+void fill_ghost_layers(Field& q, int a, int s, Value value) {
   const int h = q.halo(), n = q.n()[a];
-  lo = {-h, -h, -h};
-  hi = {q.n()[0] + h, q.n()[1] + h, q.n()[2] + h};
-  lo[a] = s == 0 ? -m : n - 1 + m;
-  hi[a] = lo[a] + 1;
-  mirror = s == 0 ? m - 1 : n - m;  // the interior cell mirrored into this ghost
+  for (int m = 1; m <= h; ++m) {
+    Index3 lo{-h, -h, -h}, hi{q.n()[0] + h, q.n()[1] + h, q.n()[2] + h};
+    lo[a] = s == 0 ? -m : n - 1 + m;
+    hi[a] = lo[a] + 1;
+    const int mirror = s == 0 ? m - 1 : n - m;
+    const std::ptrdiff_t shift = static_cast<std::ptrdiff_t>(mirror - lo[a]) * q.stride(a);
+    for_each(q, lo, hi,
+             [&](int i, int j, int k, std::ptrdiff_t c) { q[c] = value(q[c + shift], i, j, k); });
+  }
 }
 
 }  // namespace
 
-int vertical_axis(const Params& p) {
-  int v = 2;
-  for (int a = 0; a < 3; ++a)
-    if (std::fabs(p.gravity[a]) > std::fabs(p.gravity[v])) v = a;
-  return v;
-}
-
 double inflow_wet_fraction(const BlockGeometry& g, const Params& p, int face, int i, int j, int k) {
   const BoundaryFace& b = p.boundary[face];
-  const int v = vertical_axis(p);
+  const int v = p.vertical_axis();
   if (b.depth <= 0 || v == face / 2) return 1.0;
   const int idx[3] = {i, j, k};
   const double h = g.grid.spacing[v];
@@ -39,7 +39,7 @@ double inflow_wet_fraction(const BlockGeometry& g, const Params& p, int face, in
 double inflow_speed(const BlockGeometry& g, const Params& p, int face) {
   const BoundaryFace& b = p.boundary[face];
   if (b.discharge <= 0) return b.inflow_velocity;
-  const int a = face / 2, v = vertical_axis(p);
+  const int a = face / 2, v = p.vertical_axis();
   double area = 1;
   for (int t = 0; t < 3; ++t)
     if (t != a) area *= (t == v && b.depth > 0) ? b.depth : g.grid.upper(t) - g.grid.lower[t];
@@ -82,21 +82,11 @@ void normal_velocity(const BlockGeometry& g, const Params& p, int a, int s, Fiel
 void tangential_velocity(const Params& p, int a, int s, int t, Field& ut) {
   const BoundaryFace& b = p.boundary[face_id(a, s)];
   const double uw = b.kind == BoundaryKind::wall ? b.wall_velocity[t] : 0.0;
-  for (int m = 1; m <= ut.halo(); ++m) {
-    Index3 lo, hi;
-    int mirror = 0;
-    layer(ut, a, s, m, lo, hi, mirror);
-    const std::ptrdiff_t shift = static_cast<std::ptrdiff_t>(mirror - lo[a]) * ut.stride(a);
-    for_each(ut, lo, hi, [&](int, int, int, std::ptrdiff_t c) {
-      const double v = ut[c + shift];
-      if (b.kind == BoundaryKind::wall)
-        ut[c] = 2.0 * uw - v;  // no slip
-      else if (b.kind == BoundaryKind::inflow)
-        ut[c] = -v;  // no tangential inflow
-      else
-        ut[c] = v;  // zero shear / gradient
-    });
-  }
+  fill_ghost_layers(ut, a, s, [&](double v, int, int, int) {
+    if (b.kind == BoundaryKind::wall) return 2.0 * uw - v;  // no slip
+    if (b.kind == BoundaryKind::inflow) return -v;          // no tangential inflow
+    return v;                                               // zero shear / gradient
+  });
 }
 
 }  // namespace
@@ -118,15 +108,9 @@ void apply_scalar(const BlockGeometry& g, const Params& p, Field& q, bool water)
       if (!g.physical[a][s]) continue;
       const int face = face_id(a, s);
       const bool inflow = water && p.boundary[face].kind == BoundaryKind::inflow;
-      for (int m = 1; m <= q.halo(); ++m) {
-        Index3 lo, hi;
-        int mirror = 0;
-        layer(q, a, s, m, lo, hi, mirror);
-        const std::ptrdiff_t shift = static_cast<std::ptrdiff_t>(mirror - lo[a]) * q.stride(a);
-        for_each(q, lo, hi, [&](int i, int j, int k, std::ptrdiff_t c) {
-          q[c] = inflow ? inflow_wet_fraction(g, p, face, i, j, k) : q[c + shift];
-        });
-      }
+      fill_ghost_layers(q, a, s, [&](double v, int i, int j, int k) {
+        return inflow ? inflow_wet_fraction(g, p, face, i, j, k) : v;
+      });
     }
 }
 
@@ -135,15 +119,7 @@ void apply_pressure(const BlockGeometry& g, const Params& p, Field& phi) {
     for (int s = 0; s < 2; ++s) {
       if (!g.physical[a][s]) continue;
       const bool dirichlet = p.boundary[face_id(a, s)].kind == BoundaryKind::atmosphere;
-      for (int m = 1; m <= phi.halo(); ++m) {
-        Index3 lo, hi;
-        int mirror = 0;
-        layer(phi, a, s, m, lo, hi, mirror);
-        const std::ptrdiff_t shift = static_cast<std::ptrdiff_t>(mirror - lo[a]) * phi.stride(a);
-        for_each(phi, lo, hi, [&](int, int, int, std::ptrdiff_t c) {
-          phi[c] = dirichlet ? -phi[c + shift] : phi[c + shift];
-        });
-      }
+      fill_ghost_layers(phi, a, s, [&](double v, int, int, int) { return dirichlet ? -v : v; });
     }
 }
 

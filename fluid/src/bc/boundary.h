@@ -32,7 +32,4 @@ void apply_scalar(const BlockGeometry& g, const Params& p, Field& q, bool water 
 // phi ghosts for the gradient correction: mirror on Neumann faces, -phi on atmosphere faces.
 void apply_pressure(const BlockGeometry& g, const Params& p, Field& phi);
 
-// Vertical axis: the axis of gravity's largest component (z when gravity is zero).
-int vertical_axis(const Params& p);
-
 }  // namespace movbed::fluid::bc

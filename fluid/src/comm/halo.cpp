@@ -50,7 +50,7 @@ void HaloExchange::exchange_axis(Field& f, int axis, CommCounter& counter) {
   Index3 lo{-h, -h, -h}, hi{f.n()[0] + h, f.n()[1] + h, f.n()[2] + h};
   if (neighbour_[axis][0] == rank_ && neighbour_[axis][1] == rank_) {
     // NOTE: a periodic axis one cell wide is inactive: no stencil reaches along it, so its
-    // ghosts are not filled (they cost 6 % of a quasi-2-D dam break)
+    // ghosts are not filled (in quasi-2-D cases they are the bulk of the halo traffic)
     if (n == 1) return;
     // periodic with one block: copy the images in place (also right when n < h)
     const std::ptrdiff_t s = f.stride(axis);

@@ -2,6 +2,7 @@
 // block as a hyperslab of a global (nz, ny, nx) dataset, collectively.
 #include <hdf5.h>
 
+#include <array>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -94,6 +95,17 @@ void attribute(const File& file, const char* name, double* value, bool write) {
   H5Aclose(attr);
 }
 
+// The fields of a restart file, the three staggered velocities first.
+std::array<std::pair<const char*, Field*>, 7> restart_fields(State& s) {
+  return {{{"u_x", &s.u[0]},
+           {"u_y", &s.u[1]},
+           {"u_z", &s.u[2]},
+           {"p", &s.p},
+           {"f", &s.f},
+           {"alpha_s", &s.alpha_s},
+           {"nu_t", &s.nu_t}}};
+}
+
 std::vector<double> gather(const BlockGeometry& g, const Field& q, int face_axis = -1) {
   std::vector<double> out;
   out.reserve(static_cast<std::size_t>(g.block.count()));
@@ -176,9 +188,7 @@ void write_restart(const std::string& path, Solver& solver) {
   const BlockGeometry& g = solver.geometry();
   State& s = solver.state();
   File file(path, solver.comm().comm(), true);
-  const std::pair<const char*, Field*> fields[7] = {
-      {"u_x", &s.u[0]}, {"u_y", &s.u[1]},        {"u_z", &s.u[2]}, {"p", &s.p},
-      {"f", &s.f},      {"alpha_s", &s.alpha_s}, {"nu_t", &s.nu_t}};
+  const auto fields = restart_fields(s);
   for (int q = 0; q < 7; ++q) {  // the velocities with the domain's last face (open faces)
     const int axis = q < 3 ? q : -1;
     std::vector<double> data = gather(g, *fields[q].second, axis);
@@ -214,9 +224,7 @@ void read_restart(const std::string& path, Solver& solver) {
                                std::to_string(g.grid.cells[0]) + " x " +
                                std::to_string(g.grid.cells[1]) + " x " +
                                std::to_string(g.grid.cells[2]));
-  const std::pair<const char*, Field*> fields[7] = {
-      {"u_x", &s.u[0]}, {"u_y", &s.u[1]},        {"u_z", &s.u[2]}, {"p", &s.p},
-      {"f", &s.f},      {"alpha_s", &s.alpha_s}, {"nu_t", &s.nu_t}};
+  const auto fields = restart_fields(s);
   for (int q = 0; q < 7; ++q) {
     const int axis = q < 3 ? q : -1;
     const Index3 hi = extent(g, axis);

@@ -240,8 +240,8 @@ StepReport Solver::step(double dt) {
     times_.momentum +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     // NOTE: the first two stages only feed the next right-hand side, the last one sets div u;
-    // a looser stage_tolerance (1e-4) changes Taylor-Green errors in the fourth digit and
-    // saves about 20 % of a dam break.
+    // a looser stage_tolerance (1e-4) leaves the Taylor-Green errors of fluid.taylor_green
+    // unchanged to three digits and saves pressure iterations.
     const double tol =
         s < 2 ? std::max(params_.tolerance, params_.stage_tolerance) : params_.tolerance;
     const SolveStats stats = project(u, kNew[s] * dt, tol);
@@ -260,9 +260,9 @@ StepReport Solver::step(double dt) {
   return report;
 }
 
-StepReport Solver::advance_to(double t_end) {
+StepReport Solver::advance_to(double t_end, const std::function<void(const StepReport&)>& on_step) {
   StepReport last;
-  while (state_.time < t_end * (1.0 - 1e-14)) {
+  while (state_.time < t_end - 1e-12 * std::fabs(t_end)) {
     double dt = stable_dt();
     const double left = t_end - state_.time;
     if (dt >= left)
@@ -270,6 +270,7 @@ StepReport Solver::advance_to(double t_end) {
     else if (dt > 0.5 * left)
       dt = 0.5 * left;  // avoid a sliver of a last step
     last = step(dt);
+    if (on_step) on_step(last);
   }
   return last;
 }

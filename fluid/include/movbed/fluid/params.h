@@ -63,6 +63,9 @@ struct Params {
   bool periodic(int axis) const {
     return boundary[face_id(axis, 0)].kind == BoundaryKind::periodic;
   }
+  // The axis of gravity's largest component (z when gravity is zero): inflow depths are
+  // measured along it.
+  int vertical_axis() const;
 };
 
 }  // namespace movbed::fluid

@@ -18,6 +18,7 @@
 
 #include <mpi.h>
 
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -74,8 +75,10 @@ class Solver {
   // 1.2 times the previous stable step). Remembers the result for the growth limit.
   double stable_dt();
   StepReport step(double dt);
-  // Steps until time t_end (the last step shortened to land on it); returns the last report.
-  StepReport advance_to(double t_end);
+  // Steps until time t_end (the last step shortened to land on it), calling on_step (if set)
+  // after every step; returns the last report.
+  StepReport advance_to(double t_end,
+                        const std::function<void(const StepReport&)>& on_step = nullptr);
 
   double water_volume();  // m^3, global
   const StageTimes& times() const { return times_; }
