@@ -76,5 +76,7 @@ add_subdirectory(regression)
 movbed_add_gtest(fluid.taylor_green SOURCES verification/test_taylor_green.cpp LIBS movbed::fluid)
 movbed_add_gtest(fluid.poisson_mms SOURCES verification/test_poisson_mms.cpp LIBS movbed::fluid)
 movbed_add_gtest(fluid.still_water SOURCES verification/test_still_water.cpp LIBS movbed::fluid)
+movbed_add_gtest(fluid.periodic_axes SOURCES verification/test_periodic_axes.cpp
+  LIBS movbed::fluid)
 movbed_add_gtest(fluid.stops SOURCES unit/test_fluid_stops.cpp LIBS movbed::fluid)
 movbed_add_gtest(fluid.boundaries SOURCES unit/test_fluid_boundaries.cpp LIBS movbed::fluid)

@@ -8,6 +8,8 @@
 namespace movbed::fluid {
 namespace {
 
+constexpr double kMaxGravity = 1e6;  // m/s^2, 1e5 g: beyond any centrifuge
+
 void require(bool ok, const std::string& keyword, const std::string& what, double value) {
   if (ok) return;
   std::ostringstream s;
@@ -38,6 +40,9 @@ void Params::check() const {
   require(solid.mu >= 0, "mu_solid", "viscosity must be >= 0 Pa s", solid.mu);
   require(cfl > 0 && cfl <= 1, "cfl", "Courant number must be in (0, 1]", cfl);
   require(dt_max > 0, "dt_max", "must be > 0 s", dt_max);
+  require(dt_min >= 0 && dt_min < dt_max, "dt_min", "must be >= 0 s and below dt_max", dt_min);
+  for (double g : gravity)
+    require(std::fabs(g) <= kMaxGravity, "gravity", "each component must be within +-1e6 m/s^2", g);
   require(tolerance > 0 && tolerance < 1, "tolerance", "must be in (0, 1)", tolerance);
   require(stage_tolerance > 0 && stage_tolerance < 1, "stage_tolerance", "must be in (0, 1)",
           stage_tolerance);

@@ -206,6 +206,8 @@ movbed_add_test(NAME fluid.cavity_re1000 NP 1 LABELS long TIMEOUT 3600
 movbed_add_test(NAME fluid.dam_break NP 1 LABELS quick TIMEOUT 1200
   DRIVER ${_fluid} dam_break --cells 144 --time 0.26 --cfl 0.5 --limit 0.05 --volume 1e-10
          --vof thinc donor)
+movbed_add_test(NAME fluid.water_balance NP 1 2 LABELS quick
+  DRIVER ${_fluid} balance --np @NP@ --cells 32 --time 2 --limit 1e-10 --vof thinc donor)
 movbed_add_test(NAME fluid.reference_dam_break NP 1 2 LABELS quick
   DRIVER ${_fluid} reference --np @NP@ --cells 48 --time 0.26 --limit 1e-6 --vof thinc donor)
 movbed_add_test(NAME fluid.decompose NP 2 LABELS quick
@@ -226,6 +228,15 @@ function(movbed_fluid_error name fix_args expect)
            --expect "${expect}"
            -- $<TARGET_FILE:movbed> -in in.bad)
 endfunction()
+movbed_add_test(NAME fluid.blowup_stops NP 1 2 LABELS quick
+  DRIVER ${_check} --copy ${_inputs} --rc nonzero
+    --expect "the time step collapsed to [0-9.e+-]+ s before step [0-9]+ .*dt_min [0-9.e+-]+ s, 1e-6 of the first step.: advective rate [0-9.e+-]+ 1/s in cell .*field u: the flow is blowing up"
+    --reject "pressure solve"
+    -- ${MPIEXEC_EXECUTABLE} -np @NP@ $<TARGET_FILE:movbed> -in in.fluid_blowup -log none)
+movbed_fluid_error(gravity "cells 8 8 8 gravity 0 0 -1e12"
+  "gravity: each component must be within .-1e6 m/s.2, got -1e.12")
+movbed_fluid_error(dt_min "cells 8 8 8 dt_max 0.1 dt_min 0.2"
+  "dt_min: must be >= 0 s and below dt_max, got 0.2")
 movbed_fluid_error(keyword "cells 8 8 8 colour blue"
   "unknown keyword .colour. .allowed: every, cells")
 movbed_fluid_error(density "cells 8 8 8 rho_water -1"

@@ -13,6 +13,11 @@
               scheme: mean front deviation (T offset 0.175, the usual gate-removal time) <=
               --limit for every scheme, reported side by side; water volume conserved to
               --volume relative (closed tank, open top never reached).
+  balance     cases/dam_break at --cells N for --time T long enough that the run-up reaches the
+              open top (issue 11: water came back in through it): what enters through the
+              atmosphere face is air (inflow exactly 0), the water volume never exceeds the
+              initial one, and volume - (initial + inflow - outflow) stays within --limit of
+              the initial volume (round-off), for each --vof scheme at --np ranks.
   decompose   tests/regression/inputs/in.fluid_box3d on processor grids --grids "1 1 1" ...:
               every field equal to the first grid's within --limit (pressure tolerance 1e-12 in all
               stages), velocities relative to the largest speed, p to the largest |p|.
@@ -101,9 +106,37 @@ def cavity(args):
     return bad
 
 
+def water_summary(log):
+    """The last water summary line of fix movbed/fluid: volume, initial, inflow, outflow and
+    the relative balance error."""
+    m = re.findall(r"water volume (\S+) m\^3, at setup (\S+) m\^3, inflow (\S+) m\^3, outflow "
+                   r"(\S+) m\^3, balance error \S+ m\^3 \(relative (\S+)\)", log)
+    if not m:
+        raise SystemExit("FAIL: no water summary line in the output")
+    return [float(x) for x in m[-1]]
+
+
 def volume_change(log):
-    m = re.findall(r"water volume \S+ m\^3, at setup \S+ m\^3, relative change (\S+)", log)
-    return abs(float(m[-1])) if m else float("nan")
+    v, v0, _, _, _ = water_summary(log)
+    return abs(v - v0) / v0
+
+
+def balance(args):
+    bad = False
+    for vof in args.vof:
+        work = os.path.join(args.work, "balance_%s_n%d" % (vof, args.cells[0]))
+        out = run(args, os.path.join(ROOT, "cases", "dam_break", "in.dam_break"), args.np,
+                  {"N": args.cells[0], "vof": vof, "T": args.time, "out": "dam"}, work)
+        v, v0, q_in, q_out, rel = water_summary(out)
+        print("%s, %d ranks, %g s: water %.9g m^3 of %.9g, inflow %.3g, outflow %.3g m^3, "
+              "balance error %.2e" % (vof, args.np, args.time, v, v0, q_in, q_out, rel))
+        bad |= fail_if(q_in != 0.0, "%s: no water enters through the atmosphere face (%.3g m^3)"
+                       % (vof, q_in))
+        bad |= fail_if(not v <= v0 * (1 + args.limit), "%s: the water volume does not grow "
+                       "(%.3e relative)" % (vof, (v - v0) / v0))
+        bad |= fail_if(not abs(rel) <= args.limit, "%s: water balance error %.2e (limit %.0e)"
+                       % (vof, rel, args.limit))
+    return bad
 
 
 def dam_break(args):
@@ -213,7 +246,8 @@ def restart(args):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("case", choices=["cavity", "dam_break", "reference", "decompose", "restart"])
+    ap.add_argument("case", choices=["cavity", "dam_break", "balance", "reference", "decompose",
+                                     "restart"])
     ap.add_argument("--regenerate", action="store_true", help="reference: rewrite the files")
     ap.add_argument("--movbed", required=True)
     ap.add_argument("--mpiexec", default="mpiexec")
@@ -231,7 +265,7 @@ def main():
     ap.add_argument("--grids", nargs="+", default=["1 1 1", "2 1 1", "1 2 1"])
     args = ap.parse_args()
     args.work = os.path.abspath(args.work)
-    cases = {"cavity": cavity, "dam_break": dam_break, "reference": reference,
+    cases = {"cavity": cavity, "dam_break": dam_break, "balance": balance, "reference": reference,
              "decompose": decompose, "restart": restart}
     bad = cases[args.case](args)
     sys.exit(1 if bad else 0)

@@ -24,7 +24,7 @@ FixMovbedFluid::FixMovbedFluid(LAMMPS* instance, int narg, char** arg) : Fix(ins
     error->all(FLERR, (std::string("Illegal fix movbed/fluid command: ") + e.what()).c_str());
   }
   vector_flag = 1;
-  size_vector = 6;
+  size_vector = 9;
   global_freq = nevery;
   extvector = 0;
 }
@@ -140,10 +140,11 @@ void FixMovbedFluid::setup(int /*vflag*/) {
     char line[512];
     std::snprintf(line, sizeof line,
                   "fix movbed/fluid: %d x %d x %d cells of %g x %g x %g m, %d x %d x %d blocks, "
-                  "every %d DEM steps, water %.6g m^3%s\n",
+                  "every %d DEM steps, water %.6g m^3%s; pressure: %s\n",
                   g.cells[0], g.cells[1], g.cells[2], g.spacing[0], g.spacing[1], g.spacing[2],
                   comm->procgrid[0], comm->procgrid[1], comm->procgrid[2], nevery, water_volume_0_,
-                  settings_.read_restart.empty() ? "" : " (from restart)");
+                  settings_.read_restart.empty() ? "" : " (from restart)",
+                  solver_->pressure().description());
     if (screen) std::fputs(line, screen);
     if (logfile) std::fputs(line, logfile);
   }
@@ -197,10 +198,9 @@ void FixMovbedFluid::progress_line(const fluid::StepReport& r) {
   char line[512];
   std::snprintf(line, sizeof line,
                 "fluid step %lld t %.6g s dt %.3g s CFL %.3f p-iter %d res %.1e water %.8g m^3 "
-                "(dV/V0 %+.1e) %.3g ms/step ETA %.0f s\n",
+                "(balance %+.1e) %.3g ms/step ETA %.0f s\n",
                 static_cast<long long>(st.step), st.time, r.dt, r.courant, r.iterations, r.residual,
-                water_volume_,
-                water_volume_0_ > 0 ? (water_volume_ - water_volume_0_) / water_volume_0_ : 0.0,
+                water_volume_, relative_balance(),
                 1e3 * wall_in_fluid_ / std::max<std::int64_t>(steps_timed_, 1), eta);
   if (screen) std::fputs(line, screen);
   if (logfile) std::fputs(line, logfile);
@@ -251,13 +251,21 @@ void FixMovbedFluid::post_run() {
                 static_cast<long long>(messages), bytes / 1e6);
   if (screen) std::fputs(line, screen);
   if (logfile) std::fputs(line, logfile);
+  const fluid::WaterBudget& b = solver_->water_budget();
   std::snprintf(line, sizeof line,
-                "fix movbed/fluid: water volume %.15g m^3, at setup %.15g m^3, relative change "
-                "%.3e\n",
-                water_volume_, water_volume_0_,
-                water_volume_0_ > 0 ? (water_volume_ - water_volume_0_) / water_volume_0_ : 0.0);
+                "fix movbed/fluid: water volume %.15g m^3, at setup %.15g m^3, inflow %.6g m^3, "
+                "outflow %.6g m^3, balance error %.3e m^3 (relative %.3e)\n",
+                water_volume_, b.initial, b.inflow, b.outflow, water_volume_ - b.expected(),
+                relative_balance());
   if (screen) std::fputs(line, screen);
   if (logfile) std::fputs(line, logfile);
+}
+
+// Water volume minus its budget (initial + inflow - outflow), relative to the largest of them.
+double FixMovbedFluid::relative_balance() const {
+  const fluid::WaterBudget& b = solver_->water_budget();
+  const double scale = std::max({b.initial, b.inflow, b.outflow});
+  return scale > 0 ? (water_volume_ - b.expected()) / scale : 0.0;
 }
 
 double FixMovbedFluid::compute_vector(int i) {
@@ -274,6 +282,12 @@ double FixMovbedFluid::compute_vector(int i) {
       return last_.residual;
     case 5:
       return water_volume_;
+    case 6:
+      return solver_ ? solver_->water_budget().inflow : 0.0;
+    case 7:
+      return solver_ ? solver_->water_budget().outflow : 0.0;
+    case 8:
+      return solver_ ? water_volume_ - solver_->water_budget().expected() : 0.0;
     default:
       return 0.0;
   }

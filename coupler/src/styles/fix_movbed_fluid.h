@@ -55,12 +55,13 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   void advance_interval();
   void write_output();
   void progress_line(const fluid::StepReport& report);
+  double relative_balance() const;
   [[noreturn]] void fail(const std::string& message);
 
   FluidFixSettings settings_;
   std::unique_ptr<fluid::Solver> solver_;
   fluid::StepReport last_{};
-  double water_volume_0_ = 0, water_volume_ = 0;
+  double water_volume_0_ = 0, water_volume_ = 0;  // m^3, at setup and now
   std::vector<std::pair<std::string, double>> outputs_;
   std::chrono::steady_clock::time_point wall_start_{};
   double wall_in_fluid_ = 0;  // s spent in the fluid since the fix was set up

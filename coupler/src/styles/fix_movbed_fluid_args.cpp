@@ -167,6 +167,8 @@ bool parse_numerics_and_output(const std::string& key, Reader& r, FluidFixSettin
     p.cfl = r.number(key);
   else if (key == "dt_max")
     p.dt_max = r.number(key);
+  else if (key == "dt_min")
+    p.dt_min = r.number(key);
   else if (key == "tolerance")
     p.tolerance = r.number(key);
   else if (key == "stage_tolerance")
@@ -204,7 +206,8 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
           "unknown keyword '" + key +
           "' (allowed: every, cells, dx, water, rho_water, mu_water, rho_air, mu_air, rho_solid, "
           "mu_solid, gravity, boundary, vof, thinc_beta, les, cs, van_driest, momentum, cfl, "
-          "dt_max, tolerance, stage_tolerance, max_iterations, preconditioner, output, restart, "
+          "dt_max, dt_min, tolerance, stage_tolerance, max_iterations, preconditioner, output, "
+          "restart, "
           "read_restart, progress)");
   }
   for (const auto& [key, n] : {std::pair<const char*, int>{"output", s.output_every},

@@ -102,14 +102,16 @@ void apply_velocity(const BlockGeometry& g, const Params& p, std::array<Field, 3
     }
 }
 
-void apply_scalar(const BlockGeometry& g, const Params& p, Field& q, bool water) {
+void apply_scalar(const BlockGeometry& g, const Params& p, Field& q, ScalarGhosts kind) {
   for (int a = 0; a < 3; ++a)
     for (int s = 0; s < 2; ++s) {
       if (!g.physical[a][s]) continue;
       const int face = face_id(a, s);
-      const bool inflow = water && p.boundary[face].kind == BoundaryKind::inflow;
+      const BoundaryKind b = p.boundary[face].kind;
+      const bool inflow = kind != ScalarGhosts::mirror && b == BoundaryKind::inflow;
+      const bool air = kind == ScalarGhosts::transport && b == BoundaryKind::atmosphere;
       fill_ghost_layers(q, a, s, [&](double v, int i, int j, int k) {
-        return inflow ? inflow_wet_fraction(g, p, face, i, j, k) : v;
+        return inflow ? inflow_wet_fraction(g, p, face, i, j, k) : air ? 0.0 : v;
       });
     }
 }

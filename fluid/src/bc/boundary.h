@@ -6,7 +6,8 @@
 //               tangential 0, f = 1 below the inflow depth
 //   outflow     zero normal gradient of u and f (the solver rescales u_n to balance inflow
 //               when there is no atmosphere face)
-//   atmosphere  zero gradient of u and f; phi = 0 on the face in the pressure solve
+//   atmosphere  zero gradient of u; phi = 0 on the face in the pressure solve; f: zero gradient
+//               for the mixture, air (f = 0) for the VOF fluxes, so what enters is air
 #pragma once
 
 #include <array>
@@ -26,9 +27,14 @@ double inflow_speed(const BlockGeometry& g, const Params& p, int face);
 // kept (the projection made it consistent with div u = 0); only the ghosts beyond are filled.
 void apply_velocity(const BlockGeometry& g, const Params& p, std::array<Field, 3>& u,
                     bool projected = false);
-// Zero-gradient mirror of a cell field on every physical face; with `water` the inflow faces
-// get the inflow's wetted fraction instead.
-void apply_scalar(const BlockGeometry& g, const Params& p, Field& q, bool water = false);
+// Which ghost values a cell field gets on the physical faces.
+enum class ScalarGhosts {
+  mirror,    // zero gradient on every face (nu_t, alpha_s)
+  water,     // f for the mixture: inflow faces the inflow's wetted fraction, else mirror
+  transport  // f for the VOF fluxes: as `water`, but air (0) beyond atmosphere faces
+};
+void apply_scalar(const BlockGeometry& g, const Params& p, Field& q,
+                  ScalarGhosts kind = ScalarGhosts::mirror);
 // phi ghosts for the gradient correction: mirror on Neumann faces, -phi on atmosphere faces.
 void apply_pressure(const BlockGeometry& g, const Params& p, Field& phi);
 

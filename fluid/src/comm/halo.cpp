@@ -117,6 +117,10 @@ std::int64_t HaloExchange::sum(std::int64_t x) const {
   return r;
 }
 
+void HaloExchange::sum(double* values, int n) const {
+  MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_SUM, cart_);
+}
+
 std::string HaloExchange::broadcast(const std::string& text, int root) const {
   int length = static_cast<int>(text.size());
   MPI_Bcast(&length, 1, MPI_INT, root, cart_);

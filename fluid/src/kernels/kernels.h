@@ -51,13 +51,24 @@ double advective_rate(const BlockGeometry& g, const Vec& u, Index3* where = null
 double viscous_rate(const BlockGeometry& g, const Field& mu_eff, const Field& rho);
 double max_axis_courant(const BlockGeometry& g, const Vec& u, double dt);
 
+// Water volumes (cell units) of one VOF sweep: clipped to keep f bounded, and crossing the
+// block's physical boundary faces into and out of the domain.
+struct VofVolumes {
+  double clipped = 0, inflow = 0, outflow = 0;
+  VofVolumes& operator+=(const VofVolumes& o) {
+    clipped += o.clipped, inflow += o.inflow, outflow += o.outflow;
+    return *this;
+  }
+};
+
 // One directional VOF sweep along axis a over owned cells (Weymouth & Yue 2010 split form):
 //   f_new = f - (F_{i+1/2} - F_{i-1/2}) + f_c (C_{i+1/2} - C_{i-1/2}),   C = u_a dt / h_a,
 // F the volume (in cell units) crossing a face: donor-cell upwind f_D C, or THINC/WLIC
 // (Xiao et al. 2005, Yokoi 2007). f_c = 1 where f > (1 - alpha_s)/2 at the start of the step.
-// f is bounded by [0, 1 - alpha_s]; the clipped volume (cell units) is returned.
-double vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta_thinc, int a,
-                 const Field& u_a, double dt, const Field& alpha_s, const Field& f_c, Field& f,
-                 Field& scratch);
+// f is bounded by [0, 1 - alpha_s]. Precondition: ghosts of f filled for transport (what
+// enters through a physical face is its ghost's water).
+VofVolumes vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta_thinc, int a,
+                     const Field& u_a, double dt, const Field& alpha_s, const Field& f_c, Field& f,
+                     Field& scratch);
 
 }  // namespace movbed::fluid::kernels

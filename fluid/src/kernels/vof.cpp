@@ -63,8 +63,8 @@ inline double face_flux(const BlockGeometry& g, VofScheme scheme, double beta, i
 
 }  // namespace
 
-double vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta, int a, const Field& u_a,
-                 double dt, const Field& alpha_s, const Field& f_c, Field& f, Field& flux) {
+VofVolumes vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta, int a, const Field& u_a,
+                     double dt, const Field& alpha_s, const Field& f_c, Field& f, Field& flux) {
   const std::ptrdiff_t sa = f.stride(a);
   const double dt_h = dt / g.grid.spacing[a];
   Index3 hi = g.n;
@@ -72,16 +72,27 @@ double vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta, int a, c
   for_each(f, {0, 0, 0}, hi, [&](int, int, int, std::ptrdiff_t c) {
     flux[c] = face_flux(g, scheme, beta, a, c, u_a[c] * dt_h, alpha_s, f);
   });
-  double clipped = 0;
+  VofVolumes volumes;
+  // fluxes through the physical faces (positive along +a): into or out of the domain
+  for (int s = 0; s < 2; ++s) {
+    if (!g.physical[a][s]) continue;
+    Index3 lo{0, 0, 0}, top = g.n;
+    lo[a] = s == 0 ? 0 : g.n[a];
+    top[a] = lo[a] + 1;
+    for_each(f, lo, top, [&](int, int, int, std::ptrdiff_t c) {
+      const double in = s == 0 ? flux[c] : -flux[c];
+      (in > 0 ? volumes.inflow : volumes.outflow) += std::fabs(in);
+    });
+  }
   for_each(f, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) {
     const double dilation = f_c[c] * (u_a[c + sa] - u_a[c]) * dt_h;
     double value = f[c] - (flux[c + sa] - flux[c]) + dilation;
     const double cap = 1.0 - alpha_s[c];
     const double bounded = std::clamp(value, 0.0, cap);
-    clipped += std::fabs(bounded - value);
+    volumes.clipped += std::fabs(bounded - value);
     f[c] = bounded;
   });
-  return clipped;
+  return volumes;
 }
 
 }  // namespace movbed::fluid::kernels

@@ -53,7 +53,7 @@ PressureSolver::PressureSolver(MPI_Comm cart, const Grid& grid, const Block& blo
     m.lower[a] = block.lo[a];
     m.upper[a] = block.hi[a] - 1;
     // NOTE: a periodic axis one cell wide has no coupling at all (quasi-2-D cases).
-    if (params.periodic(a) && grid.cells[a] > 1) periodic[a] = grid.cells[a];
+    if (params.periodic(a) && grid.cells[a] > 1) periodic[a] = grid.cells[a], jacobi_ = true;
     for (int s = 0; s < 2; ++s)
       if (params.boundary[face_id(a, s)].kind == BoundaryKind::atmosphere) singular_ = false;
   }
@@ -141,7 +141,11 @@ void PressureSolver::create_solver() {
     HYPRE_StructPFMGSetMaxIter(m.pre, 1);
     HYPRE_StructPFMGSetTol(m.pre, 0.0);
     HYPRE_StructPFMGSetZeroGuess(m.pre);
-    HYPRE_StructPFMGSetRelaxType(m.pre, 2);  // symmetric red-black Gauss-Seidel (keeps PCG SPD)
+    // NOTE: symmetric red-black Gauss-Seidel (2) keeps PCG SPD, but on a periodic axis that
+    // PFMG coarsens to 1, 2 or 4 cells the red-black colouring couples a cell to itself and
+    // PCG stalls (tests fluid.periodic_axes); weighted Jacobi (1) converges there in as many
+    // iterations and costs about 1.4x per iteration, so it is used only with a periodic axis.
+    HYPRE_StructPFMGSetRelaxType(m.pre, jacobi_ ? 1 : 2);
     HYPRE_StructPFMGSetNumPreRelax(m.pre, 1);
     HYPRE_StructPFMGSetNumPostRelax(m.pre, 1);
     HYPRE_StructPCGSetPrecond(m.pcg, HYPRE_StructPFMGSolve, HYPRE_StructPFMGSetup, m.pre);
@@ -156,6 +160,12 @@ void PressureSolver::create_solver() {
     HYPRE_StructPCGSetPrecond(m.pcg, HYPRE_StructSMGSolve, HYPRE_StructSMGSetup, m.pre);
   }
   HYPRE_StructPCGSetup(m.pcg, m.A, m.b, m.x);
+}
+
+const char* PressureSolver::description() const {
+  if (impl_->params.preconditioner == Preconditioner::smg) return "PCG + SMG";
+  return jacobi_ ? "PCG + PFMG (weighted Jacobi relaxation: a periodic axis breaks red-black)"
+                 : "PCG + PFMG (red-black Gauss-Seidel relaxation)";
 }
 
 void PressureSolver::set_coefficients(const std::array<Field, 3>& beta) {

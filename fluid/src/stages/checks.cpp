@@ -1,5 +1,6 @@
-// Stage 6 of the step (stop with step, cell and field on NaN or a Courant explosion) and the
-// outflow balance of the boundary conditions.
+// Stage 6 of the step (stop with step, cell and field on NaN, a Courant explosion, a water
+// volume that leaves its budget, a collapsing time step, a non-finite pressure right-hand side)
+// and the outflow balance of the boundary conditions.
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -9,6 +10,14 @@
 #include "movbed/fluid/solver.h"
 
 namespace movbed::fluid {
+namespace {
+
+// Relative departure of the water volume from its budget that stops the run: far above
+// round-off and the divergence left by the pressure tolerance over millions of steps, far
+// below any water that a boundary or an unbounded sweep creates.
+constexpr double kBalanceTolerance = 1e-6;
+
+}  // namespace
 
 bool Solver::find_non_finite(int fields, const char* when, std::ostringstream& message) {
   static const char* const kNames[5] = {"u_x", "u_y", "u_z", "p", "f"};
@@ -43,24 +52,42 @@ void Solver::check_pressure(const SolveStats& stats) {
   std::ostringstream message;
   message << "fluid: the pressure solve of step " << state_.step + 1 << " stopped at relative "
           << "residual " << stats.residual << " after " << stats.iterations
-          << " iterations (tolerance " << params_.tolerance << "); raise max_iterations or "
-          << "tolerance, or lower cfl";
+          << " iterations (tolerance " << params_.tolerance << ", dt " << dt_previous_
+          << " s, largest advective rate "
+          << halo_->max(kernels::advective_rate(geometry_, state_.u)) << " 1/s); raise "
+          << "max_iterations or tolerance, or lower cfl";
   throw FluidError(message.str());
 }
 
-void Solver::check_state(double dt) {
+void Solver::check_divergence(const Field& div) {
+  std::ostringstream message;
+  bool bad = false;
+  for_each(div, {0, 0, 0}, geometry_.n, [&](int i, int j, int k, std::ptrdiff_t c) {
+    if (bad || std::isfinite(div[c])) return;
+    const Real3 x = geometry_.centre(i, j, k);
+    message << "fluid: non-finite right-hand side of the pressure solve (div u* = " << div[c]
+            << ") in step " << state_.step + 1 << " (t = " << state_.time << " s) in cell ("
+            << geometry_.block.lo[0] + i << ", " << geometry_.block.lo[1] + j << ", "
+            << geometry_.block.lo[2] + k << ") at (" << x[0] << ", " << x[1] << ", " << x[2]
+            << ") m, field u: the velocity overflowed; the flow is blowing up";
+    bad = true;
+  });
+  stop_if(bad, message);
+}
+
+void Solver::check_state(StepReport& report) {
   std::ostringstream message;
   bool bad = find_non_finite(5, "at the end of", message);
   if (!bad) {
     Index3 where{};
-    const double courant = dt * kernels::advective_rate(geometry_, state_.u, &where);
+    const double courant = report.dt * kernels::advective_rate(geometry_, state_.u, &where);
     // NOTE: the step was taken at Courant number cfl with u^n; an explosion is u growing so
     // fast that the same step would now exceed twice that (and 1).
     const double limit = std::max(1.0, 2.0 * params_.cfl);
     if (!(courant <= limit)) {
       const Real3 x = geometry_.centre(where[0], where[1], where[2]);
       message << "fluid: Courant number " << courant << " > " << limit << " after step "
-              << state_.step << " (dt = " << dt << " s) in cell ("
+              << state_.step << " (dt = " << report.dt << " s) in cell ("
               << geometry_.block.lo[0] + where[0] << ", " << geometry_.block.lo[1] + where[1]
               << ", " << geometry_.block.lo[2] + where[2] << ") at (" << x[0] << ", " << x[1]
               << ", " << x[2] << ") m, field u: the flow is blowing up; lower cfl or dt_max";
@@ -68,6 +95,22 @@ void Solver::check_state(double dt) {
     }
   }
   stop_if(bad, message);
+  if (params_.vof == VofScheme::none) return;
+  report.water = water_volume();
+  report.balance = report.water - budget_.expected();
+  const double scale = std::max({budget_.initial, budget_.inflow, budget_.outflow});
+  if (!(std::fabs(report.balance) > kBalanceTolerance * scale)) return;
+  const WaterBudget& b = budget_;
+  message << "fluid: the water volume left its budget after step " << state_.step
+          << " (t = " << state_.time << " s): " << report.water << " m^3 against initial "
+          << b.initial << " + inflow " << b.inflow << " - outflow " << b.outflow << " = "
+          << b.expected() << " m^3 (relative error " << report.balance / scale << ", limit "
+          << kBalanceTolerance << "), field f; "
+          << (b.clipped > 0.1 * std::fabs(report.balance)
+                  ? "keeping f in [0, 1] clipped " + std::to_string(b.clipped) +
+                        " m^3: the VOF advection is unstable"
+                  : std::string("the velocity is not divergence free: lower tolerance"));
+  throw FluidError(message.str());
 }
 
 bool Solver::balance_outflow(std::array<Field, 3>& u) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "../bc/boundary.h"
@@ -41,6 +42,9 @@ class ScopedTimer {
   double& slot_;
   std::chrono::steady_clock::time_point start_;
 };
+
+// The default dt_min as a fraction of the first stable step of the run.
+constexpr double kDtMinFraction = 1e-6;
 
 std::array<bool, 3> periodic_axes(const Params& p) {
   return {p.periodic(0), p.periodic(1), p.periodic(2)};
@@ -85,10 +89,15 @@ void Solver::initialise(bool project_velocity) {
   if (params_.vof == VofScheme::none)
     for (std::size_t c = 0; c < state_.f.size(); ++c)
       state_.f.data()[c] = 1.0 - state_.alpha_s.data()[c];
+  const bool vof = params_.vof != VofScheme::none;
   for (Field* q : {&state_.f, &state_.alpha_s, &state_.nu_t}) {
     halo_->exchange("scalar", *q);
-    bc::apply_scalar(geometry_, params_, *q, q == &state_.f && params_.vof != VofScheme::none);
+    bc::apply_scalar(geometry_, params_, *q,
+                     q == &state_.f && vof ? bc::ScalarGhosts::water : bc::ScalarGhosts::mirror);
   }
+  budget_ = WaterBudget{};
+  budget_.initial = water_volume();
+  dt_min_ = 0;
   update_mixture();
   fill_velocity(state_.u, !project_velocity);  // a restart holds a projected field
   if (!project_velocity) return;
@@ -101,6 +110,7 @@ SolveStats Solver::project(std::array<Field, 3>& u, double weight_dt, double tol
   {
     ScopedTimer timer(times_.projection);
     kernels::divergence(geometry_, u, w.div);
+    check_divergence(w.div);
     if (pressure_->singular()) {  // pure Neumann: remove the (round-off) mean of the source
       double sum = 0;
       for_each(w.div, {0, 0, 0}, geometry_.n,
@@ -147,7 +157,9 @@ int Solver::advect_vof(double dt, double& clipped) {
   const int substeps = std::max(1, static_cast<int>(std::ceil(courant / 0.5 - 1e-12)));
   const double h = dt / substeps;
   Work& w = *work_;
-  double local = 0;
+  kernels::VofVolumes local;
+  // what enters through an atmosphere face is air (bc::ScalarGhosts::transport)
+  bc::apply_scalar(geometry_, params_, state_.f, bc::ScalarGhosts::transport);
   for (int sub = 0; sub < substeps; ++sub) {
     for (std::size_t c = 0; c < w.f_c.size(); ++c)
       w.f_c.data()[c] = state_.f.data()[c] > 0.5 * (1.0 - state_.alpha_s.data()[c]) ? 1.0 : 0.0;
@@ -158,10 +170,17 @@ int Solver::advect_vof(double dt, double& clipped) {
       local += kernels::vof_sweep(geometry_, params_.vof, params_.thinc_beta, a, state_.u[a], h,
                                   state_.alpha_s, w.f_c, state_.f, w.flux);
       halo_->exchange("vof", state_.f);
-      bc::apply_scalar(geometry_, params_, state_.f, true);
+      bc::apply_scalar(geometry_, params_, state_.f, bc::ScalarGhosts::transport);
     }
   }
-  clipped = halo_->sum(local) * geometry_.cell_volume();
+  bc::apply_scalar(geometry_, params_, state_.f, bc::ScalarGhosts::water);  // for the mixture
+  double volumes[3] = {local.clipped, local.inflow, local.outflow};
+  halo_->sum(volumes, 3);
+  const double v = geometry_.cell_volume();
+  clipped = volumes[0] * v;
+  budget_.clipped += clipped;
+  budget_.inflow += volumes[1] * v;
+  budget_.outflow += volumes[2] * v;
   return substeps;
 }
 
@@ -195,6 +214,44 @@ double Solver::stable_dt() {
   if (dt_previous_ > 0) dt = std::min(dt, 1.2 * dt_previous_);
   dt_previous_ = dt;  // the growth limit applies to stable steps, not to shortened ones
   return dt;
+}
+
+// A stable step that is not finite or below dt_min stops the run, naming the limit that
+// collapsed.
+void Solver::check_time_step(double dt) {
+  if (dt_min_ == 0 && std::isfinite(dt) && dt > 0)
+    dt_min_ = params_.dt_min > 0 ? params_.dt_min : kDtMinFraction * dt;
+  if (std::isfinite(dt) && dt >= dt_min_ && dt > 0) return;
+  // name the limit that collapsed: the fastest cell, the viscosity, or gravity
+  Index3 where{};
+  const double adv_local = kernels::advective_rate(geometry_, state_.u, &where);
+  const double adv = halo_->max(adv_local);
+  const double visc = halo_->max(kernels::viscous_rate(geometry_, work_->mu_eff, work_->rho));
+  double g = 0;
+  for (double ga : params_.gravity) g += ga * ga;
+  std::ostringstream message;
+  message << "fluid: the time step collapsed to " << dt << " s before step " << state_.step + 1
+          << " (t = " << state_.time << " s; dt_min " << dt_min_ << " s"
+          << (params_.dt_min > 0 ? "" : ", 1e-6 of the first step") << "): ";
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  const double by_adv = adv > 0 ? params_.cfl / adv : kNone;
+  const double by_visc = visc > 0 ? 1.0 / visc : kNone;
+  bool mine = halo_->rank() == 0;
+  if (by_adv <= by_visc && adv > 0) {
+    const Real3 x = geometry_.centre(where[0], where[1], where[2]);
+    message << "advective rate " << adv << " 1/s in cell (" << geometry_.block.lo[0] + where[0]
+            << ", " << geometry_.block.lo[1] + where[1] << ", " << geometry_.block.lo[2] + where[2]
+            << ") at (" << x[0] << ", " << x[1] << ", " << x[2]
+            << ") m, field u: the flow is blowing up";
+    mine = !(adv_local < adv);
+  } else if (by_visc < kNone) {
+    message << "viscous rate " << visc << " 1/s (explicit diffusion): mu_eff/rho is too large "
+            << "for the grid (check mu_water, mu_air, rho_air, cs)";
+  } else {
+    message << "gravity " << std::sqrt(g) << " m/s^2 (limit cfl sqrt(dx/|g|)), field u";
+  }
+  stop_if(mine, message);
+  throw FluidError(message.str());  // unreachable unless no rank named it
 }
 
 StepReport Solver::step(double dt) {
@@ -256,7 +313,7 @@ StepReport Solver::step(double dt) {
   ++state_.step;
   // 6. check
   ScopedTimer timer(times_.check);
-  check_state(dt);
+  check_state(report);
   return report;
 }
 
@@ -264,6 +321,7 @@ StepReport Solver::advance_to(double t_end, const std::function<void(const StepR
   StepReport last;
   while (state_.time < t_end - 1e-12 * std::fabs(t_end)) {
     double dt = stable_dt();
+    check_time_step(dt);
     const double left = t_end - state_.time;
     if (dt >= left)
       dt = left;

@@ -39,6 +39,7 @@ class HaloExchange {
   double max(double x) const;
   double min(double x) const;
   std::int64_t sum(std::int64_t x) const;
+  void sum(double* values, int n) const;  // in place, element-wise
   // `text` of rank `root`, on every rank.
   std::string broadcast(const std::string& text, int root) const;
 

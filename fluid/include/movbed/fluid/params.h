@@ -53,7 +53,8 @@ struct Params {
 
   double cfl = 0.5;  // advective Courant number target (sum over axes), (0, 1]
   double dt_max = std::numeric_limits<double>::infinity();  // s, user cap
-  double tolerance = 1e-10;       // relative residual of the pressure solve (last RK stage)
+  double dt_min = 0;         // s, a smaller stable step stops the run; 0: 1e-6 of the first step
+  double tolerance = 1e-10;  // relative residual of the pressure solve (last RK stage)
   double stage_tolerance = 1e-4;  // the same for the first two RK stages (max with tolerance)
   int max_iterations = 200;
   Preconditioner preconditioner = Preconditioner::pfmg;

@@ -36,6 +36,8 @@ class PressureSolver {
   // `tolerance` (relative residual) overrides Params::tolerance when > 0.
   SolveStats solve(const Field& rhs, Field& phi, double tolerance = 0);
   bool singular() const { return singular_; }
+  // The preconditioner as set up, e.g. "PFMG (weighted Jacobi: periodic axis)".
+  const char* description() const;
 
  private:
   void assemble(const std::array<Field, 3>& beta);
@@ -43,6 +45,7 @@ class PressureSolver {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   bool singular_ = true;
+  bool jacobi_ = false;  // PFMG relaxation: weighted Jacobi with a periodic axis
 };
 
 }  // namespace movbed::fluid

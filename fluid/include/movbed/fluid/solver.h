@@ -12,8 +12,10 @@
 //   5. project    each stage: div(beta grad phi) = div u*,  u = u* - beta grad phi,
 //                 p = phi / (c_s dt) with c_s the stage weight (hypre PCG, pressure.h)
 //   6. check      a NaN (also looked for in u* before each projection, where it still marks
-//                 its cell) or a Courant number above max(1, 2 cfl) after the step stops the
-//                 run with the step, cell and field.
+//                 its cell, and in the pressure right-hand side), a Courant number above
+//                 max(1, 2 cfl) after the step, or a water volume that leaves its budget
+//                 (initial + inflow - outflow through the physical faces) stops the run with
+//                 the step, cell and field; so does a stable step below dt_min (advance_to).
 #pragma once
 
 #include <mpi.h>
@@ -38,6 +40,13 @@ class FluidError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Water bookkeeping since initialise(), m^3, global: the volume then, what entered and left
+// through the physical faces (VOF fluxes), and what keeping f bounded clipped (|change|).
+struct WaterBudget {
+  double initial = 0, inflow = 0, outflow = 0, clipped = 0;
+  double expected() const { return initial + inflow - outflow; }
+};
+
 struct StepReport {
   double dt = 0;        // s
   double courant = 0;   // advective Courant number of the step (sum over axes)
@@ -45,6 +54,8 @@ struct StepReport {
   double residual = 0;  // final relative residual of the last stage's solve
   int vof_substeps = 0;
   double clipped = 0;  // water volume clipped to keep f bounded, m^3 (global)
+  double water = 0;    // water volume after the step, m^3 (VOF only)
+  double balance = 0;  // water - budget.expected(), m^3 (VOF only)
 };
 
 // Wall time per stage, s, accumulated since construction (for the benchmark's cost shares).
@@ -66,6 +77,7 @@ class Solver {
   const BlockGeometry& geometry() const { return geometry_; }
   const Params& params() const { return params_; }
   HaloExchange& comm() { return *halo_; }
+  const PressureSolver& pressure() const { return *pressure_; }
 
   // After the initial f, u (and alpha_s) are set: fills ghosts and, with `project_velocity`,
   // makes u divergence free. Call once before the first step; after reading a restart call
@@ -81,6 +93,10 @@ class Solver {
                         const std::function<void(const StepReport&)>& on_step = nullptr);
 
   double water_volume();  // m^3, global
+  const WaterBudget& water_budget() const { return budget_; }
+  // Smallest stable step before the run stops: Params::dt_min, or 1e-6 of the first stable
+  // step of this run (0 before the first step).
+  double dt_min() const { return dt_min_; }
   const StageTimes& times() const { return times_; }
   double previous_dt() const { return dt_previous_; }  // last stable step (restart)
   void set_previous_dt(double dt) { dt_previous_ = dt; }
@@ -92,7 +108,9 @@ class Solver {
   SolveStats project(std::array<Field, 3>& u, double weight_dt, double tolerance = 0);
   void momentum_rhs(std::array<Field, 3>& u, std::array<Field, 3>& rhs);
   int advect_vof(double dt, double& clipped);
-  void check_state(double dt);
+  void check_state(StepReport& report);
+  void check_time_step(double dt);
+  void check_divergence(const Field& div);
   void check_velocity(int stage);
   void check_pressure(const SolveStats& stats);
   bool find_non_finite(int fields, const char* when, std::ostringstream& message);
@@ -106,6 +124,8 @@ class Solver {
   State state_;
   std::unique_ptr<Work> work_;
   double dt_previous_ = 0;
+  double dt_min_ = 0;
+  WaterBudget budget_;
   bool matrix_ready_ = false;
   StageTimes times_;
 };
