@@ -9,12 +9,23 @@ target_include_directories(movbed_coupler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(movbed_coupler PUBLIC LIGGGHTS::LIGGGHTS MPI::MPI_CXX)
 movbed_target_warnings(movbed_coupler)
 
+# movbed::exchange: the coupler's LIGGGHTS-free, MPI-free kernels (solid fraction of clumps,
+# covered faces, per-sphere forces), tested on their own.
+add_library(movbed_exchange STATIC
+  src/exchange/solid_fraction.cpp
+  src/exchange/covered_faces.cpp)
+add_library(movbed::exchange ALIAS movbed_exchange)
+target_include_directories(movbed_exchange PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(movbed_exchange PUBLIC movbed::fluid)
+movbed_target_warnings(movbed_exchange)
+
 # LIGGGHTS styles of the coupler (the fluid fix; later the coupling).
 add_library(movbed_coupler_styles STATIC
   src/styles/fix_movbed_fluid.cpp
-  src/styles/fix_movbed_fluid_args.cpp)
+  src/styles/fix_movbed_fluid_args.cpp
+  src/styles/fix_movbed_fluid_coupling.cpp)
 target_include_directories(movbed_coupler_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(movbed_coupler_styles PUBLIC LIGGGHTS::LIGGGHTS movbed::fluid)
+target_link_libraries(movbed_coupler_styles PUBLIC LIGGGHTS::LIGGGHTS movbed::fluid movbed::exchange)
 movbed_target_warnings(movbed_coupler_styles)
 
 add_library(movbed_style_table STATIC app/style_table.cpp)

@@ -5,6 +5,7 @@ add_library(movbed_fluid STATIC
   src/params.cpp
   src/comm/halo.cpp
   src/bc/boundary.cpp
+  src/kernels/immersed.cpp
   src/kernels/momentum.cpp
   src/kernels/properties.cpp
   src/kernels/vof.cpp

@@ -40,6 +40,8 @@ movbed_add_serial_gtest(clump.mass_properties SOURCES unit/test_mass_properties.
   LIBS movbed::clump)
 movbed_add_serial_gtest(clump.sorted_grid SOURCES unit/test_sorted_grid.cpp LIBS movbed::clump)
 movbed_add_serial_gtest(clump.pair_table SOURCES unit/test_pair_table.cpp LIBS movbed::clump)
+movbed_add_serial_gtest(coupler.solid_fraction SOURCES unit/test_solid_fraction.cpp
+  LIBS movbed::exchange movbed::clump)
 movbed_add_serial_gtest(fluid.decomposition SOURCES unit/test_decomposition.cpp
   LIBS movbed::fluid)
 

@@ -34,10 +34,8 @@ int Params::vertical_axis() const {
 void Params::check() const {
   require(water.rho > 0, "rho_water", "density must be > 0 kg/m^3", water.rho);
   require(air.rho > 0, "rho_air", "density must be > 0 kg/m^3", air.rho);
-  require(solid.rho > 0, "rho_solid", "density must be > 0 kg/m^3", solid.rho);
   require(water.mu >= 0, "mu_water", "viscosity must be >= 0 Pa s", water.mu);
   require(air.mu >= 0, "mu_air", "viscosity must be >= 0 Pa s", air.mu);
-  require(solid.mu >= 0, "mu_solid", "viscosity must be >= 0 Pa s", solid.mu);
   require(cfl > 0 && cfl <= 1, "cfl", "Courant number must be in (0, 1]", cfl);
   require(dt_max > 0, "dt_max", "must be > 0 s", dt_max);
   require(dt_min >= 0 && dt_min < dt_max, "dt_min", "must be >= 0 s and below dt_max", dt_min);

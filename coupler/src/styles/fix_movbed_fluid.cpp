@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "atom.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "memory.h"
 #include "movbed/fluid/io.h"
 #include "region.h"
 #include "update.h"
@@ -24,14 +26,32 @@ FixMovbedFluid::FixMovbedFluid(LAMMPS* instance, int narg, char** arg) : Fix(ins
     error->all(FLERR, (std::string("Illegal fix movbed/fluid command: ") + e.what()).c_str());
   }
   vector_flag = 1;
-  size_vector = 9;
+  size_vector = 15;
   global_freq = nevery;
   extvector = 0;
+  if (!coupled()) return;
+  peratom_flag = 1;  // f_ID[1..6] per atom: the fluid force and torque of the interval
+  size_peratom_cols = 6;
+  peratom_freq = 1;
+  comm_reverse = 6;
+  restart_global = 1;
+  restart_peratom = 1;
+  grow_arrays(atom->nmax);
+  atom->add_callback(0);
+  atom->add_callback(1);
 }
 
-FixMovbedFluid::~FixMovbedFluid() = default;
+FixMovbedFluid::~FixMovbedFluid() {
+  if (!coupled()) return;
+  atom->delete_callback(id, 0);
+  atom->delete_callback(id, 1);
+  memory->destroy(fluid_force_);
+}
 
 int FixMovbedFluid::setmask() {
+  // coupled: the pending fluid forces enter at set-up (before the integrator sums them) and
+  // after the DEM forces of every step
+  if (coupled()) return FixConst::END_OF_STEP | FixConst::PRE_FORCE | FixConst::POST_FORCE;
   return FixConst::END_OF_STEP;
 }
 
@@ -42,6 +62,7 @@ void FixMovbedFluid::fail(const std::string& message) {
 
 void FixMovbedFluid::init() {
   if (!solver_) create_solver();
+  if (coupled()) init_coupling();
 }
 
 void FixMovbedFluid::create_solver() {
@@ -116,11 +137,32 @@ void FixMovbedFluid::fill_water_from_region() {
             q[a] = x[a] + ((s[a] + 0.5) / kSub - 0.5) * (g.active[a] ? g.grid.spacing[a] : 0.0);
           inside += region->match(q[0], q[1], q[2]);
         }
-    f[c] = static_cast<double>(inside) / (kSub * kSub * kSub) * (1.0 - solver_->state().alpha_s[c]);
+    f[c] = static_cast<double>(inside) / (kSub * kSub * kSub);
   });
 }
 
 void FixMovbedFluid::setup(int /*vflag*/) {
+  if (!coupled()) start();
+}
+
+// Coupled runs start here, before LIGGGHTS sums the set-up forces: the first run computes the
+// particles' fluid force of the state it starts from (unless a restart brought it), and every
+// run adds the pending forces.
+void FixMovbedFluid::setup_pre_force(int vflag) {
+  const bool first = wall_start_ == std::chrono::steady_clock::time_point{};
+  start();
+  if (first) {
+    check_coupling();
+    map_particles();
+    if (!forces_from_restart_) {
+      solver_->solid_force(covered_.faces);  // N per face: an interval of unit length
+      store_forces(1.0);
+    }
+  }
+  post_force(vflag);
+}
+
+void FixMovbedFluid::start() {
   if (wall_start_ != std::chrono::steady_clock::time_point{}) return;  // a later run: continue
   try {
     if (!settings_.read_restart.empty()) {
@@ -169,6 +211,7 @@ void FixMovbedFluid::end_of_step() {
 void FixMovbedFluid::advance_interval() {
   fluid::Solver& s = *solver_;
   const double t_end = s.state().time + nevery * update->dt;
+  if (coupled()) map_particles();
   auto mark = std::chrono::steady_clock::now();
   try {
     s.advance_to(t_end, [&](const fluid::StepReport& report) {
@@ -188,6 +231,7 @@ void FixMovbedFluid::advance_interval() {
     fail(e.what());
   }
   water_volume_ = s.water_volume();
+  if (coupled()) store_forces(nevery * update->dt);
 }
 
 void FixMovbedFluid::progress_line(const fluid::StepReport& r) {
@@ -242,15 +286,27 @@ void FixMovbedFluid::post_run() {
   std::snprintf(line, sizeof line,
                 "fix movbed/fluid: %lld fluid steps, %.4g s in the fluid, %.4g us per cell-step; "
                 "shares: vof %.1f%%, sgs %.1f%%, mixture %.1f%%, pressure setup %.1f%%, momentum "
-                "%.1f%%, pressure solve %.1f%%, projection %.1f%%, checks %.1f%%; halo %lld "
-                "messages, %.4g MB\n",
+                "%.1f%%, forcing %.1f%%, pressure solve %.1f%%, projection %.1f%%, checks %.1f%%; "
+                "halo %lld messages, %.4g MB\n",
                 static_cast<long long>(steps_timed_), wall_in_fluid_,
                 1e6 * wall_in_fluid_ / (steps * cells), 100 * t.vof / total, 100 * t.sgs / total,
                 100 * t.mixture / total, 100 * t.pressure_setup / total, 100 * t.momentum / total,
-                100 * t.pressure_solve / total, 100 * t.projection / total, 100 * t.check / total,
+                100 * t.forcing / total, 100 * t.pressure_solve / total, 100 * t.projection / total, 100 * t.check / total,
                 static_cast<long long>(messages), bytes / 1e6);
   if (screen) std::fputs(line, screen);
   if (logfile) std::fputs(line, logfile);
+  if (coupled() && intervals_ > 0) {
+    const double per = 1e6 / static_cast<double>(intervals_);
+    std::snprintf(line, sizeof line,
+                  "fix movbed/fluid: coupling, %lld intervals: solid fraction %.4g ms, covered "
+                  "faces %.4g ms, sphere forces %.4g ms per interval (%.3g us per cell, %zu "
+                  "spheres and %zu covered faces on rank 0)\n",
+                  static_cast<long long>(intervals_), 1e-3 * per * coupling_wall_[0],
+                  1e-3 * per * coupling_wall_[1], 1e-3 * per * coupling_wall_[2],
+                  per * coupling_wall_[0] / cells, spheres_.size(), covered_.size());
+    if (screen) std::fputs(line, screen);
+    if (logfile) std::fputs(line, logfile);
+  }
   const fluid::WaterBudget& b = solver_->water_budget();
   std::snprintf(line, sizeof line,
                 "fix movbed/fluid: water volume %.15g m^3, at setup %.15g m^3, inflow %.6g m^3, "
@@ -288,6 +344,14 @@ double FixMovbedFluid::compute_vector(int i) {
       return solver_ ? solver_->water_budget().outflow : 0.0;
     case 8:
       return solver_ ? water_volume_ - solver_->water_budget().expected() : 0.0;
+    case 9:
+    case 10:
+    case 11:
+      return fluid_force_total()[i - 9];
+    case 12:
+    case 13:
+    case 14:
+      return solver_ ? fluid_momentum()[i - 12] : 0.0;
     default:
       return 0.0;
   }

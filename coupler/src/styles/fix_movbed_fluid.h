@@ -1,8 +1,10 @@
 // fix ID group movbed/fluid keyword value ...: owns one movbed fluid solver (LES/VOF on a
 // uniform grid over the LIGGGHTS box, decomposed like LIGGGHTS' processor grid) and advances it
 // over every interval of `every` DEM steps with its own CFL-limited sub-steps. Initial water from
-// a LIGGGHTS region; HDF5/XDMF field output, restart files, a progress line.
-// docs/commands/fix_movbed_fluid.md, docs/theory/fluid.md
+// a LIGGGHTS region; HDF5/XDMF field output, restart files, a progress line. With `couple ID`
+// the particles of a LIGGGHTS integrator (fix multisphere, multisphere/pgs, nve/sphere) move
+// the water and the water moves them (fix_movbed_fluid_coupling.cpp).
+// docs/commands/fix_movbed_fluid.md, docs/theory/fluid.md, docs/theory/coupling.md
 #pragma once
 
 #include <chrono>
@@ -12,6 +14,9 @@
 #include <vector>
 
 #include "fix.h"
+#include "movbed/coupler/covered_faces.h"
+#include "movbed/coupler/solid_fraction.h"
+#include "movbed/coupler/spheres.h"
 #include "movbed/fluid/solver.h"
 
 namespace movbed::styles {
@@ -29,6 +34,7 @@ struct FluidFixSettings {
   std::string restart_prefix = "fluid_restart";
   std::string read_restart;  // continue from this restart file
   int progress_every = 100;  // fluid steps between progress lines (0: none)
+  std::string couple;        // ID of the particle integrator fix to couple ("": none)
 };
 
 // Parses the keywords after `fix ID group movbed/fluid`; throws std::invalid_argument with a
@@ -42,14 +48,35 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
 
   int setmask() override;
   void init() override;
+  void setup_pre_force(int vflag) override;
   void setup(int vflag) override;
+  void post_force(int vflag) override;
   void end_of_step() override;
   void post_run() override;
   double compute_vector(int i) override;
 
+  // The per-sphere fluid force and torque travel with the atoms and into restart files
+  // (fix_movbed_fluid_coupling.cpp).
+  void grow_arrays(int nmax) override;
+  void copy_arrays(int i, int j, int delflag) override;
+  void set_arrays(int i) override;
+  int pack_exchange(int i, double* buf) override;
+  int unpack_exchange(int nlocal, double* buf) override;
+  int pack_restart(int i, double* buf) override;
+  void unpack_restart(int nlocal, int nth) override;
+  int size_restart(int nlocal) override;
+  int maxsize_restart() override;
+  void write_restart(FILE* fp) override;
+  void restart(char* buf) override;
+  int pack_reverse_comm(int n, int first, double* buf) override;
+  void unpack_reverse_comm(int n, int* list, double* buf) override;
+  double memory_usage() override;
+
   fluid::Solver& solver() { return *solver_; }
+  bool coupled() const { return !settings_.couple.empty(); }
 
  private:
+  void start();  // set-up of the first run: initial fields, first output
   void create_solver();
   void fill_water_from_region();
   void advance_interval();
@@ -57,6 +84,17 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   void progress_line(const fluid::StepReport& report);
   double relative_balance() const;
   [[noreturn]] void fail(const std::string& message);
+
+  // coupling (fix_movbed_fluid_coupling.cpp)
+  enum class Integrator { none, multisphere, spheres };
+  void init_coupling();
+  void check_coupling();  // at set-up: ghost cut-off, resolution, interval
+  void gather_spheres();
+  void map_particles();
+  void store_forces(double duration);
+  void warn_fast_particles();
+  fluid::Real3 fluid_force_total() const;
+  fluid::Real3 fluid_momentum();
 
   FluidFixSettings settings_;
   std::unique_ptr<fluid::Solver> solver_;
@@ -67,6 +105,20 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   double wall_in_fluid_ = 0;  // s spent in the fluid since the fix was set up
   std::int64_t steps_timed_ = 0;
   double time_timed_ = 0;  // fluid time advanced while timed
+
+  Integrator integrator_ = Integrator::none;
+  LAMMPS_NS::Fix* particles_ = nullptr;  // the coupled integrator fix
+  int particle_groupbit_ = 0;
+  coupler::Spheres spheres_;      // the spheres this rank sees (owned and ghost)
+  std::vector<int> slot_atom_;    // sphere slot -> LIGGGHTS atom index
+  coupler::SolidFraction solid_;  // alpha_s and the covering sphere per cell
+  coupler::CoveredFaces covered_;
+  std::vector<double> slot_force_, slot_torque_;
+  double** fluid_force_ = nullptr;   // per atom: fx fy fz (N), tx ty tz (N m) for the interval
+  bool forces_from_restart_ = false;  // the pending forces came with a LIGGGHTS restart
+  bool warned_fast_ = false;
+  double coupling_wall_[3] = {0, 0, 0};  // s: mapping, faces, forces (cost summary)
+  std::int64_t intervals_ = 0;
 };
 
 }  // namespace movbed::styles

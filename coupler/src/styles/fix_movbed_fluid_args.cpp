@@ -129,10 +129,6 @@ bool parse_grid_and_physics(const std::string& key, Reader& r, FluidFixSettings&
     p.air.rho = r.number(key);
   else if (key == "mu_air")
     p.air.mu = r.number(key);
-  else if (key == "rho_solid")
-    p.solid.rho = r.number(key);
-  else if (key == "mu_solid")
-    p.solid.mu = r.number(key);
   else if (key == "gravity")
     for (double& g : p.gravity) g = r.number(key);
   else if (key == "boundary")
@@ -186,6 +182,8 @@ bool parse_numerics_and_output(const std::string& key, Reader& r, FluidFixSettin
     s.restart_prefix = r.value(key);
   } else if (key == "read_restart")
     s.read_restart = r.value(key);
+  else if (key == "couple")
+    s.couple = r.value(key);
   else if (key == "progress")
     s.progress_every = r.integer(key, 0, 1000000000);
   else
@@ -204,11 +202,11 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
     if (!parse_grid_and_physics(key, r, s, every) && !parse_numerics_and_output(key, r, s))
       throw std::invalid_argument(
           "unknown keyword '" + key +
-          "' (allowed: every, cells, dx, water, rho_water, mu_water, rho_air, mu_air, rho_solid, "
-          "mu_solid, gravity, boundary, vof, thinc_beta, les, cs, van_driest, momentum, cfl, "
+          "' (allowed: every, cells, dx, water, rho_water, mu_water, rho_air, mu_air, "
+          "gravity, boundary, vof, thinc_beta, les, cs, van_driest, momentum, cfl, "
           "dt_max, dt_min, tolerance, stage_tolerance, max_iterations, preconditioner, output, "
           "restart, "
-          "read_restart, progress)");
+          "read_restart, progress, couple)");
   }
   for (const auto& [key, n] : {std::pair<const char*, int>{"output", s.output_every},
                                std::pair<const char*, int>{"restart", s.restart_every}})

@@ -6,16 +6,17 @@
 
 #include "movbed/fluid/block_geometry.h"
 #include "movbed/fluid/field.h"
+#include "movbed/fluid/immersed.h"
 #include "movbed/fluid/params.h"
 
 namespace movbed::fluid::kernels {
 
 using Vec = std::array<Field, 3>;
 
-// rho = f rho_w + (1 - f - alpha_s) rho_a + alpha_s rho_s, likewise mu_mix; mu_eff = mu_mix +
-// rho nu_t; on every cell including ghosts.
-void mixture(const Params& p, const Field& f, const Field& alpha_s, const Field& nu_t, Field& rho,
-             Field& mu_eff);
+// rho = f rho_w + (1 - f) rho_a, likewise mu_mix; mu_eff = mu_mix + rho nu_t; on every cell
+// including ghosts. Particles are not part of the mixture: the fluid fills their volume as
+// virtual fluid driven to the rigid motion (docs/theory/coupling.md).
+void mixture(const Params& p, const Field& f, const Field& nu_t, Field& rho, Field& mu_eff);
 
 // beta_a = 1/rho on a-faces, rho of the face the mean of its two cells; faces 0..n.
 void face_beta(const BlockGeometry& g, const Field& rho, Vec& beta);
@@ -64,11 +65,31 @@ struct VofVolumes {
 // One directional VOF sweep along axis a over owned cells (Weymouth & Yue 2010 split form):
 //   f_new = f - (F_{i+1/2} - F_{i-1/2}) + f_c (C_{i+1/2} - C_{i-1/2}),   C = u_a dt / h_a,
 // F the volume (in cell units) crossing a face: donor-cell upwind f_D C, or THINC/WLIC
-// (Xiao et al. 2005, Yokoi 2007). f_c = 1 where f > (1 - alpha_s)/2 at the start of the step.
-// f is bounded by [0, 1 - alpha_s]. Precondition: ghosts of f filled for transport (what
-// enters through a physical face is its ghost's water).
+// (Xiao et al. 2005, Yokoi 2007). f_c = 1 where f > 1/2 at the start of the step. f is
+// bounded by [0, 1]. Precondition: ghosts of f filled for transport (what enters through a
+// physical face is its ghost's water).
 VofVolumes vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta_thinc, int a,
-                     const Field& u_a, double dt, const Field& alpha_s, const Field& f_c, Field& f,
-                     Field& scratch);
+                     const Field& u_a, double dt, const Field& f_c, Field& f, Field& scratch);
+
+// Immersed solids (immersed.h). The face density is rho_q = 1/beta_q; dV the cell volume.
+// M_q += sign rho_q alpha_q u_q dV (the solid part's momentum at the start, sign -1, and the
+// end, +1, of a step) and M_q -= dt rho_q alpha_q (g_a + accel_a) dV (its weight in the step).
+void add_solid_momentum(const Vec& u, const Vec& beta, double dV, double sign, SolidFaces& s);
+void subtract_solid_body_force(const Real3& gravity, const Vec& accel, const Vec& beta, double dV,
+                               double dt, SolidFaces& s);
+
+// Direct forcing of one RK stage on the predicted u* (before its projection), with the
+// pressure estimate phi_est = stage_dt p of the projection to come:
+//   delta_q = alpha_q (u_s,q - u*_q + beta_q (phi_est(c) - phi_est(c - s_a)) / h_a),
+//   u*_q += delta_q,   M_q -= weight rho_q delta_q dV.
+// Precondition: ghosts of p filled (the last projection's). Owned faces only.
+void apply_direct_forcing(const BlockGeometry& g, const Field& p, const Vec& beta,
+                          double stage_dt, double weight, SolidFaces& s, Vec& u);
+
+// The force density on the solid part at the current state, for a coupling interval that
+// starts without a step behind it: M_q = alpha_q (rho_q (rhs_q - g_a - accel_a) - dp/dx_a) dV
+// (N), rhs the momentum right-hand side with gravity (L(u) + g + accel), p with ghosts filled.
+void solid_force_density(const BlockGeometry& g, const Field& p, const Vec& rhs, const Vec& beta,
+                         const Real3& gravity, const Vec& accel, SolidFaces& s);
 
 }  // namespace movbed::fluid::kernels

@@ -6,14 +6,13 @@
 
 namespace movbed::fluid::kernels {
 
-void mixture(const Params& p, const Field& f, const Field& alpha_s, const Field& nu_t, Field& rho,
-             Field& mu_eff) {
+void mixture(const Params& p, const Field& f, const Field& nu_t, Field& rho, Field& mu_eff) {
   const std::size_t n = f.size();
   for (std::size_t c = 0; c < n; ++c) {
-    const double fw = f.data()[c], fs = alpha_s.data()[c], fa = 1.0 - fw - fs;
-    const double r = fw * p.water.rho + fa * p.air.rho + fs * p.solid.rho;
+    const double fw = f.data()[c], fa = 1.0 - fw;
+    const double r = fw * p.water.rho + fa * p.air.rho;
     rho.data()[c] = r;
-    mu_eff.data()[c] = fw * p.water.mu + fa * p.air.mu + fs * p.solid.mu + r * nu_t.data()[c];
+    mu_eff.data()[c] = fw * p.water.mu + fa * p.air.mu + r * nu_t.data()[c];
   }
 }
 

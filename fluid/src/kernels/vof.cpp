@@ -7,7 +7,6 @@
 // the face flux integrates H over the part of the cell that crosses the face in dt.
 // WLIC (Yokoi 2007): weight w = |n_a| / sum_b |n_b| (n = grad g) on THINC and 1 - w on the
 // upwind value, so interfaces parallel to the sweep are not smeared by the 1-D reconstruction.
-// NOTE: cap = 1 - alpha_s scales the donor's profile, so f stays within [0, 1 - alpha_s].
 #include <algorithm>
 #include <cmath>
 
@@ -33,44 +32,39 @@ inline double thinc_volume(double g, double gamma, double beta, double x1, doubl
 // Volume (cell units, signed like u) crossing the face c - sa | c in the sweep along a, for
 // Courant number `courant`: donor-cell or THINC/WLIC in the donor cell.
 inline double face_flux(const BlockGeometry& g, VofScheme scheme, double beta, int a,
-                        std::ptrdiff_t c, double courant, const Field& alpha_s, const Field& f) {
+                        std::ptrdiff_t c, double courant, const Field& f) {
   const std::ptrdiff_t sa = f.stride(a);
-  // water fraction of the cell's fluid part (0 in a cell full of solid)
-  auto frac = [&](std::ptrdiff_t q) {
-    const double cap = 1.0 - alpha_s[q];
-    return cap > kEps ? f[q] / cap : 0.0;
-  };
   const std::ptrdiff_t d = courant >= 0 ? c - sa : c;
   const double upwind = f[d] * courant;
-  const double gd = frac(d);
+  const double gd = f[d];
   if (scheme == VofScheme::donor || gd < kEps || gd > 1.0 - kEps || courant == 0.0) return upwind;
   double norm_a = 0, total = 0;
   for (int b = 0; b < 3; ++b)
     if (g.active[b]) {
       const std::ptrdiff_t sb = f.stride(b);
-      const double n = std::fabs(frac(d + sb) - frac(d - sb));
+      const double n = std::fabs(f[d + sb] - f[d - sb]);
       total += n;
       if (b == a) norm_a = n;
     }
-  const double slope = frac(d + sa) - frac(d - sa);
+  const double slope = f[d + sa] - f[d - sa];
   if (total == 0.0 || slope == 0.0) return upwind;
   const double w = norm_a / total;  // WLIC weight
   const double x1 = courant >= 0 ? 1.0 - courant : 0.0;
   const double x2 = courant >= 0 ? 1.0 : -courant;
-  const double volume = (1.0 - alpha_s[d]) * thinc_volume(gd, slope > 0 ? 1.0 : -1.0, beta, x1, x2);
+  const double volume = thinc_volume(gd, slope > 0 ? 1.0 : -1.0, beta, x1, x2);
   return w * (courant >= 0 ? volume : -volume) + (1.0 - w) * upwind;
 }
 
 }  // namespace
 
 VofVolumes vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta, int a, const Field& u_a,
-                     double dt, const Field& alpha_s, const Field& f_c, Field& f, Field& flux) {
+                     double dt, const Field& f_c, Field& f, Field& flux) {
   const std::ptrdiff_t sa = f.stride(a);
   const double dt_h = dt / g.grid.spacing[a];
   Index3 hi = g.n;
   hi[a] += 1;
   for_each(f, {0, 0, 0}, hi, [&](int, int, int, std::ptrdiff_t c) {
-    flux[c] = face_flux(g, scheme, beta, a, c, u_a[c] * dt_h, alpha_s, f);
+    flux[c] = face_flux(g, scheme, beta, a, c, u_a[c] * dt_h, f);
   });
   VofVolumes volumes;
   // fluxes through the physical faces (positive along +a): into or out of the domain
@@ -87,8 +81,7 @@ VofVolumes vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta, int 
   for_each(f, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) {
     const double dilation = f_c[c] * (u_a[c + sa] - u_a[c]) * dt_h;
     double value = f[c] - (flux[c + sa] - flux[c]) + dilation;
-    const double cap = 1.0 - alpha_s[c];
-    const double bounded = std::clamp(value, 0.0, cap);
+    const double bounded = std::clamp(value, 0.0, 1.0);
     volumes.clipped += std::fabs(bounded - value);
     f[c] = bounded;
   });

@@ -77,7 +77,7 @@ void Solver::update_mixture() {
   Work& w = *work_;
   {
     ScopedTimer timer(times_.mixture);
-    kernels::mixture(params_, state_.f, state_.alpha_s, state_.nu_t, w.rho, w.mu_eff);
+    kernels::mixture(params_, state_.f, state_.nu_t, w.rho, w.mu_eff);
     kernels::face_beta(geometry_, w.rho, w.beta);
   }
   ScopedTimer timer(times_.pressure_setup);
@@ -86,9 +86,7 @@ void Solver::update_mixture() {
 }
 
 void Solver::initialise(bool project_velocity) {
-  if (params_.vof == VofScheme::none)
-    for (std::size_t c = 0; c < state_.f.size(); ++c)
-      state_.f.data()[c] = 1.0 - state_.alpha_s.data()[c];
+  if (params_.vof == VofScheme::none) state_.f.fill(1.0);
   const bool vof = params_.vof != VofScheme::none;
   for (Field* q : {&state_.f, &state_.alpha_s, &state_.nu_t}) {
     halo_->exchange("scalar", *q);
@@ -103,6 +101,24 @@ void Solver::initialise(bool project_velocity) {
   if (!project_velocity) return;
   project(state_.u, 0.0);
   fill_velocity(state_.u, true);
+  // the pressure of this state: div(beta grad p) = div(u + L(u)), a projection of one unit step
+  Work& w = *work_;
+  momentum_rhs(state_.u, w.rhs);
+  for (int a = 0; a < 3; ++a) {
+    w.u0[a] = state_.u[a];
+    if (!geometry_.active[a]) continue;
+    for_each(w.u0[a], geometry_.face_lo(a), geometry_.face_hi(a),
+             [&](int, int, int, std::ptrdiff_t c) { w.u0[a][c] += w.rhs[a][c]; });
+  }
+  fill_velocity(w.u0);
+  project(w.u0, 1.0);
+}
+
+void Solver::solid_force(SolidFaces& s) {
+  Work& w = *work_;
+  momentum_rhs(state_.u, w.rhs);
+  kernels::solid_force_density(geometry_, state_.p, w.rhs, w.beta, params_.gravity, state_.accel,
+                               s);
 }
 
 SolveStats Solver::project(std::array<Field, 3>& u, double weight_dt, double tolerance) {
@@ -162,13 +178,13 @@ int Solver::advect_vof(double dt, double& clipped) {
   bc::apply_scalar(geometry_, params_, state_.f, bc::ScalarGhosts::transport);
   for (int sub = 0; sub < substeps; ++sub) {
     for (std::size_t c = 0; c < w.f_c.size(); ++c)
-      w.f_c.data()[c] = state_.f.data()[c] > 0.5 * (1.0 - state_.alpha_s.data()[c]) ? 1.0 : 0.0;
+      w.f_c.data()[c] = state_.f.data()[c] > 0.5 ? 1.0 : 0.0;
     const bool forward = (state_.step + sub) % 2 == 0;  // alternate x-y-z and z-y-x
     for (int q = 0; q < 3; ++q) {
       const int a = forward ? q : 2 - q;
       if (!geometry_.active[a]) continue;
       local += kernels::vof_sweep(geometry_, params_.vof, params_.thinc_beta, a, state_.u[a], h,
-                                  state_.alpha_s, w.f_c, state_.f, w.flux);
+                                  w.f_c, state_.f, w.flux);
       halo_->exchange("vof", state_.f);
       bc::apply_scalar(geometry_, params_, state_.f, bc::ScalarGhosts::transport);
     }
@@ -275,13 +291,21 @@ StepReport Solver::step(double dt) {
     update_mixture();
   } else {
     ScopedTimer timer(times_.mixture);
-    kernels::mixture(params_, state_.f, state_.alpha_s, state_.nu_t, work_->rho, work_->mu_eff);
+    kernels::mixture(params_, state_.f, state_.nu_t, work_->rho, work_->mu_eff);
   }
-  // 4-5. momentum in three SSP-RK3 stages, each projected
+  // 4-5. momentum in three SSP-RK3 stages, each forced where particles cover it and projected
   Work& w = *work_;
   std::array<Field, 3>& u = state_.u;
+  const double dV = geometry_.cell_volume();
+  if (solids_) {
+    ScopedTimer timer(times_.forcing);
+    kernels::add_solid_momentum(u, w.beta, dV, -1.0, *solids_);
+    kernels::subtract_solid_body_force(params_.gravity, state_.accel, w.beta, dV, dt, *solids_);
+  }
   for (int a = 0; a < 3; ++a) w.u0[a] = u[a];
   static constexpr double kOld[3] = {0.0, 0.75, 1.0 / 3.0}, kNew[3] = {1.0, 0.25, 2.0 / 3.0};
+  // the weight of each stage's increment in u^{n+1} (momentum of the forcing, immersed.h)
+  static constexpr double kWeight[3] = {1.0 / 6.0, 2.0 / 3.0, 1.0};
   for (int s = 0; s < 3; ++s) {
     const auto start = std::chrono::steady_clock::now();
     momentum_rhs(u, w.rhs);
@@ -296,6 +320,12 @@ StepReport Solver::step(double dt) {
     check_velocity(s);
     times_.momentum +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (solids_) {  // 4b. forcing
+      ScopedTimer timer(times_.forcing);
+      kernels::apply_direct_forcing(geometry_, state_.p, w.beta, kNew[s] * dt, kWeight[s],
+                                    *solids_, u);
+      fill_velocity(u);
+    }
     // NOTE: the first two stages only feed the next right-hand side, the last one sets div u;
     // a looser stage_tolerance (1e-4) leaves the Taylor-Green errors of fluid.taylor_green
     // unchanged to three digits and saves pressure iterations.
@@ -308,6 +338,10 @@ StepReport Solver::step(double dt) {
       report.residual = stats.residual;
       check_pressure(stats);
     }
+  }
+  if (solids_) {
+    ScopedTimer timer(times_.forcing);
+    kernels::add_solid_momentum(u, w.beta, dV, 1.0, *solids_);
   }
   state_.time += dt;
   ++state_.step;
@@ -331,6 +365,24 @@ StepReport Solver::advance_to(double t_end, const std::function<void(const StepR
     if (on_step) on_step(last);
   }
   return last;
+}
+
+Real3 Solver::momentum(const SolidFaces* solids) {
+  const Work& w = *work_;
+  const double dV = geometry_.cell_volume();
+  double m[3] = {0, 0, 0};
+  for (int a = 0; a < 3; ++a)
+    if (geometry_.active[a])
+      for_each(state_.u[a], geometry_.face_lo(a), geometry_.face_hi(a),
+               [&](int, int, int, std::ptrdiff_t c) { m[a] += state_.u[a][c] / w.beta[a][c]; });
+  if (solids)
+    for (std::size_t q = 0; q < solids->size(); ++q) {
+      const int a = solids->axis[q];
+      const std::ptrdiff_t c = solids->index[q];
+      m[a] -= solids->alpha[q] * state_.u[a][c] / w.beta[a][c];
+    }
+  halo_->sum(m, 3);
+  return {m[0] * dV, m[1] * dV, m[2] * dV};
 }
 
 double Solver::water_volume() {

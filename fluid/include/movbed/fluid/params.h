@@ -39,7 +39,6 @@ const char* face_name(int face);
 struct Params {
   Phase water{1000.0, 1.0e-3};
   Phase air{1.2, 1.8e-5};
-  Phase solid{2650.0, 1.0e-3};  // solid fraction alpha_s is set by the coupler
   Real3 gravity{0.0, 0.0, -9.81};
   std::array<BoundaryFace, 6> boundary{};
 

@@ -1,13 +1,15 @@
 // The one-fluid LES/VOF solver on one rank's block. One time step is an ordered list of stages
 // (solver.cpp, Solver::step):
 //   1. vof        advance f with u^n (directional THINC/WLIC or donor-cell sweeps, sub-cycled
-//                 so that every sweep has Courant number <= 0.5), f in [0, 1 - alpha_s]
+//                 so that every sweep has Courant number <= 0.5), f in [0, 1]
 //   2. sgs        nu_t (Smagorinsky) from u^n
-//   3. mixture    rho, mu_eff from f^{n+1}, alpha_s and nu_t; beta = 1/rho on faces; matrix
+//   3. mixture    rho, mu_eff from f^{n+1} and nu_t; beta = 1/rho on faces; matrix
 //   4. momentum   three SSP-RK3 stages (Shu & Osher 1988), each
 //                   u* = combination of u^n and u^(s-1) + dt L(u^(s-1)),
 //                   L(u) = -div(u u) + (1/rho) div(mu_eff (grad u + grad u^T)) + g + accel
-//                 where accel (State::accel) is the coupler's forcing: the only place where
+//                 with accel (State::accel) a body acceleration field (e.g. a slope);
+//   4b. forcing   each stage, with particles (set_solids): direct forcing of the covered faces
+//                 towards the rigid particle velocity (immersed.h): the only place where
 //                 particles act on the fluid;
 //   5. project    each stage: div(beta grad phi) = div u*,  u = u* - beta grad phi,
 //                 p = phi / (c_s dt) with c_s the stage weight (hypre PCG, pressure.h)
@@ -28,6 +30,7 @@
 
 #include "movbed/fluid/block_geometry.h"
 #include "movbed/fluid/halo.h"
+#include "movbed/fluid/immersed.h"
 #include "movbed/fluid/pressure.h"
 #include "movbed/fluid/state.h"
 
@@ -60,10 +63,11 @@ struct StepReport {
 
 // Wall time per stage, s, accumulated since construction (for the benchmark's cost shares).
 struct StageTimes {
-  double vof = 0, sgs = 0, mixture = 0, pressure_setup = 0, momentum = 0, pressure_solve = 0,
-         projection = 0, check = 0;
+  double vof = 0, sgs = 0, mixture = 0, pressure_setup = 0, momentum = 0, forcing = 0,
+         pressure_solve = 0, projection = 0, check = 0;
   double total() const {
-    return vof + sgs + mixture + pressure_setup + momentum + pressure_solve + projection + check;
+    return vof + sgs + mixture + pressure_setup + momentum + forcing + pressure_solve + projection +
+           check;
   }
 };
 
@@ -79,10 +83,17 @@ class Solver {
   HaloExchange& comm() { return *halo_; }
   const PressureSolver& pressure() const { return *pressure_; }
 
-  // After the initial f, u (and alpha_s) are set: fills ghosts and, with `project_velocity`,
-  // makes u divergence free. Call once before the first step; after reading a restart call
-  // it with false, so that the run continues exactly.
+  // After the initial f and u are set: fills ghosts and, with `project_velocity`, makes u
+  // divergence free and solves for the pressure of that state (the first step's pressure
+  // estimate). Call once before the first step; after reading a restart call it with false,
+  // so that the run continues exactly.
   void initialise(bool project_velocity = true);
+  // The faces that particles cover (immersed.h), forced at stage 4b of every step and
+  // accumulating their exchanged momentum; nullptr: no particles. Not owned.
+  void set_solids(SolidFaces* solids) { solids_ = solids; }
+  // Sets s.momentum to the force (N) on the solid part of each face at the current state,
+  // alpha (rho L(u) - grad p) dV: the coupler's force before the first interval.
+  void solid_force(SolidFaces& s);
   // Largest stable step: min(cfl / advective rate, viscous limit, sqrt-gravity limit, dt_max,
   // 1.2 times the previous stable step). Remembers the result for the growth limit.
   double stable_dt();
@@ -93,6 +104,10 @@ class Solver {
                         const std::function<void(const StepReport&)>& on_step = nullptr);
 
   double water_volume();  // m^3, global
+  // Momentum of the fluid, sum of rho u dV over the faces the block updates (global, kg m/s),
+  // less the solid part alpha rho u dV of the faces in `solids` (the virtual fluid inside
+  // particles), so that fluid + particles is the momentum of the whole system.
+  Real3 momentum(const SolidFaces* solids = nullptr);
   const WaterBudget& water_budget() const { return budget_; }
   // Smallest stable step before the run stops: Params::dt_min, or 1e-6 of the first stable
   // step of this run (0 before the first step).
@@ -123,6 +138,7 @@ class Solver {
   std::unique_ptr<PressureSolver> pressure_;
   State state_;
   std::unique_ptr<Work> work_;
+  SolidFaces* solids_ = nullptr;
   double dt_previous_ = 0;
   double dt_min_ = 0;
   WaterBudget budget_;

@@ -14,8 +14,8 @@ constexpr int kHalo = 2;  // ghost layers: QUICK and THINC stencils reach two ce
 struct State {
   std::array<Field, 3> u;      // m/s, u_a on the lower a-face of each cell
   Field p;                     // Pa, cell centres (dynamic + hydrostatic)
-  Field f;                     // water volume fraction, in [0, 1 - alpha_s]
-  Field alpha_s;               // solid volume fraction (0 without particles)
+  Field f;                     // water volume fraction, in [0, 1] (virtual fluid in solids)
+  Field alpha_s;               // solid volume fraction (0 without particles; output only)
   Field nu_t;                  // m^2/s, subgrid viscosity
   std::array<Field, 3> accel;  // m/s^2 on faces, external acceleration (coupler forcing)
   double time = 0;             // s

@@ -1,0 +1,48 @@
+// Covered faces and the per-sphere force and torque (see covered_faces.h).
+#include "movbed/coupler/covered_faces.h"
+
+namespace movbed::coupler {
+
+void build_covered_faces(const fluid::BlockGeometry& g, const SolidFraction& sf,
+                         const Spheres& spheres, CoveredFaces& out) {
+  out.faces.clear();
+  out.owner.clear();
+  out.position.clear();
+  const fluid::Field& alpha = sf.alpha;
+  for (int a = 0; a < 3; ++a) {
+    if (!g.active[a]) continue;
+    const std::ptrdiff_t sa = alpha.stride(a);
+    fluid::for_each(alpha, g.face_lo(a), g.face_hi(a), [&](int i, int j, int k, std::ptrdiff_t c) {
+      const double alpha_q = 0.5 * (alpha[c - sa] + alpha[c]);
+      if (alpha_q <= 0.0) return;
+      const std::ptrdiff_t cell = sf.share[c] >= sf.share[c - sa] ? c : c - sa;
+      const int owner = sf.owner[static_cast<std::size_t>(cell)];
+      if (owner < 0) return;  // unreachable: a cell with solid has an owner
+      fluid::Real3 x = g.centre(i, j, k);
+      x[a] -= 0.5 * g.grid.spacing[a];  // the lower a-face of cell (i, j, k)
+      out.faces.add(a, c, std::min(alpha_q, 1.0), spheres.rigid_velocity(owner, x)[a]);
+      out.owner.push_back(owner);
+      out.position.insert(out.position.end(), x.begin(), x.end());
+    });
+  }
+}
+
+void sphere_forces(const CoveredFaces& cf, const Spheres& spheres, double duration,
+                   std::vector<double>& force, std::vector<double>& torque) {
+  force.assign(3 * spheres.size(), 0.0);
+  torque.assign(3 * spheres.size(), 0.0);
+  const double inv_t = 1.0 / duration;
+  for (std::size_t q = 0; q < cf.size(); ++q) {
+    const int i = cf.owner[q], a = cf.faces.axis[q];
+    const double m = cf.faces.momentum[q] * inv_t;
+    const Vec3 arm{cf.position[3 * q] - spheres.x[i], cf.position[3 * q + 1] - spheres.y[i],
+                   cf.position[3 * q + 2] - spheres.z[i]};
+    force[3 * i + a] += m;
+    // (arm x e_a) m: components b = a + 1 and c = a + 2 (cyclic) are arm_c m and -arm_b m
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    torque[3 * i + b] += arm[c] * m;
+    torque[3 * i + c] -= arm[b] * m;
+  }
+}
+
+}  // namespace movbed::coupler

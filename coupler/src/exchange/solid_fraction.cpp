@@ -1,0 +1,168 @@
+// Solid fraction of clumps of spheres on a fluid block (see solid_fraction.h).
+#include "movbed/coupler/solid_fraction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <utility>
+
+namespace movbed::coupler {
+namespace {
+
+using fluid::Index3;
+
+// The connected clumps: spheres with one body key whose balls overlap (union-find), as index
+// lists clump_members[clump_start[q] .. clump_start[q + 1]).
+void find_clumps(const Spheres& s, std::vector<int>& members, std::vector<int>& start) {
+  const int n = static_cast<int>(s.size());
+  std::vector<int> order(n), root(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::iota(root.begin(), root.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return s.body[a] < s.body[b]; });
+  auto find = [&](int a) {
+    while (root[a] != a) a = root[a] = root[root[a]];
+    return a;
+  };
+  for (int lo = 0; lo < n;) {
+    int hi = lo + 1;
+    while (hi < n && s.body[order[hi]] == s.body[order[lo]]) ++hi;
+    for (int p = lo; p < hi; ++p)
+      for (int q = p + 1; q < hi; ++q) {
+        const int a = order[p], b = order[q];
+        const double dx = s.x[a] - s.x[b], dy = s.y[a] - s.y[b], dz = s.z[a] - s.z[b];
+        const double reach = s.r[a] + s.r[b];
+        if (dx * dx + dy * dy + dz * dz < reach * reach) root[find(a)] = find(b);
+      }
+    lo = hi;
+  }
+  for (int a = 0; a < n; ++a) root[a] = find(a);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return root[a] < root[b]; });
+  members = order;
+  start.clear();
+  for (int p = 0; p < n; ++p)
+    if (p == 0 || root[order[p]] != root[order[p - 1]]) start.push_back(p);
+  start.push_back(n);
+}
+
+// Total length of the union of intervals [lo, hi) (sorted in place by lo).
+double union_length(std::vector<std::pair<double, double>>& iv) {
+  std::sort(iv.begin(), iv.end());
+  double length = 0, lo = 0, hi = -INFINITY;
+  for (const auto& [a, b] : iv) {
+    if (a > hi) {
+      if (hi > lo) length += hi - lo;
+      lo = a, hi = b;
+    } else {
+      hi = std::max(hi, b);
+    }
+  }
+  if (hi > lo) length += hi - lo;
+  return length;
+}
+
+// Fraction of the cell [x0, x0 + h) covered by the union of the spheres `cut`: exact chords
+// along z, midpoint rule on m x m columns in x and y.
+double cut_cell_fraction(const Spheres& s, const std::vector<int>& cut, const fluid::Real3& x0,
+                         const fluid::Real3& h, int m,
+                         std::vector<std::pair<double, double>>& intervals) {
+  double covered = 0;
+  const double z0 = x0[2], z1 = x0[2] + h[2];
+  for (int p = 0; p < m; ++p) {
+    const double x = x0[0] + (p + 0.5) * h[0] / m;
+    for (int q = 0; q < m; ++q) {
+      const double y = x0[1] + (q + 0.5) * h[1] / m;
+      intervals.clear();
+      for (int i : cut) {
+        const double rho2 = (x - s.x[i]) * (x - s.x[i]) + (y - s.y[i]) * (y - s.y[i]);
+        const double r2 = s.r[i] * s.r[i];
+        if (rho2 >= r2) continue;
+        const double half = std::sqrt(r2 - rho2);
+        const double a = std::max(z0, s.z[i] - half), b = std::min(z1, s.z[i] + half);
+        if (b > a) intervals.emplace_back(a, b);
+      }
+      if (!intervals.empty()) covered += union_length(intervals);
+    }
+  }
+  return covered / (m * m * h[2]);
+}
+
+// Local cell range [lo, hi) that the spheres of one clump can touch, clipped to the block and
+// one ghost layer.
+void clump_cells(const fluid::BlockGeometry& g, const Spheres& s, const int* member, int count,
+                 Index3& lo, Index3& hi) {
+  for (int a = 0; a < 3; ++a) {
+    const std::vector<double>& c = a == 0 ? s.x : a == 1 ? s.y : s.z;
+    double low = INFINITY, high = -INFINITY;
+    for (int p = 0; p < count; ++p)
+      low = std::min(low, c[member[p]] - s.r[member[p]]),
+      high = std::max(high, c[member[p]] + s.r[member[p]]);
+    const double h = g.grid.spacing[a], origin = g.grid.lower[a] + g.block.lo[a] * h;
+    lo[a] = std::max(-1, static_cast<int>(std::floor((low - origin) / h)));
+    hi[a] = std::min(g.n[a] + 1, static_cast<int>(std::floor((high - origin) / h)) + 1);
+  }
+}
+
+}  // namespace
+
+int columns_per_axis(double r_min, double dx) {
+  return std::clamp(static_cast<int>(std::ceil(16.0 * dx / r_min)), 1, 8);
+}
+
+MappingStats map_solid_fraction(const fluid::BlockGeometry& g, const Spheres& s,
+                                SolidFraction& out) {
+  if (out.alpha.n() != g.n) {
+    out.alpha = fluid::Field(g.n, fluid::kHalo);
+    out.share = fluid::Field(g.n, fluid::kHalo);
+  }
+  out.alpha.fill(0.0);
+  out.share.fill(0.0);
+  out.owner.assign(out.alpha.size(), -1);
+  MappingStats stats;
+  std::vector<int> members, start, cut;
+  find_clumps(s, members, start);
+  std::vector<std::pair<double, double>> intervals;
+  const fluid::Real3& h = g.grid.spacing;
+  const double half_diagonal = 0.5 * std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+  for (std::size_t q = 0; q + 1 < start.size(); ++q) {
+    const int* member = members.data() + start[q];
+    const int count = start[q + 1] - start[q];
+    Index3 lo, hi;
+    clump_cells(g, s, member, count, lo, hi);
+    double r_min = INFINITY;
+    for (int p = 0; p < count; ++p) r_min = std::min(r_min, s.r[member[p]]);
+    const int m = columns_per_axis(r_min, std::max(h[0], h[1]));
+    ++stats.clumps;
+    fluid::for_each(out.alpha, lo, hi, [&](int i, int j, int k, std::ptrdiff_t c) {
+      ++stats.cells;
+      const fluid::Real3 xc = g.centre(i, j, k);
+      double d_min = INFINITY;
+      int deepest = -1;
+      bool inside = false;
+      cut.clear();
+      for (int p = 0; p < count; ++p) {
+        const int sp = member[p];
+        const double dx = xc[0] - s.x[sp], dy = xc[1] - s.y[sp], dz = xc[2] - s.z[sp];
+        const double d = std::sqrt(dx * dx + dy * dy + dz * dz) - s.r[sp];
+        if (d < d_min) d_min = d, deepest = sp;
+        if (d <= -half_diagonal)
+          inside = true;
+        else if (d < half_diagonal)
+          cut.push_back(sp);
+      }
+      if (!inside && cut.empty()) return;
+      double a = 1.0;
+      if (!inside) {
+        const fluid::Real3 x0{xc[0] - 0.5 * h[0], xc[1] - 0.5 * h[1], xc[2] - 0.5 * h[2]};
+        a = cut_cell_fraction(s, cut, x0, h, m, intervals);
+        ++stats.cut_cells;
+        stats.columns += m * m;
+      }
+      if (a <= 0) return;
+      out.alpha[c] = std::min(1.0, out.alpha[c] + a);
+      if (a > out.share[c]) out.share[c] = a, out.owner[static_cast<std::size_t>(c)] = deepest;
+    });
+  }
+  return stats;
+}
+
+}  // namespace movbed::coupler

@@ -1,0 +1,308 @@
+// fix movbed/fluid, coupling (fix_movbed_fluid.h; method in docs/theory/coupling.md): every
+// interval the spheres of the coupled integrator fix, owned and ghost, are mapped onto the fluid
+// block (solid fraction, covered faces with their rigid velocity); after the fluid has advanced
+// the interval, the momentum the covered faces exchanged becomes a force and a torque per sphere
+// (ghost contributions summed onto their owners by reverse communication), held in per-atom
+// arrays and added to the atoms at every DEM step of the next interval (post_force).
+#include <mpi.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_movbed_fluid.h"
+#include "fix_multisphere.h"
+#include "memory.h"
+#include "modify.h"
+#include "update.h"
+
+namespace movbed::styles {
+
+using namespace LAMMPS_NS;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+void FixMovbedFluid::init_coupling() {
+  const int index = modify->find_fix(settings_.couple.c_str());
+  if (index < 0)
+    fail("keyword 'couple': fix '" + settings_.couple +
+         "' does not exist (couple the ID of the particles' fix multisphere, multisphere/pgs or "
+         "nve/sphere)");
+  particles_ = modify->fix[index];
+  const std::string kind = particles_->style;
+  if (kind.rfind("multisphere", 0) == 0)
+    integrator_ = Integrator::multisphere;
+  else if (kind == "nve/sphere")
+    integrator_ = Integrator::spheres;
+  else
+    fail("keyword 'couple': fix '" + settings_.couple + "' has style '" + kind +
+         "', not a particle integrator (allowed: multisphere, multisphere/pgs, nve/sphere)");
+  particle_groupbit_ = particles_->groupbit;
+  if (!atom->sphere_flag)
+    fail("keyword 'couple' needs 'atom_style sphere' (radius, omega, torque)");
+  if (!comm->ghost_velocity)
+    fail("keyword 'couple' needs 'communicate single vel yes' (rigid velocity of ghost spheres)");
+}
+
+// The coupled spheres this rank sees, owned and ghost, with their body keys.
+void FixMovbedFluid::gather_spheres() {
+  spheres_.clear();
+  slot_atom_.clear();
+  // NOTE: every fix whose style starts with "multisphere" is a FixMultisphere (LIGGGHTS itself
+  // casts them so); belongs_to(i) is the body tag of atom i, ghosts included.
+  auto* clumps = integrator_ == Integrator::multisphere ? static_cast<FixMultisphere*>(particles_)
+                                                         : nullptr;
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; ++i) {
+    if (!(atom->mask[i] & particle_groupbit_)) continue;
+    const std::int64_t key = clumps ? clumps->belongs_to(i) : atom->tag[i];
+    if (key < 0) continue;  // not (or no longer) part of a clump
+    const double* x = atom->x[i];
+    const double* v = atom->v[i];
+    const double* w = atom->omega[i];
+    spheres_.add({x[0], x[1], x[2]}, atom->radius[i], {v[0], v[1], v[2]}, {w[0], w[1], w[2]}, key);
+    slot_atom_.push_back(i);
+  }
+}
+
+void FixMovbedFluid::map_particles() {
+  auto start = std::chrono::steady_clock::now();
+  gather_spheres();
+  const fluid::BlockGeometry& g = solver_->geometry();
+  coupler::map_solid_fraction(g, spheres_, solid_);
+  fluid::Field& alpha_s = solver_->state().alpha_s;  // for the field output
+  fluid::for_each(alpha_s, {0, 0, 0}, g.n,
+                  [&](int, int, int, std::ptrdiff_t c) { alpha_s[c] = solid_.alpha[c]; });
+  coupling_wall_[0] += seconds_since(start);
+  start = std::chrono::steady_clock::now();
+  coupler::build_covered_faces(g, solid_, spheres_, covered_);
+  solver_->set_solids(&covered_.faces);
+  coupling_wall_[1] += seconds_since(start);
+  ++intervals_;
+  warn_fast_particles();
+}
+
+// The faces' exchanged momentum over `duration` s -> force and torque per atom (owners).
+void FixMovbedFluid::store_forces(double duration) {
+  const auto start = std::chrono::steady_clock::now();
+  coupler::sphere_forces(covered_, spheres_, duration, slot_force_, slot_torque_);
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; ++i) std::fill(fluid_force_[i], fluid_force_[i] + 6, 0.0);
+  for (std::size_t k = 0; k < slot_atom_.size(); ++k) {
+    double* row = fluid_force_[slot_atom_[k]];
+    for (int a = 0; a < 3; ++a) row[a] += slot_force_[3 * k + a], row[3 + a] += slot_torque_[3 * k + a];
+  }
+  comm->reverse_comm_fix(this);  // ghost contributions onto their owners
+  coupling_wall_[2] += seconds_since(start);
+}
+
+void FixMovbedFluid::post_force(int /*vflag*/) {
+  double** f = atom->f;
+  double** torque = atom->torque;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & particle_groupbit_)) continue;
+    for (int a = 0; a < 3; ++a) f[i][a] += fluid_force_[i][a], torque[i][a] += fluid_force_[i][3 + a];
+  }
+}
+
+// At set-up of the first run: the ghost cut-off the mapping needs, the resolution, and the
+// stability of the coupling interval.
+void FixMovbedFluid::check_coupling() {
+  const fluid::Grid& grid = solver_->geometry().grid;
+  double h_max = 0, h_min = INFINITY;
+  for (int a = 0; a < 3; ++a)
+    if (solver_->geometry().active[a])
+      h_max = std::max(h_max, grid.spacing[a]), h_min = std::min(h_min, grid.spacing[a]);
+  const fluid::Params& p = settings_.params;
+  double local[3] = {0, INFINITY, INFINITY};  // largest radius, smallest radius, smallest tau
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & particle_groupbit_)) continue;
+    const double r = atom->radius[i];
+    local[0] = std::max(local[0], r);
+    local[1] = std::min(local[1], r);
+    const double rho_p =
+        atom->density_flag ? atom->density[i] : atom->rmass[i] / (4.0 / 3.0 * kPi * r * r * r);
+    // Stokes relaxation time with added mass, (rho_p + rho/2) D^2 / (18 mu)
+    if (p.water.mu > 0)
+      local[2] = std::min(local[2], (rho_p + 0.5 * p.water.rho) * 4 * r * r / (18 * p.water.mu));
+  }
+  double global[3];
+  MPI_Allreduce(&local[0], &global[0], 1, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(&local[1], &global[1], 2, MPI_DOUBLE, MPI_MIN, world);
+  if (global[0] == 0) return;  // no particles yet (inserted later)
+  char text[512];
+  const double needed = global[0] + 2 * h_max;
+  const double cut = std::min({comm->cutghost[0], comm->cutghost[1], comm->cutghost[2]});
+  const bool ghosts_matter = comm->nprocs > 1 || domain->xperiodic || domain->yperiodic ||
+                             domain->zperiodic;
+  if (ghosts_matter && cut < needed) {
+    std::snprintf(text, sizeof text,
+                  "keyword 'couple': the ghost cut-off %g m is shorter than the coupling needs, "
+                  "%g m (largest sphere radius %g m + 2 fluid cells of %g m): add "
+                  "'comm_modify cutoff %g' (or more) before the run",
+                  cut, needed, global[0], h_max, needed);
+    fail(text);
+  }
+  const double interval = nevery * update->dt;
+  if (interval > global[2]) {
+    std::snprintf(text, sizeof text,
+                  "keyword 'couple': the coupling interval every x timestep = %g s exceeds the "
+                  "Stokes relaxation time of the smallest particle, %g s; the explicit coupling "
+                  "is unstable beyond about twice that: lower 'every' or the timestep",
+                  interval, global[2]);
+    fail(text);
+  }
+  if (comm->me != 0) return;
+  const double d_over_dx = 2 * global[1] / h_max;
+  if (d_over_dx < 4) {
+    std::snprintf(text, sizeof text,
+                  "fix movbed/fluid: the smallest coupled sphere spans D/dx = %.3g cells (D = %g "
+                  "m, dx = %g m)%s; the drag error grows below about 8 cells per diameter "
+                  "(docs/theory/coupling.md)",
+                  d_over_dx, 2 * global[1], h_max,
+                  d_over_dx < 1 ? ": fluid cells are larger than the sphere" : "");
+    error->warning(FLERR, text);
+  }
+  if (interval > 0.1 * global[2]) {
+    std::snprintf(text, sizeof text,
+                  "fix movbed/fluid: the coupling interval %g s is more than a tenth of the "
+                  "smallest particle's Stokes relaxation time %g s: the force lags by one "
+                  "interval, an error of order interval/time",
+                  interval, global[2]);
+    error->warning(FLERR, text);
+  }
+  (void)h_min;
+}
+
+// Once per run: particles that move more than half a cell per interval.
+void FixMovbedFluid::warn_fast_particles() {
+  if (warned_fast_) return;
+  double local = 0;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & particle_groupbit_)) continue;
+    const double* v = atom->v[i];
+    local = std::max(local, std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+  }
+  double speed = 0;
+  MPI_Allreduce(&local, &speed, 1, MPI_DOUBLE, MPI_MAX, world);
+  const fluid::Grid& grid = solver_->geometry().grid;
+  const double h = std::min({grid.spacing[0], grid.spacing[1], grid.spacing[2]});
+  const double cells = speed * nevery * update->dt / h;
+  if (cells <= 0.5) return;
+  warned_fast_ = true;
+  if (comm->me != 0) return;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "fix movbed/fluid: a coupled particle moves %.3g cells per coupling interval "
+                "(%g m/s): the fluid sees it frozen for the interval; lower 'every'",
+                cells, speed);
+  error->warning(FLERR, text);
+}
+
+fluid::Real3 FixMovbedFluid::fluid_force_total() const {
+  double local[3] = {0, 0, 0}, global[3];
+  if (coupled())
+    for (int i = 0; i < atom->nlocal; ++i)
+      if (atom->mask[i] & particle_groupbit_)
+        for (int a = 0; a < 3; ++a) local[a] += fluid_force_[i][a];
+  MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_SUM, world);
+  return {global[0], global[1], global[2]};
+}
+
+fluid::Real3 FixMovbedFluid::fluid_momentum() {
+  return solver_->momentum(coupled() ? &covered_.faces : nullptr);
+}
+
+// ---- per-atom arrays: migration, restart, reverse communication ----
+
+void FixMovbedFluid::grow_arrays(int nmax) {
+  memory->grow(fluid_force_, nmax, 6, "movbed/fluid:fluid_force");
+  array_atom = fluid_force_;
+}
+
+void FixMovbedFluid::copy_arrays(int i, int j, int /*delflag*/) {
+  std::copy(fluid_force_[i], fluid_force_[i] + 6, fluid_force_[j]);
+}
+
+void FixMovbedFluid::set_arrays(int i) {
+  std::fill(fluid_force_[i], fluid_force_[i] + 6, 0.0);
+}
+
+int FixMovbedFluid::pack_exchange(int i, double* buf) {
+  std::copy(fluid_force_[i], fluid_force_[i] + 6, buf);
+  return 6;
+}
+
+int FixMovbedFluid::unpack_exchange(int nlocal, double* buf) {
+  std::copy(buf, buf + 6, fluid_force_[nlocal]);
+  return 6;
+}
+
+int FixMovbedFluid::pack_restart(int i, double* buf) {
+  buf[0] = 7;  // record length, itself included
+  std::copy(fluid_force_[i], fluid_force_[i] + 6, buf + 1);
+  return 7;
+}
+
+void FixMovbedFluid::unpack_restart(int nlocal, int nth) {
+  const double* record = atom->extra[nlocal];
+  int m = 0;
+  for (int k = 0; k < nth; ++k) m += static_cast<int>(record[m]);
+  std::copy(record + m + 1, record + m + 7, fluid_force_[nlocal]);
+}
+
+int FixMovbedFluid::size_restart(int /*nlocal*/) {
+  return 7;
+}
+
+int FixMovbedFluid::maxsize_restart() {
+  return 7;
+}
+
+// Global record: the per-atom forces are those of the interval that follows.
+void FixMovbedFluid::write_restart(FILE* fp) {
+  if (!coupled() || comm->me != 0) return;
+  const double list[2] = {1.0, static_cast<double>(update->ntimestep)};
+  const int size = sizeof list;
+  std::fwrite(&size, sizeof(int), 1, fp);
+  std::fwrite(list, sizeof(double), 2, fp);
+}
+
+void FixMovbedFluid::restart(char* buf) {
+  const double* list = reinterpret_cast<const double*>(buf);
+  forces_from_restart_ = list[0] > 0.5;
+}
+
+// NOTE: LIGGGHTS 3.8 expects the number of values per atom back (LAMMPS: the total).
+int FixMovbedFluid::pack_reverse_comm(int n, int first, double* buf) {
+  int m = 0;
+  for (int i = first; i < first + n; ++i)
+    for (int k = 0; k < 6; ++k) buf[m++] = fluid_force_[i][k];
+  return 6;
+}
+
+void FixMovbedFluid::unpack_reverse_comm(int n, int* list, double* buf) {
+  int m = 0;
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 6; ++k) fluid_force_[list[i]][k] += buf[m++];
+}
+
+double FixMovbedFluid::memory_usage() {
+  return coupled() ? 6.0 * sizeof(double) * atom->nmax : 0.0;
+}
+
+}  // namespace movbed::styles

@@ -1,0 +1,43 @@
+// Faces covered by particles: the immersed solids of the coupler (docs/theory/coupling.md).
+// Volume-fraction direct forcing (Kajishima et al. 2001; the forcing on the predicted velocity
+// with the pressure of the last solve, Uhlmann 2005) drives each covered MAC face towards the
+// rigid velocity of the particle covering it,
+//   u*_q += delta_q,  delta_q = alpha_q (u_s,q - (u*_q - beta_q d(phi_est)/dx_a)),
+// and every face records the momentum that its solid part took from the fluid,
+//   M_q = sum over steps of [ rho alpha (u^{n+1} - u^n) - dt rho alpha (g + a) ] dV
+//         - sum over RK stages of w_s rho delta_s dV,     w = (1/6, 2/3, 1) for SSP-RK3,
+// (N s; rho = 1/beta of the face), which the coupler turns into the particle forces. The sum
+// over the covered faces of what the fluid receives is minus the sum of M: momentum is
+// exchanged, not created (Breugem 2012, Kempe & Froehlich 2012: the virtual fluid inside the
+// particle is integrated, not assumed rigid).
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace movbed::fluid {
+
+struct SolidFaces {
+  std::vector<std::int8_t> axis;      // velocity component a of the face
+  std::vector<std::ptrdiff_t> index;  // linear index in the block's fields (Field::index)
+  std::vector<double> alpha;          // solid fraction of the face's control volume, (0, 1]
+  std::vector<double> target;         // u_s,a: the covering particle's rigid velocity, m/s
+  std::vector<double> momentum;       // M_q, N s, accumulated since reset_momentum()
+
+  std::size_t size() const { return index.size(); }
+  void clear() {
+    axis.clear(), index.clear(), alpha.clear(), target.clear(), momentum.clear();
+  }
+  void add(int a, std::ptrdiff_t c, double alpha_q, double target_q) {
+    axis.push_back(static_cast<std::int8_t>(a));
+    index.push_back(c);
+    alpha.push_back(alpha_q);
+    target.push_back(target_q);
+    momentum.push_back(0.0);
+  }
+  void reset_momentum() { std::fill(momentum.begin(), momentum.end(), 0.0); }
+};
+
+}  // namespace movbed::fluid

@@ -1,0 +1,148 @@
+// Particles -> fluid kernels of the coupler (coupler/include/movbed/coupler): solid fraction of
+// spheres and clumps on a block, covered faces, per-sphere forces and torques.
+// Oracles: the exact volume of a sphere (4/3 pi r^3) and of a clump (movbed::clump union mass
+// properties, round-off accurate) — the summed fraction within 0.5 % of it for the smallest
+// sphere at D/dx >= 4 (issue 8), at random positions against the grid; the face fractions sum
+// to the cell fractions per axis; torques by the cross product written out; periodic images
+// of one body mapped as separate clumps; the owner of a cell inside a sphere is that sphere.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "movbed/clump/mass_properties.h"
+#include "movbed/coupler/covered_faces.h"
+#include "movbed/coupler/solid_fraction.h"
+
+namespace movbed::coupler {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+fluid::BlockGeometry cube(int n, double side) {
+  const fluid::Grid grid = fluid::Grid::on_box({0, 0, 0}, {side, side, side}, {n, n, n});
+  return fluid::BlockGeometry(grid, fluid::Decomposition::even(grid, {1, 1, 1}).block({0, 0, 0}),
+                              fluid::Params{});
+}
+
+double mapped_volume(const fluid::BlockGeometry& g, const SolidFraction& sf) {
+  double sum = 0;
+  fluid::for_each(sf.alpha, {0, 0, 0}, g.n,
+                  [&](int, int, int, std::ptrdiff_t c) { sum += sf.alpha[c]; });
+  return sum * g.cell_volume();
+}
+
+// Largest relative volume error of `shape` (sphere offsets and radii in units of dx) at 12
+// random positions in a 1 m cube of n cells.
+double worst_volume_error(const std::vector<clump::Sphere>& shape, int n, std::mt19937& rng) {
+  const fluid::BlockGeometry g = cube(n, 1.0);
+  const double dx = 1.0 / n;
+  std::vector<clump::Sphere> spheres;
+  for (const clump::Sphere& s : shape)
+    spheres.push_back({{s.centre[0] * dx, s.centre[1] * dx, s.centre[2] * dx}, s.radius * dx});
+  const double exact = clump::union_mass_properties(spheres).volume;
+  std::uniform_real_distribution<double> shift(0.4, 0.6);
+  double worst = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    Spheres s;
+    const Vec3 o{shift(rng), shift(rng), shift(rng)};
+    for (const clump::Sphere& sp : spheres)
+      s.add({o[0] + sp.centre[0], o[1] + sp.centre[1], o[2] + sp.centre[2]}, sp.radius, {}, {}, 7);
+    SolidFraction sf;
+    map_solid_fraction(g, s, sf);
+    worst = std::max(worst, std::fabs(mapped_volume(g, sf) / exact - 1.0));
+  }
+  return worst;
+}
+
+TEST(SolidFraction, SphereVolumeWithinHalfPercentFromFourCellsPerDiameter) {
+  std::mt19937 rng(11);
+  for (double d_over_dx : {4.0, 6.0, 8.0, 12.0}) {
+    const double worst = worst_volume_error({{{0, 0, 0}, 0.5 * d_over_dx}}, 48, rng);
+    std::printf("sphere D/dx = %4.1f: %d columns per axis, worst volume error %.3f %%\n",
+                d_over_dx, columns_per_axis(0.5 * d_over_dx, 1.0), 100 * worst);
+    EXPECT_LT(worst, 0.005) << "D/dx = " << d_over_dx;
+  }
+}
+
+TEST(SolidFraction, ClumpVolumeIsTheUnionWithinHalfPercent) {
+  // a five-sphere gravel clump (lengths in units of the smallest sphere's radius) and a rod
+  const std::vector<clump::Sphere> gravel = {{{0, 0, 0}, 1.6}, {{1.5, 0.3, 0}, 1.3},
+                                             {{-1.4, -0.2, 0.3}, 1.2}, {{0.4, 1.1, 0.5}, 1.0},
+                                             {{0.2, -0.9, -0.6}, 1.1}};
+  const std::vector<clump::Sphere> rod = {{{-1.5, 0, 0}, 1}, {{0, 0, 0}, 1}, {{1.5, 0, 0}, 1}};
+  std::mt19937 rng(5);
+  for (double d_over_dx : {4.0, 8.0}) {  // D/dx of the smallest sphere
+    for (const auto* shape : {&gravel, &rod}) {
+      std::vector<clump::Sphere> scaled;
+      for (const clump::Sphere& s : *shape)
+        scaled.push_back({{s.centre[0] * 0.5 * d_over_dx, s.centre[1] * 0.5 * d_over_dx,
+                           s.centre[2] * 0.5 * d_over_dx},
+                          s.radius * 0.5 * d_over_dx});
+      const double worst = worst_volume_error(scaled, 64, rng);
+      std::printf("%s, smallest D/dx = %3.1f: worst volume error %.3f %%\n",
+                  shape == &gravel ? "gravel" : "rod", d_over_dx, 100 * worst);
+      EXPECT_LT(worst, 0.005);
+    }
+  }
+}
+
+TEST(SolidFraction, PeriodicImagesAreSeparateClumpsAndOwnersAreDeepest) {
+  const fluid::BlockGeometry g = cube(16, 1.0);
+  Spheres s;  // one body (key 3) seen twice, 0.9 m apart, and a second body overlapping it
+  s.add({0.2, 0.5, 0.5}, 0.1, {}, {}, 3);
+  s.add({0.2 + 0.9, 0.5, 0.5}, 0.1, {}, {}, 3);
+  s.add({0.33, 0.5, 0.5}, 0.08, {}, {}, 4);
+  SolidFraction sf;
+  const MappingStats stats = map_solid_fraction(g, s, sf);
+  EXPECT_EQ(stats.clumps, 3);
+  // the cell of x = 0.2 (index 3) is inside sphere 0; of x = 0.34 (index 5) inside sphere 2
+  EXPECT_EQ(sf.owner[static_cast<std::size_t>(sf.alpha.index(3, 8, 8))], 0);
+  EXPECT_EQ(sf.owner[static_cast<std::size_t>(sf.alpha.index(5, 8, 8))], 2);
+  EXPECT_DOUBLE_EQ(sf.alpha(3, 8, 8), 1.0);
+  EXPECT_EQ(sf.owner[static_cast<std::size_t>(sf.alpha.index(12, 8, 8))], -1);
+}
+
+TEST(CoveredFaces, FaceFractionsSumToCellFractionsAndTargetsAreRigid) {
+  const fluid::BlockGeometry g = cube(24, 1.2);
+  Spheres s;
+  s.add({0.61, 0.57, 0.63}, 0.2, {0.1, -0.2, 0.3}, {1.0, 2.0, -0.5}, 1);
+  SolidFraction sf;
+  map_solid_fraction(g, s, sf);
+  CoveredFaces cf;
+  build_covered_faces(g, sf, s, cf);
+  const double cells = mapped_volume(g, sf);
+  double faces[3] = {0, 0, 0};
+  for (std::size_t q = 0; q < cf.size(); ++q) {
+    const int a = cf.faces.axis[q];
+    faces[a] += cf.faces.alpha[q] * g.cell_volume();
+    const Vec3 x{cf.position[3 * q], cf.position[3 * q + 1], cf.position[3 * q + 2]};
+    EXPECT_DOUBLE_EQ(cf.faces.target[q], s.rigid_velocity(0, x)[a]);
+  }
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(faces[a] / cells, 1.0, 1e-12) << "axis " << a;
+}
+
+TEST(CoveredFaces, ForceAndTorqueAboutEachSphereCentre) {
+  Spheres s;
+  s.add({1, 2, 3}, 0.5, {}, {}, 1);
+  CoveredFaces cf;
+  // an x-face 1 m above the centre and a z-face 1 m along +y, momentum 2 N s over 0.5 s
+  cf.faces.add(0, 0, 1.0, 0.0);
+  cf.faces.add(2, 1, 1.0, 0.0);
+  cf.faces.momentum = {2.0, 2.0};
+  cf.owner = {0, 0};
+  cf.position = {1, 2, 4, 1, 3, 3};
+  std::vector<double> force, torque;
+  sphere_forces(cf, s, 0.5, force, torque);
+  EXPECT_DOUBLE_EQ(force[0], 4.0);
+  EXPECT_DOUBLE_EQ(force[1], 0.0);
+  EXPECT_DOUBLE_EQ(force[2], 4.0);
+  // (0, 0, 1) x (4, 0, 0) = (0, 4, 0);  (0, 1, 0) x (0, 0, 4) = (4, 0, 0)
+  EXPECT_DOUBLE_EQ(torque[0], 4.0);
+  EXPECT_DOUBLE_EQ(torque[1], 4.0);
+  EXPECT_DOUBLE_EQ(torque[2], 0.0);
+}
+
+}  // namespace
+}  // namespace movbed::coupler
