@@ -33,6 +33,7 @@ import argparse
 import glob
 import os
 import re
+import shutil
 import subprocess
 import sys
 
@@ -48,8 +49,13 @@ import dam_break_front  # noqa: E402
 FIELDS = ("u", "v", "w", "p", "f")
 
 
-def run(args, script, np_, variables, cwd):
+def run(args, script, np_, variables, cwd, copy=None):
+    """Runs `script` with movbed at np_ ranks in cwd (after copying the files of folder `copy`
+    there); returns the screen output, or exits with the failure."""
     os.makedirs(cwd, exist_ok=True)
+    if copy:
+        for name in os.listdir(copy):
+            shutil.copy(os.path.join(copy, name), cwd)
     cmd = [args.mpiexec, "-np", str(np_)] if np_ > 1 else []
     if np_ > 1 and os.cpu_count() and np_ > os.cpu_count():
         cmd.append("--oversubscribe")

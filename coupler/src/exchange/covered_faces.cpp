@@ -13,7 +13,13 @@ void build_covered_faces(const fluid::BlockGeometry& g, const SolidFraction& sf,
     if (!g.active[a]) continue;
     const std::ptrdiff_t sa = alpha.stride(a);
     fluid::for_each(alpha, g.face_lo(a), g.face_hi(a), [&](int i, int j, int k, std::ptrdiff_t c) {
-      const double alpha_q = 0.5 * (alpha[c - sa] + alpha[c]);
+      const int ia = a == 0 ? i : a == 1 ? j : k;
+      // NOTE: the half of a boundary cell next to a physical boundary face (whose velocity the
+      // wall or inlet sets) joins the cell's interior face, so that the faces still hold all the
+      // solid volume: a clump resting on the floor keeps its buoyancy.
+      const double lo = g.physical[a][0] && ia == 1 ? 1.0 : 0.5;
+      const double hi = g.physical[a][1] && ia == g.n[a] - 1 ? 1.0 : 0.5;
+      const double alpha_q = lo * alpha[c - sa] + hi * alpha[c];
       if (alpha_q <= 0.0) return;
       const std::ptrdiff_t cell = sf.share[c] >= sf.share[c - sa] ? c : c - sa;
       const int owner = sf.owner[static_cast<std::size_t>(cell)];

@@ -26,7 +26,7 @@ FixMovbedFluid::FixMovbedFluid(LAMMPS* instance, int narg, char** arg) : Fix(ins
     error->all(FLERR, (std::string("Illegal fix movbed/fluid command: ") + e.what()).c_str());
   }
   vector_flag = 1;
-  size_vector = 15;
+  size_vector = 16;
   global_freq = nevery;
   extvector = 0;
   if (!coupled()) return;
@@ -36,6 +36,7 @@ FixMovbedFluid::FixMovbedFluid(LAMMPS* instance, int narg, char** arg) : Fix(ins
   comm_reverse = 6;
   restart_global = 1;
   restart_peratom = 1;
+  create_attribute = 1;  // inserted atoms start without a fluid force (set_arrays)
   grow_arrays(atom->nmax);
   atom->add_callback(0);
   atom->add_callback(1);
@@ -152,6 +153,9 @@ void FixMovbedFluid::setup_pre_force(int vflag) {
   const bool first = wall_start_ == std::chrono::steady_clock::time_point{};
   start();
   if (first) {
+    // NOTE: Modify::setup, which comes after, resets the per-atom attributes of a fix that was
+    // just created; the rows are already zero (grow_arrays) and now get the first forces.
+    just_created = 0;
     check_coupling();
     map_particles();
     if (!forces_from_restart_) {
@@ -352,6 +356,8 @@ double FixMovbedFluid::compute_vector(int i) {
     case 13:
     case 14:
       return solver_ ? fluid_momentum()[i - 12] : 0.0;
+    case 15:
+      return solver_ ? solver_->max_velocity() : 0.0;
     default:
       return 0.0;
   }

@@ -115,6 +115,7 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   coupler::CoveredFaces covered_;
   std::vector<double> slot_force_, slot_torque_;
   double** fluid_force_ = nullptr;   // per atom: fx fy fz (N), tx ty tz (N m) for the interval
+  int rows_ = 0;                     // rows of fluid_force_ allocated (and zeroed)
   bool forces_from_restart_ = false;  // the pending forces came with a LIGGGHTS restart
   bool warned_fast_ = false;
   double coupling_wall_[3] = {0, 0, 0};  // s: mapping, faces, forces (cost summary)

@@ -231,6 +231,8 @@ fluid::Real3 FixMovbedFluid::fluid_momentum() {
 
 void FixMovbedFluid::grow_arrays(int nmax) {
   memory->grow(fluid_force_, nmax, 6, "movbed/fluid:fluid_force");
+  for (int i = rows_; i < nmax; ++i) std::fill(fluid_force_[i], fluid_force_[i] + 6, 0.0);
+  rows_ = std::max(rows_, nmax);
   array_atom = fluid_force_;
 }
 

@@ -385,6 +385,16 @@ Real3 Solver::momentum(const SolidFaces* solids) {
   return {m[0] * dV, m[1] * dV, m[2] * dV};
 }
 
+double Solver::max_velocity() {
+  double m = 0;
+  for (int a = 0; a < 3; ++a)
+    if (geometry_.active[a])
+      for_each(state_.u[a], {0, 0, 0}, geometry_.n, [&](int, int, int, std::ptrdiff_t c) {
+        m = std::max(m, std::fabs(state_.u[a][c]));
+      });
+  return halo_->max(m);
+}
+
 double Solver::water_volume() {
   double sum = 0;
   for_each(state_.f, {0, 0, 0}, geometry_.n,

@@ -2,7 +2,8 @@
 // their rigid target velocity and the sphere that receives their momentum, and the conversion
 // of that momentum into a force and a torque per sphere (docs/theory/coupling.md).
 //
-//   alpha_q = (alpha(c - e_a) + alpha(c)) / 2   on the a-face between cells c - e_a and c,
+//   alpha_q = (alpha(c - e_a) + alpha(c)) / 2   on the a-face between cells c - e_a and c
+//             (a cell next to a physical boundary face gives all of its solid to its other face),
 //   u_s,q   = v_i + w_i x (x_q - x_i),  i the owner of the cell of the two with more solid,
 //   F_i     = sum_{q of i} M_q e_a / T,     tau_i = sum_{q of i} (x_q - x_i) x e_a M_q / T,
 //

@@ -108,6 +108,8 @@ class Solver {
   // less the solid part alpha rho u dV of the faces in `solids` (the virtual fluid inside
   // particles), so that fluid + particles is the momentum of the whole system.
   Real3 momentum(const SolidFaces* solids = nullptr);
+  // Largest |u_a| over the block's faces and components (global, m/s).
+  double max_velocity();
   const WaterBudget& water_budget() const { return budget_; }
   // Smallest stable step before the run stops: Params::dt_min, or 1e-6 of the first stable
   // step of this run (0 before the first step).
