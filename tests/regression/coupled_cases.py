@@ -104,17 +104,18 @@ def last_snapshot(path):
 def bed(args):
     work = os.path.join(args.work, "bed_np%d" % args.np)
     run(args, os.path.join(INPUTS, "in.bed_flooded.setup"), 1, {}, work, copy=INPUTS)
-    out = run(args, os.path.join(INPUTS, "in.bed_flooded"), args.np, {"T": args.time}, work)
+    watch = args.time or 1.0
+    out = run(args, os.path.join(INPUTS, "in.bed_flooded"), args.np, {"T": watch}, work)
     start = last_snapshot(os.path.join(work, "bed_start.txt"))  # id xcm(3) vcm(3) mass
     end = last_snapshot(os.path.join(work, "bed_end.txt"))
     moved = np.linalg.norm(end[:, 1:4] - start[:, 1:4], axis=1)
     d_min = 0.040  # m, the smallest nominal clump size of the bed
     watched = thermo(out, 5)  # step time fz umax balance, both runs
-    watched = watched[watched[:, 1] >= watched[-1, 1] - args.time - 1e-9]
+    watched = watched[watched[:, 1] >= watched[-1, 1] - watch - 1e-9]
     buoyancy = 1000.0 * G * start[:, 7].sum() / 2650.0
     print("bed: %d clumps, watched %g s in still water: largest displacement %.2e m (clump %d), "
           "mean %.2e m; vertical fluid force %.5g N = %.4f x rho_w g V of the clumps"
-          % (len(start), args.time, moved.max(), start[moved.argmax(), 0], moved.mean(),
+          % (len(start), watch, moved.max(), start[moved.argmax(), 0], moved.mean(),
              watched[-1, 2], watched[-1, 2] / buoyancy))
     bad = fail_if(not moved.max() <= args.limit * d_min, "no clump moves more than %g D (%.1e m)"
                   % (args.limit, args.limit * d_min))
@@ -122,6 +123,89 @@ def bed(args):
     bad |= fail_if(not umax <= args.umax, "largest fluid velocity (water and air) %.2e m/s "
                    "(limit %.0e)" % (umax, args.umax))
     return bad
+
+
+def settling(args):
+    out_dir = os.path.join(args.work, "settling_%s_n%g_np%d" % (args.case_name, args.n, args.np))
+    env = dict(os.environ, MOVBED=args.movbed, NP=str(args.np))
+    if args.time > 0:
+        env["T"] = str(args.time)
+    r = subprocess.run([os.path.join(ROOT, "cases", "settling_sphere", "run.sh"), args.case_name,
+                        "%g" % args.n, out_dir], env=env, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.stdout.write(r.stdout[-3000:] + r.stderr[-3000:])
+        raise SystemExit("FAIL: cases/settling_sphere/run.sh exited with %d" % r.returncode)
+    print(r.stdout.strip().splitlines()[-2])
+    t, w = np.genfromtxt(os.path.join(out_dir, "velocity.csv"), delimiter=",", skip_header=1).T
+    u_max = settling_sphere.reference()[args.case_name]["u_max"]
+    error = w.max() / u_max - 1
+    return fail_if(not abs(error) <= args.limit, "%s at D/dx = %g, %d rank(s): peak velocity %.5f "
+                   "m/s against the measured %.4f m/s (ten Cate et al. 2002): %+.2f %% (limit "
+                   "%.0f %%)" % (args.case_name, args.n, args.np, w.max(), u_max, 100 * error,
+                                 100 * args.limit))
+
+
+def shear(args):
+    work = os.path.join(args.work, "shear_n%g_np%d" % (args.n, args.np))
+    U, H = 0.01, 0.04
+    out = run(args, os.path.join(INPUTS, "in.shear"), args.np,
+              {"n": args.n, "U": U, "H": H, "T": args.time or 4.0}, work, copy=INPUTS)
+    rows = thermo(out, 5)  # step time omega_y x umax
+    half_shear = 0.5 * 2 * U / H
+    ratio = rows[-1, 2] / half_shear
+    change = abs(rows[-1, 2] - rows[-2, 2]) / half_shear
+    bad = fail_if(not abs(ratio - 1) <= args.limit, "sphere in shear, D/dx = %g, %d rank(s): spin "
+                  "%.5f rad/s = %.4f x half the shear rate (limit 1 +- %g; change over the last "
+                  "output interval %.1e)" % (args.n, args.np, rows[-1, 2], ratio, args.limit,
+                                             change))
+    bad |= fail_if(not change <= 0.1 * args.limit, "the spin is steady")
+    return bad
+
+
+def momentum(args):
+    work = os.path.join(args.work, "momentum_np%d" % args.np)
+    out = run(args, os.path.join(INPUTS, "in.momentum"), args.np, {"T": args.time or 0.2}, work,
+              copy=INPUTS)
+    rows = thermo(out, 12)  # step time p(3) fluid(3) force(3) interval, every interval
+    dt = (rows[1, 1] - rows[0, 1]) / (rows[1, 0] - rows[0, 0])
+    pending = rows[:, 8:11] * rows[:, 11:12]
+    pending[1:] += 0.5 * dt * rows[:-1, 8:11]  # the next half kick still uses the last force
+    total = rows[:, 2:5] + rows[:, 5:8] + pending
+    # from the first full interval on (the set-up force was not taken from the fluid)
+    change = np.abs(total[1:] - total[1]).max() / np.linalg.norm(rows[0, 2:5])
+    given = np.linalg.norm(rows[-1, 2:5] - rows[0, 2:5]) / np.linalg.norm(rows[0, 2:5])
+    return fail_if(not change <= args.limit, "periodic box, %d rank(s), %d intervals: the particle "
+                   "gave %.0f %% of its momentum to the fluid; fluid + particle momentum changed "
+                   "by %.1e of it (limit %.0e)" % (args.np, len(rows) - 1, 100 * given, change,
+                                                  args.limit))
+
+
+def restart(args):
+    """The couple scene (a clump falling from the air into water) for 2 x --steps DEM steps straight,
+    and as --steps + restart + --steps (the second half at --np-read ranks)."""
+    work = os.path.join(args.work, "restart_np%d_%d" % (args.np, args.np_read or args.np))
+    steps = args.steps
+    pgs = {"clumpfix": "multisphere/pgs", "options": "history liggghts"}
+    run(args, os.path.join(INPUTS, "in.couple.setup"), 1, {"pairstyle": "gran"}, work,
+        copy=INPUTS)
+    run(args, os.path.join(INPUTS, "in.couple"), args.np,
+        dict(pgs, tag="straight", steps=2 * steps), work)
+    run(args, os.path.join(INPUTS, "in.couple"), args.np,
+        dict(pgs, tag="first", steps=steps, extra="restart %d rs" % steps, to="half.restart"),
+        work)
+    run(args, os.path.join(INPUTS, "in.couple"), args.np_read or args.np,
+        dict(pgs, tag="second", steps=steps, **{"from": "half.restart"},
+             extra="read_restart rs_%010d.h5" % steps), work)
+    a = last_snapshot(os.path.join(work, "clumps_straight.txt"))
+    b = last_snapshot(os.path.join(work, "clumps_second.txt"))
+    diff = np.abs(a - b).max() / np.abs(a[:, 1:]).max()
+    if (args.np_read or args.np) == args.np:
+        return fail_if(diff != 0.0, "coupled restart at %d rank(s): the clump after %d + %d steps "
+                       "equals the straight run bit for bit (largest relative difference %.1e)"
+                       % (args.np, steps, steps, diff))
+    return fail_if(not diff <= args.limit, "coupled restart written at %d ranks, continued at %d: "
+                   "largest relative difference %.1e (limit %.0e)"
+                   % (args.np, args.np_read, diff, args.limit))
 
 
 def main():
@@ -136,12 +220,14 @@ def main():
     ap.add_argument("--kind", default="sphere")
     ap.add_argument("--case-name", default="E4")
     ap.add_argument("--n", type=float, default=8)
-    ap.add_argument("--time", type=float, default=1.0)
+    ap.add_argument("--time", type=float, default=0)
     ap.add_argument("--limit", type=float, default=0.01)
     ap.add_argument("--umax", type=float, default=1e-6)
+    ap.add_argument("--steps", type=int, default=2000)
     args = ap.parse_args()
     args.work = os.path.abspath(args.work)
-    cases = {"archimedes": archimedes, "bed": bed}
+    cases = {"archimedes": archimedes, "bed": bed, "settling": settling, "shear": shear,
+             "momentum": momentum, "restart": restart}
     sys.exit(1 if cases[args.case](args) else 0)
 
 

@@ -33,7 +33,7 @@ FixMovbedFluid::FixMovbedFluid(LAMMPS* instance, int narg, char** arg) : Fix(ins
   peratom_flag = 1;  // f_ID[1..6] per atom: the fluid force and torque of the interval
   size_peratom_cols = 6;
   peratom_freq = 1;
-  comm_reverse = 6;
+  comm_reverse = 3;
   restart_global = 1;
   restart_peratom = 1;
   create_attribute = 1;  // inserted atoms start without a fluid force (set_arrays)
@@ -157,10 +157,10 @@ void FixMovbedFluid::setup_pre_force(int vflag) {
     // just created; the rows are already zero (grow_arrays) and now get the first forces.
     just_created = 0;
     check_coupling();
-    map_particles();
+    map_particles(false);
     if (!forces_from_restart_) {
       solver_->solid_force(covered_.faces);  // N per face: an interval of unit length
-      store_forces(1.0);
+      store_forces(1.0, false);
     }
   }
   post_force(vflag);
@@ -215,7 +215,7 @@ void FixMovbedFluid::end_of_step() {
 void FixMovbedFluid::advance_interval() {
   fluid::Solver& s = *solver_;
   const double t_end = s.state().time + nevery * update->dt;
-  if (coupled()) map_particles();
+  if (coupled()) map_particles(true);
   auto mark = std::chrono::steady_clock::now();
   try {
     s.advance_to(t_end, [&](const fluid::StepReport& report) {
@@ -235,7 +235,7 @@ void FixMovbedFluid::advance_interval() {
     fail(e.what());
   }
   water_volume_ = s.water_volume();
-  if (coupled()) store_forces(nevery * update->dt);
+  if (coupled()) store_forces(nevery * update->dt, true);
 }
 
 void FixMovbedFluid::progress_line(const fluid::StepReport& r) {

@@ -90,8 +90,10 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   void init_coupling();
   void check_coupling();  // at set-up: ghost cut-off, resolution, interval
   void gather_spheres();
-  void map_particles();
-  void store_forces(double duration);
+  void map_particles(bool remap);
+  void store_forces(double duration, bool remap_term);
+  void sum_onto_owners(const std::vector<double>& per_slot, int first);
+  void virtual_momentum(std::vector<double>& per_slot);
   void warn_fast_particles();
   fluid::Real3 fluid_force_total() const;
   fluid::Real3 fluid_momentum();
@@ -113,8 +115,10 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   std::vector<int> slot_atom_;    // sphere slot -> LIGGGHTS atom index
   coupler::SolidFraction solid_;  // alpha_s and the covering sphere per cell
   coupler::CoveredFaces covered_;
-  std::vector<double> slot_force_, slot_torque_;
-  double** fluid_force_ = nullptr;   // per atom: fx fy fz (N), tx ty tz (N m) for the interval
+  std::vector<double> slot_force_, slot_torque_, slot_momentum_, face_values_, owner_scratch_;
+  double** fluid_force_ = nullptr;   // per atom: fx fy fz (N), tx ty tz (N m) for the interval,
+                                     // virtual-fluid momentum (N s; fix_movbed_fluid_coupling.cpp)
+  int comm_first_ = 0;               // first of the 3 columns a reverse communication carries
   int rows_ = 0;                     // rows of fluid_force_ allocated (and zeroed)
   bool forces_from_restart_ = false;  // the pending forces came with a LIGGGHTS restart
   bool warned_fast_ = false;

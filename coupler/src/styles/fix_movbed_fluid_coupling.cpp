@@ -29,6 +29,9 @@ using namespace LAMMPS_NS;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// Per-atom columns: the fluid force (0-2, N) and torque (3-5, N m) of the interval, and the
+// momentum of the virtual fluid inside the sphere's covered faces (6-8, N s; remapping term).
+constexpr int kColumns = 9, kMomentum = 6;
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -79,7 +82,7 @@ void FixMovbedFluid::gather_spheres() {
   }
 }
 
-void FixMovbedFluid::map_particles() {
+void FixMovbedFluid::map_particles(bool remap) {
   auto start = std::chrono::steady_clock::now();
   gather_spheres();
   const fluid::BlockGeometry& g = solver_->geometry();
@@ -94,19 +97,59 @@ void FixMovbedFluid::map_particles() {
   coupling_wall_[1] += seconds_since(start);
   ++intervals_;
   warn_fast_particles();
+  if (!remap) return;
+  // remapping: the virtual fluid of the new faces less that of the old ones (column kMomentum)
+  start = std::chrono::steady_clock::now();
+  std::vector<double>& before = owner_scratch_;
+  before.resize(3 * static_cast<std::size_t>(atom->nlocal));
+  for (int i = 0; i < atom->nlocal; ++i)
+    for (int a = 0; a < 3; ++a) before[3 * i + a] = fluid_force_[i][kMomentum + a];
+  virtual_momentum(slot_momentum_);
+  sum_onto_owners(slot_momentum_, kMomentum);
+  for (int i = 0; i < atom->nlocal; ++i)
+    for (int a = 0; a < 3; ++a) fluid_force_[i][kMomentum + a] -= before[3 * i + a];
+  coupling_wall_[1] += seconds_since(start);
 }
 
-// The faces' exchanged momentum over `duration` s -> force and torque per atom (owners).
-void FixMovbedFluid::store_forces(double duration) {
+// Sums per-slot values (3 per slot) into columns [first, first + 3) of the owners' rows, ghost
+// contributions by reverse communication; the ghost rows of those columns end up zero.
+void FixMovbedFluid::sum_onto_owners(const std::vector<double>& per_slot, int first) {
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; ++i) std::fill(fluid_force_[i] + first, fluid_force_[i] + first + 3, 0.0);
+  for (std::size_t k = 0; k < slot_atom_.size(); ++k)
+    for (int a = 0; a < 3; ++a) fluid_force_[slot_atom_[k]][first + a] += per_slot[3 * k + a];
+  comm_first_ = first;
+  comm->reverse_comm_fix(this);
+}
+
+// Momentum of the virtual fluid inside each sphere's covered faces, per slot (N s).
+void FixMovbedFluid::virtual_momentum(std::vector<double>& per_slot) {
+  solver_->solid_momentum(covered_.faces, face_values_);
+  per_slot.assign(3 * spheres_.size(), 0.0);
+  for (std::size_t q = 0; q < covered_.size(); ++q)
+    per_slot[3 * covered_.owner[q] + covered_.faces.axis[q]] += face_values_[q];
+}
+
+// The faces' exchanged momentum over `duration` s -> force and torque per atom (owners). The
+// force also carries what remapping moved between the fluid and the spheres' virtual fluid at
+// the start of the interval (column kMomentum, set by map_particles), so that fluid + particle
+// momentum is conserved exactly; then the virtual momentum of the current faces is kept for
+// the next remapping.
+void FixMovbedFluid::store_forces(double duration, bool remap_term) {
   const auto start = std::chrono::steady_clock::now();
   coupler::sphere_forces(covered_, spheres_, duration, slot_force_, slot_torque_);
-  const int nall = atom->nlocal + atom->nghost;
-  for (int i = 0; i < nall; ++i) std::fill(fluid_force_[i], fluid_force_[i] + 6, 0.0);
-  for (std::size_t k = 0; k < slot_atom_.size(); ++k) {
-    double* row = fluid_force_[slot_atom_[k]];
-    for (int a = 0; a < 3; ++a) row[a] += slot_force_[3 * k + a], row[3 + a] += slot_torque_[3 * k + a];
-  }
-  comm->reverse_comm_fix(this);  // ghost contributions onto their owners
+  const int nlocal = atom->nlocal;
+  std::vector<double>& remap = owner_scratch_;
+  remap.assign(3 * static_cast<std::size_t>(nlocal), 0.0);
+  if (remap_term)
+    for (int i = 0; i < nlocal; ++i)
+      for (int a = 0; a < 3; ++a) remap[3 * i + a] = fluid_force_[i][kMomentum + a];
+  sum_onto_owners(slot_force_, 0);
+  sum_onto_owners(slot_torque_, 3);
+  for (int i = 0; i < nlocal; ++i)
+    for (int a = 0; a < 3; ++a) fluid_force_[i][a] += remap[3 * i + a] / duration;
+  virtual_momentum(slot_momentum_);
+  sum_onto_owners(slot_momentum_, kMomentum);
   coupling_wall_[2] += seconds_since(start);
 }
 
@@ -152,8 +195,8 @@ void FixMovbedFluid::check_coupling() {
   if (ghosts_matter && cut < needed) {
     std::snprintf(text, sizeof text,
                   "keyword 'couple': the ghost cut-off %g m is shorter than the coupling needs, "
-                  "%g m (largest sphere radius %g m + 2 fluid cells of %g m): add "
-                  "'comm_modify cutoff %g' (or more) before the run",
+                  "%g m (largest sphere radius %g m + 2 fluid cells of %g m): set it with "
+                  "'communicate single vel yes cutoff %g' (or more)",
                   cut, needed, global[0], h_max, needed);
     fail(text);
   }
@@ -230,49 +273,49 @@ fluid::Real3 FixMovbedFluid::fluid_momentum() {
 // ---- per-atom arrays: migration, restart, reverse communication ----
 
 void FixMovbedFluid::grow_arrays(int nmax) {
-  memory->grow(fluid_force_, nmax, 6, "movbed/fluid:fluid_force");
-  for (int i = rows_; i < nmax; ++i) std::fill(fluid_force_[i], fluid_force_[i] + 6, 0.0);
+  memory->grow(fluid_force_, nmax, kColumns, "movbed/fluid:fluid_force");
+  for (int i = rows_; i < nmax; ++i) std::fill(fluid_force_[i], fluid_force_[i] + kColumns, 0.0);
   rows_ = std::max(rows_, nmax);
   array_atom = fluid_force_;
 }
 
 void FixMovbedFluid::copy_arrays(int i, int j, int /*delflag*/) {
-  std::copy(fluid_force_[i], fluid_force_[i] + 6, fluid_force_[j]);
+  std::copy(fluid_force_[i], fluid_force_[i] + kColumns, fluid_force_[j]);
 }
 
 void FixMovbedFluid::set_arrays(int i) {
-  std::fill(fluid_force_[i], fluid_force_[i] + 6, 0.0);
+  std::fill(fluid_force_[i], fluid_force_[i] + kColumns, 0.0);
 }
 
 int FixMovbedFluid::pack_exchange(int i, double* buf) {
-  std::copy(fluid_force_[i], fluid_force_[i] + 6, buf);
-  return 6;
+  std::copy(fluid_force_[i], fluid_force_[i] + kColumns, buf);
+  return kColumns;
 }
 
 int FixMovbedFluid::unpack_exchange(int nlocal, double* buf) {
-  std::copy(buf, buf + 6, fluid_force_[nlocal]);
-  return 6;
+  std::copy(buf, buf + kColumns, fluid_force_[nlocal]);
+  return kColumns;
 }
 
 int FixMovbedFluid::pack_restart(int i, double* buf) {
-  buf[0] = 7;  // record length, itself included
-  std::copy(fluid_force_[i], fluid_force_[i] + 6, buf + 1);
-  return 7;
+  buf[0] = kColumns + 1;  // record length, itself included
+  std::copy(fluid_force_[i], fluid_force_[i] + kColumns, buf + 1);
+  return kColumns + 1;
 }
 
 void FixMovbedFluid::unpack_restart(int nlocal, int nth) {
   const double* record = atom->extra[nlocal];
   int m = 0;
   for (int k = 0; k < nth; ++k) m += static_cast<int>(record[m]);
-  std::copy(record + m + 1, record + m + 7, fluid_force_[nlocal]);
+  std::copy(record + m + 1, record + m + 1 + kColumns, fluid_force_[nlocal]);
 }
 
 int FixMovbedFluid::size_restart(int /*nlocal*/) {
-  return 7;
+  return kColumns + 1;
 }
 
 int FixMovbedFluid::maxsize_restart() {
-  return 7;
+  return kColumns + 1;
 }
 
 // Global record: the per-atom forces are those of the interval that follows.
@@ -289,22 +332,23 @@ void FixMovbedFluid::restart(char* buf) {
   forces_from_restart_ = list[0] > 0.5;
 }
 
-// NOTE: LIGGGHTS 3.8 expects the number of values per atom back (LAMMPS: the total).
+// Three columns from comm_first_. NOTE: LIGGGHTS 3.8 expects the number of values per atom
+// back (LAMMPS: the total).
 int FixMovbedFluid::pack_reverse_comm(int n, int first, double* buf) {
   int m = 0;
   for (int i = first; i < first + n; ++i)
-    for (int k = 0; k < 6; ++k) buf[m++] = fluid_force_[i][k];
-  return 6;
+    for (int k = 0; k < 3; ++k) buf[m++] = fluid_force_[i][comm_first_ + k];
+  return 3;
 }
 
 void FixMovbedFluid::unpack_reverse_comm(int n, int* list, double* buf) {
   int m = 0;
   for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 6; ++k) fluid_force_[list[i]][k] += buf[m++];
+    for (int k = 0; k < 3; ++k) fluid_force_[list[i]][comm_first_ + k] += buf[m++];
 }
 
 double FixMovbedFluid::memory_usage() {
-  return coupled() ? 6.0 * sizeof(double) * atom->nmax : 0.0;
+  return coupled() ? kColumns * sizeof(double) * static_cast<double>(atom->nmax) : 0.0;
 }
 
 }  // namespace movbed::styles

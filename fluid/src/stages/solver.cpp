@@ -98,7 +98,12 @@ void Solver::initialise(bool project_velocity) {
   dt_min_ = 0;
   update_mixture();
   fill_velocity(state_.u, !project_velocity);  // a restart holds a projected field
-  if (!project_velocity) return;
+  if (!project_velocity) {
+    // the pressure ghosts as a projection leaves them (the forcing's pressure estimate reads them)
+    halo_->exchange("pressure", state_.p);
+    bc::apply_pressure(geometry_, params_, state_.p);
+    return;
+  }
   project(state_.u, 0.0);
   fill_velocity(state_.u, true);
   // the pressure of this state: div(beta grad p) = div(u + L(u)), a projection of one unit step
@@ -112,6 +117,14 @@ void Solver::initialise(bool project_velocity) {
   }
   fill_velocity(w.u0);
   project(w.u0, 1.0);
+}
+
+void Solver::solid_momentum(const SolidFaces& s, std::vector<double>& out) const {
+  const Work& w = *work_;
+  const double dV = geometry_.cell_volume();
+  out.resize(s.size());
+  for (std::size_t q = 0; q < s.size(); ++q)
+    out[q] = s.alpha[q] * state_.u[s.axis[q]][s.index[q]] / w.beta[s.axis[q]][s.index[q]] * dV;
 }
 
 void Solver::solid_force(SolidFaces& s) {

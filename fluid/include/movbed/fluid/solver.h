@@ -94,6 +94,8 @@ class Solver {
   // Sets s.momentum to the force (N) on the solid part of each face at the current state,
   // alpha (rho L(u) - grad p) dV: the coupler's force before the first interval.
   void solid_force(SolidFaces& s);
+  // out[q] = alpha_q rho_q u_q dV (N s): the momentum of the virtual fluid of each face.
+  void solid_momentum(const SolidFaces& s, std::vector<double>& out) const;
   // Largest stable step: min(cfl / advective rate, viscous limit, sqrt-gravity limit, dt_max,
   // 1.2 times the previous stable step). Remembers the result for the growth limit.
   double stable_dt();
