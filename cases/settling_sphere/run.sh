@@ -28,15 +28,20 @@ esac
 [[ "$n" =~ ^[0-9]+([.][0-9]+)?$ ]] || { echo "run.sh: D_OVER_DX must be a number" >&2; exit 2; }
 [[ -x "$movbed" ]] || { echo "run.sh: no movbed at $movbed (scripts/build.sh first)" >&2; exit 1; }
 if [[ $(id -u) -eq 0 ]]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
-# defaults from the unbounded terminal velocity: the time to fall 0.12 m, and a coupling
-# interval of about half the fluid step (viscous limit dx^2/(6 nu), advective 0.5 dx/u)
+# defaults from the unbounded terminal velocity: the time to fall 0.12 m and land, and a
+# coupling interval of about half the fluid step (viscous limit dx^2/(6 nu), advective
+# 0.5 dx/u), and no longer than the lubrication time of the sphere at a contact (the limit
+# fix movbed/fluid warns about, docs/theory/coupling.md)
 u_inf=$($tool --terminal "$rho_f" "$mu_f")
 read -r t_end every < <(/usr/bin/python3 - "$rho_f" "$mu_f" "$n" "$u_inf" <<'PY'
-import sys
+import math, sys
 rho, mu, n, u = (float(x) for x in sys.argv[1:])
-dx = 0.015 / n
+d, rho_p, dt_dem = 0.015, 1120.0, 2e-4
+dx = d / n
 dt_fluid = min(dx * dx * rho / (6 * mu), 0.5 * dx / u)
-print("%.3f %d" % (1.2 * 0.12 / u + 0.3, max(1, round(0.5 * dt_fluid / 2e-4))))
+r = d / 2
+lubrication = (rho_p + rho / 2) * 4 / 3 * math.pi * r ** 3 * (dx / 16) / (6 * math.pi * mu * r * r)
+print("%.3f %d" % (1.2 * 0.12 / u + 0.3, max(1, int(min(0.5 * dt_fluid, lubrication) / dt_dem))))
 PY
 )
 t_end=${T:-$t_end}

@@ -255,3 +255,85 @@ movbed_fluid_error(inflow "cells 8 8 8 boundary xlo inflow velocity 1"
   "boundary: an inflow face needs an outflow or atmosphere face")
 movbed_fluid_error(depth "cells 8 8 8 boundary xlo inflow discharge 1 depth 2 boundary xhi outflow"
   "keyword 'boundary xlo inflow depth': 2.000000 m exceeds the box height 1.000000 m")
+
+# ---- The particle-fluid coupling (fix movbed/fluid couple, issue 8): coupled_cases.py says
+# what each case checks and its oracle; every case at 1 and 2 ranks. ----
+set(_coupled ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/coupled_cases.py
+    --movbed $<TARGET_FILE:movbed> --mpiexec ${MPIEXEC_EXECUTABLE} --np @NP@)
+foreach(kind sphere clump)
+  movbed_add_test(NAME coupler.archimedes.${kind} NP 1 2 LABELS quick
+    DRIVER ${_coupled} archimedes --kind ${kind} --n 8 --limit 0.01 --umax 1e-6)
+endforeach()
+movbed_add_test(NAME coupler.resting_bed NP 1 2 LABELS quick TIMEOUT 900
+  DRIVER ${_coupled} bed --time 1 --limit 1e-3 --umax 1e-4)
+movbed_add_test(NAME coupler.shear_rotation NP 1 2 LABELS quick
+  DRIVER ${_coupled} shear --n 6 --time 4 --limit 0.05)
+movbed_add_test(NAME coupler.momentum NP 1 2 LABELS quick
+  DRIVER ${_coupled} momentum --time 0.2 --limit 1e-10)
+movbed_add_test(NAME coupler.restart NP 1 2 LABELS quick
+  DRIVER ${_coupled} restart --steps 2000)
+movbed_add_test(NAME coupler.restart_np2_to_np1 NP 2 LABELS quick
+  DRIVER ${_coupled} restart --steps 2000 --np-read 1 --limit 1e-8)
+foreach(variant drop d4 cross)
+  movbed_add_test(NAME coupler.hard.${variant} NP 2 LABELS quick
+    DRIVER ${_coupled} hard --variant ${variant} --steps 8000 --vmax 3 --limit 1e-10 --agree 1e-6)
+endforeach()
+# ten Cate et al. (2002) settling sphere: E4 at 8 cells per diameter in CI (ten Cate's 5 % is
+# asked at 12 and more; 8 must meet it too), E1 and E4 at 12 as long variants (bench/coupled).
+movbed_add_test(NAME coupler.settling_e4_n8 NP 1 2 LABELS quick TIMEOUT 1200
+  DRIVER ${_coupled} settling --case-name E4 --n 8 --limit 0.05)
+foreach(case E1 E4)
+  movbed_add_test(NAME coupler.settling_${case}_n12 NP 2 LABELS long TIMEOUT 7200
+    DRIVER ${_coupled} settling --case-name ${case} --n 12 --limit 0.05)
+endforeach()
+
+# The same coupled drop (a clump falling from the air into water) with stock fix multisphere
+# (pair gran) and fix multisphere/pgs (history liggghts): the same trajectory to round-off (the
+# contact arithmetic is stock's), and at 2 ranks as at 1.
+movbed_clump_test(couple LABELS quick ARGS
+  --case "setup:1:script=in.couple.setup,pairstyle=gran"
+  --case "stock:1:${_stock}" --case "pgs:1:${_pgs_l}" --case "pgs_np2:2:${_pgs_l}"
+  --agree "pgs=stock:1e-12" --agree "pgs_np2=pgs:1e-6"
+  --expect "pgs:balance error [-+0-9.e]+ m.3 .relative [-+]?[0-9.]+e-1[0-9]")
+
+# Coupling input errors and warnings: a sphere (D = 20 mm) in a 0.1 m box of water.
+string(CONCAT _couple_box "units si\\natom_style sphere\\natom_modify map array sort 0 0\\n"
+  "newton off\\ncommunicate single vel @VEL@\\nboundary f f f\\n"
+  "region b block 0 0.1 0 0.1 0 0.1 units box\\ncreate_box 1 b\\n"
+  "create_atoms 1 single 0.05 0.05 0.05 units box\\nset atom 1 diameter 0.02 density 2000\\n"
+  "fix m1 all property/global youngsModulus peratomtype 5e7\\n"
+  "fix m2 all property/global poissonsRatio peratomtype 0.25\\n"
+  "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5\\n"
+  "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5\\n"
+  "@PAIR@\\nneighbor 0.001 bin\\n"
+  "fix g all gravity 9.81 vector 0 0 -1\\nfix s all nve/sphere\\ntimestep 1e-4")
+# movbed_couple_error(<name> <np> <vel> <fix keywords> <expected regex> [rc])
+function(movbed_couple_error name np vel keywords expect)
+  set(rc nonzero)
+  if(ARGC GREATER 5)
+    set(rc ${ARGV5})
+  endif()
+  string(REPLACE "@VEL@" "${vel}" box "${_couple_box}")
+  set(pair "pair_style gran model hertz tangential history\\npair_coeff * *")
+  if(vel STREQUAL "no")  # pair gran itself needs ghost velocities
+    set(pair "pair_style none")
+  endif()
+  string(REPLACE "@PAIR@" "${pair}" box "${box}")
+  movbed_add_test(NAME coupler.error.${name} NP ${np} LABELS quick
+    DRIVER ${_check} --rc ${rc}
+      --input "in.bad=${box}\\nfix f all movbed/fluid vof none ${keywords}\\nrun 20"
+      --expect "${expect}"
+      -- ${MPIEXEC_EXECUTABLE} -np @NP@ $<TARGET_FILE:movbed> -in in.bad -log none)
+endfunction()
+movbed_couple_error(missing_fix 1 yes "cells 10 10 10 couple grains"
+  "keyword 'couple': fix 'grains' does not exist")
+movbed_couple_error(not_integrator 1 yes "cells 10 10 10 couple g"
+  "keyword 'couple': fix 'g' has style 'gravity', not a particle integrator .allowed: multisphere")
+movbed_couple_error(ghost_velocity 1 no "cells 10 10 10 couple s"
+  "keyword 'couple' needs 'communicate single vel yes'")
+movbed_couple_error(ghost_cutoff 2 yes "cells 5 5 5 couple s"
+  "the ghost cut-off [0-9.e-]+ m is shorter than the coupling needs, 0.05 m .largest sphere radius 0.01 m . 2 fluid cells of 0.02 m.: set it with 'communicate single vel yes cutoff 0.05'")
+movbed_couple_error(interval 1 yes "cells 10 10 10 every 5000 mu_water 1 couple s"
+  "the coupling interval every x timestep = 0.5 s exceeds the Stokes relaxation time of the smallest particle, 0.0555556 s")
+movbed_couple_error(coarse_cells 1 yes "cells 4 4 4 couple s"
+  "WARNING: fix movbed/fluid: the smallest coupled sphere spans D/dx = 0.8 cells .*fluid cells are larger than the sphere" 0)

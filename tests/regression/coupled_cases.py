@@ -20,10 +20,17 @@ them (issue 8). Each case prints its numbers; a failed check exits non-zero with
   momentum    a sphere moving through a fully periodic box of fluid, with gravity: the momentum
               of fluid and particle changes by the weight of both times the elapsed time, to
               --limit relative (the coupling exchanges momentum; it creates none).
-  restart     a settling sphere run for 2T straight and as T + restart + T (LIGGGHTS
-              write_restart with the fix's pending forces, and the fluid's own restart file):
-              the sphere's state equal bit for bit at the same rank count, within --limit at
-              another (--np-read).
+  restart     the couple scene (a clump falling from the air into water) run for 2 x --steps
+              straight and as --steps + restart + --steps (LIGGGHTS write_restart with the fix's
+              pending forces, and the fluid's own restart file): the clump's state equal bit for
+              bit at the same rank count, within --limit at another (--np-read).
+  hard        the couple scene as --variant: drop (a 2650 kg/m^3 clump of 80 mm falls from the
+              air into water, cells of 10 mm), d4 (a 40 mm clump, 4 cells per nominal size: the
+              seed's resolution), cross (a clump thrown along x through a periodic x axis,
+              crossing the x = 0 rank border and the periodic border while it settles). Checks:
+              the run completes, the clump's speed stays below --vmax m/s, the water volume
+              keeps its budget to --limit, and with --np 2 the clump's path equals the 1-rank
+              run's within --agree (relative).
 """
 import argparse
 import math
@@ -39,7 +46,7 @@ ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 INPUTS = os.path.join(HERE, "inputs")
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 sys.path.insert(0, HERE)
-from fluid_cases import fail_if, run  # noqa: E402
+from fluid_cases import fail_if, run, water_summary  # noqa: E402
 import settling_sphere  # noqa: E402
 
 G = 9.81
@@ -208,10 +215,63 @@ def restart(args):
                    % (args.np, args.np_read, diff, args.limit))
 
 
+HARD = {"drop": {}, "d4": {"D": 0.040}, "cross": {"xbc": "p", "x0": -0.015, "vx": 0.8}}
+
+
+def hard(args):
+    settings = HARD[args.variant]
+    work = os.path.join(args.work, "hard_%s" % args.variant)
+    run(args, os.path.join(INPUTS, "in.couple.setup"), 1, dict(settings, pairstyle="gran"), work,
+        copy=INPUTS)
+    pgs = {"clumpfix": "multisphere/pgs", "steps": args.steps}
+    paths = {}
+    for np_ in sorted({1, args.np}):
+        extra = {"px": 2} if (np_ == 2 and args.variant == "cross") else {}
+        out = run(args, os.path.join(INPUTS, "in.couple"), np_, dict(pgs, tag="np%d" % np_,
+                                                                     **extra), work)
+        v, v0, q_in, q_out, rel = water_summary(out)
+        paths[np_] = clump_snapshots(os.path.join(work, "clumps_np%d.txt" % np_))
+        speed = max(np.linalg.norm(rows[:, 4:7], axis=1).max() for rows in paths[np_].values())
+        x = np.array([rows[0, 1] for rows in paths[np_].values()])
+        bad = fail_if(not speed <= args.vmax, "%s, %d rank(s): largest clump speed %.3f m/s (limit "
+                      "%g)" % (args.variant, np_, speed, args.vmax))
+        bad |= fail_if(not abs(rel) <= args.limit, "%s, %d rank(s): water balance error %.1e "
+                       "(limit %.0e; %.2g m^3 splashed out)" % (args.variant, np_, rel,
+                                                                args.limit, q_out))
+        if args.variant == "cross":  # starts at x < 0, moves to +x, wraps at x = 0.1
+            jumps = int(np.sum(np.abs(np.diff(x)) > 0.1))
+            crossed = x[0] < 0 and np.any((x[:-1] < 0) & (x[1:] >= 0) & (np.diff(x) < 0.1))
+            bad |= fail_if(jumps < 1 or not crossed, "%s, %d rank(s): the clump crossed x = 0 "
+                           "(the rank border at 2 ranks) and the periodic border (%d time(s))"
+                           % (args.variant, np_, jumps))
+        if bad:
+            return True
+    if args.np == 1:
+        return False
+    a, b = paths[1], paths[args.np]
+    steps = [s for s in sorted(a) if s in b]
+    diff = max(np.abs(a[s][:, 1:] - b[s][:, 1:]).max() for s in steps)
+    scale = max(np.abs(a[s][:, 1:]).max() for s in steps)
+    return fail_if(not diff <= args.agree * scale, "%s: 1 and %d ranks agree along the whole path "
+                   "to %.1e relative (limit %.0e, %d snapshots)"
+                   % (args.variant, args.np, diff / scale, args.agree, len(steps)))
+
+
+def clump_snapshots(path):
+    """{step: rows} of a dump local of compute clump/local (id xcm vcm omega)."""
+    snaps = {}
+    for block in open(path).read().split("ITEM: TIMESTEP\n")[1:]:
+        lines = block.splitlines()
+        start = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ENTRIES")) + 1
+        snaps[int(lines[0])] = np.array([[float(x) for x in l.split()] for l in lines[start:]
+                                         if l.strip()])
+    return snaps
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("case", choices=["archimedes", "bed", "settling", "shear", "momentum",
-                                     "restart"])
+                                     "restart", "hard"])
     ap.add_argument("--movbed", required=True)
     ap.add_argument("--mpiexec", default="mpiexec")
     ap.add_argument("--np", type=int, default=1)
@@ -224,10 +284,13 @@ def main():
     ap.add_argument("--limit", type=float, default=0.01)
     ap.add_argument("--umax", type=float, default=1e-6)
     ap.add_argument("--steps", type=int, default=2000)
+    ap.add_argument("--variant", choices=sorted(HARD), default="drop")
+    ap.add_argument("--vmax", type=float, default=3.0)
+    ap.add_argument("--agree", type=float, default=1e-6)
     args = ap.parse_args()
     args.work = os.path.abspath(args.work)
     cases = {"archimedes": archimedes, "bed": bed, "settling": settling, "shear": shear,
-             "momentum": momentum, "restart": restart}
+             "momentum": momentum, "restart": restart, "hard": hard}
     sys.exit(1 if cases[args.case](args) else 0)
 
 

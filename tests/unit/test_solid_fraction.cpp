@@ -60,16 +60,18 @@ TEST(SolidFraction, SphereVolumeWithinHalfPercentFromFourCellsPerDiameter) {
   std::mt19937 rng(11);
   for (double d_over_dx : {4.0, 6.0, 8.0, 12.0}) {
     const double worst = worst_volume_error({{{0, 0, 0}, 0.5 * d_over_dx}}, 48, rng);
-    std::printf("sphere D/dx = %4.1f: %d columns per axis, worst volume error %.3f %%\n",
-                d_over_dx, columns_per_axis(0.5 * d_over_dx, 1.0), 100 * worst);
+    std::printf("sphere D/dx = %4.1f: %d columns per axis, worst volume error %.3f %%\n", d_over_dx,
+                columns_per_axis(0.5 * d_over_dx, 1.0), 100 * worst);
     EXPECT_LT(worst, 0.005) << "D/dx = " << d_over_dx;
   }
 }
 
 TEST(SolidFraction, ClumpVolumeIsTheUnionWithinHalfPercent) {
   // a five-sphere gravel clump (lengths in units of the smallest sphere's radius) and a rod
-  const std::vector<clump::Sphere> gravel = {{{0, 0, 0}, 1.6}, {{1.5, 0.3, 0}, 1.3},
-                                             {{-1.4, -0.2, 0.3}, 1.2}, {{0.4, 1.1, 0.5}, 1.0},
+  const std::vector<clump::Sphere> gravel = {{{0, 0, 0}, 1.6},
+                                             {{1.5, 0.3, 0}, 1.3},
+                                             {{-1.4, -0.2, 0.3}, 1.2},
+                                             {{0.4, 1.1, 0.5}, 1.0},
                                              {{0.2, -0.9, -0.6}, 1.1}};
   const std::vector<clump::Sphere> rod = {{{-1.5, 0, 0}, 1}, {{0, 0, 0}, 1}, {{1.5, 0, 0}, 1}};
   std::mt19937 rng(5);

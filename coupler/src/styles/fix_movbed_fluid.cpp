@@ -232,7 +232,7 @@ void FixMovbedFluid::advance_interval() {
       }
     });
   } catch (const fluid::FluidError& e) {
-    fail(e.what());
+    fail(e.what() + (coupled() ? covering_particle(e.what()) : std::string()));
   }
   water_volume_ = s.water_volume();
   if (coupled()) store_forces(nevery * update->dt, true);
@@ -295,8 +295,8 @@ void FixMovbedFluid::post_run() {
                 static_cast<long long>(steps_timed_), wall_in_fluid_,
                 1e6 * wall_in_fluid_ / (steps * cells), 100 * t.vof / total, 100 * t.sgs / total,
                 100 * t.mixture / total, 100 * t.pressure_setup / total, 100 * t.momentum / total,
-                100 * t.forcing / total, 100 * t.pressure_solve / total, 100 * t.projection / total, 100 * t.check / total,
-                static_cast<long long>(messages), bytes / 1e6);
+                100 * t.forcing / total, 100 * t.pressure_solve / total, 100 * t.projection / total,
+                100 * t.check / total, static_cast<long long>(messages), bytes / 1e6);
   if (screen) std::fputs(line, screen);
   if (logfile) std::fputs(line, logfile);
   if (coupled() && intervals_ > 0) {

@@ -96,6 +96,7 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   void virtual_momentum(std::vector<double>& per_slot);
   void warn_fast_particles();
   fluid::Real3 fluid_force_total() const;
+  std::string covering_particle(const std::string& message);
   fluid::Real3 fluid_momentum();
 
   FluidFixSettings settings_;
@@ -116,10 +117,10 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   coupler::SolidFraction solid_;  // alpha_s and the covering sphere per cell
   coupler::CoveredFaces covered_;
   std::vector<double> slot_force_, slot_torque_, slot_momentum_, face_values_, owner_scratch_;
-  double** fluid_force_ = nullptr;   // per atom: fx fy fz (N), tx ty tz (N m) for the interval,
-                                     // virtual-fluid momentum (N s; fix_movbed_fluid_coupling.cpp)
-  int comm_first_ = 0;               // first of the 3 columns a reverse communication carries
-  int rows_ = 0;                     // rows of fluid_force_ allocated (and zeroed)
+  double** fluid_force_ = nullptr;    // per atom: fx fy fz (N), tx ty tz (N m) for the interval,
+                                      // virtual-fluid momentum (N s; fix_movbed_fluid_coupling.cpp)
+  int comm_first_ = 0;                // first of the 3 columns a reverse communication carries
+  int rows_ = 0;                      // rows of fluid_force_ allocated (and zeroed)
   bool forces_from_restart_ = false;  // the pending forces came with a LIGGGHTS restart
   bool warned_fast_ = false;
   double coupling_wall_[3] = {0, 0, 0};  // s: mapping, faces, forces (cost summary)

@@ -67,8 +67,8 @@ void FixMovbedFluid::gather_spheres() {
   slot_atom_.clear();
   // NOTE: every fix whose style starts with "multisphere" is a FixMultisphere (LIGGGHTS itself
   // casts them so); belongs_to(i) is the body tag of atom i, ghosts included.
-  auto* clumps = integrator_ == Integrator::multisphere ? static_cast<FixMultisphere*>(particles_)
-                                                         : nullptr;
+  auto* clumps =
+      integrator_ == Integrator::multisphere ? static_cast<FixMultisphere*>(particles_) : nullptr;
   const int nall = atom->nlocal + atom->nghost;
   for (int i = 0; i < nall; ++i) {
     if (!(atom->mask[i] & particle_groupbit_)) continue;
@@ -115,7 +115,8 @@ void FixMovbedFluid::map_particles(bool remap) {
 // contributions by reverse communication; the ghost rows of those columns end up zero.
 void FixMovbedFluid::sum_onto_owners(const std::vector<double>& per_slot, int first) {
   const int nall = atom->nlocal + atom->nghost;
-  for (int i = 0; i < nall; ++i) std::fill(fluid_force_[i] + first, fluid_force_[i] + first + 3, 0.0);
+  for (int i = 0; i < nall; ++i)
+    std::fill(fluid_force_[i] + first, fluid_force_[i] + first + 3, 0.0);
   for (std::size_t k = 0; k < slot_atom_.size(); ++k)
     for (int a = 0; a < 3; ++a) fluid_force_[slot_atom_[k]][first + a] += per_slot[3 * k + a];
   comm_first_ = first;
@@ -158,7 +159,8 @@ void FixMovbedFluid::post_force(int /*vflag*/) {
   double** torque = atom->torque;
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(atom->mask[i] & particle_groupbit_)) continue;
-    for (int a = 0; a < 3; ++a) f[i][a] += fluid_force_[i][a], torque[i][a] += fluid_force_[i][3 + a];
+    for (int a = 0; a < 3; ++a)
+      f[i][a] += fluid_force_[i][a], torque[i][a] += fluid_force_[i][3 + a];
   }
 }
 
@@ -166,12 +168,12 @@ void FixMovbedFluid::post_force(int /*vflag*/) {
 // stability of the coupling interval.
 void FixMovbedFluid::check_coupling() {
   const fluid::Grid& grid = solver_->geometry().grid;
-  double h_max = 0, h_min = INFINITY;
+  double h_max = 0;
   for (int a = 0; a < 3; ++a)
-    if (solver_->geometry().active[a])
-      h_max = std::max(h_max, grid.spacing[a]), h_min = std::min(h_min, grid.spacing[a]);
+    if (solver_->geometry().active[a]) h_max = std::max(h_max, grid.spacing[a]);
   const fluid::Params& p = settings_.params;
-  double local[3] = {0, INFINITY, INFINITY};  // largest radius, smallest radius, smallest tau
+  // largest radius; smallest radius, Stokes relaxation time and lubrication time
+  double local[4] = {0, INFINITY, INFINITY, INFINITY};
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(atom->mask[i] & particle_groupbit_)) continue;
     const double r = atom->radius[i];
@@ -179,19 +181,23 @@ void FixMovbedFluid::check_coupling() {
     local[1] = std::min(local[1], r);
     const double rho_p =
         atom->density_flag ? atom->density[i] : atom->rmass[i] / (4.0 / 3.0 * kPi * r * r * r);
-    // Stokes relaxation time with added mass, (rho_p + rho/2) D^2 / (18 mu)
-    if (p.water.mu > 0)
-      local[2] = std::min(local[2], (rho_p + 0.5 * p.water.rho) * 4 * r * r / (18 * p.water.mu));
+    if (p.water.mu <= 0) continue;
+    // Stokes relaxation time with added mass, (rho_p + rho/2) D^2 / (18 mu); and the same mass
+    // against the lubrication resistance 6 pi mu r^2 / h of a gap of h = dx/16 (the narrowest
+    // the grid resolves near a contact, measured: docs/theory/coupling.md)
+    const double m = (rho_p + 0.5 * p.water.rho) * 4.0 / 3.0 * kPi * r * r * r;
+    local[2] = std::min(local[2], (rho_p + 0.5 * p.water.rho) * 4 * r * r / (18 * p.water.mu));
+    local[3] = std::min(local[3], m * (h_max / 16) / (6 * kPi * p.water.mu * r * r));
   }
-  double global[3];
+  double global[4];
   MPI_Allreduce(&local[0], &global[0], 1, MPI_DOUBLE, MPI_MAX, world);
-  MPI_Allreduce(&local[1], &global[1], 2, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(&local[1], &global[1], 3, MPI_DOUBLE, MPI_MIN, world);
   if (global[0] == 0) return;  // no particles yet (inserted later)
   char text[512];
   const double needed = global[0] + 2 * h_max;
   const double cut = std::min({comm->cutghost[0], comm->cutghost[1], comm->cutghost[2]});
-  const bool ghosts_matter = comm->nprocs > 1 || domain->xperiodic || domain->yperiodic ||
-                             domain->zperiodic;
+  const bool ghosts_matter =
+      comm->nprocs > 1 || domain->xperiodic || domain->yperiodic || domain->zperiodic;
   if (ghosts_matter && cut < needed) {
     std::snprintf(text, sizeof text,
                   "keyword 'couple': the ghost cut-off %g m is shorter than the coupling needs, "
@@ -220,6 +226,14 @@ void FixMovbedFluid::check_coupling() {
                   d_over_dx < 1 ? ": fluid cells are larger than the sphere" : "");
     error->warning(FLERR, text);
   }
+  if (interval > global[3]) {
+    std::snprintf(text, sizeof text,
+                  "fix movbed/fluid: the coupling interval %g s is longer than the lubrication "
+                  "time of the smallest particle near a contact, %g s: particles touching a wall "
+                  "or each other in this viscous fluid may oscillate; lower 'every' if they do",
+                  interval, global[3]);
+    error->warning(FLERR, text);
+  }
   if (interval > 0.1 * global[2]) {
     std::snprintf(text, sizeof text,
                   "fix movbed/fluid: the coupling interval %g s is more than a tenth of the "
@@ -228,7 +242,6 @@ void FixMovbedFluid::check_coupling() {
                   interval, global[2]);
     error->warning(FLERR, text);
   }
-  (void)h_min;
 }
 
 // Once per run: particles that move more than half a cell per interval.
@@ -254,6 +267,35 @@ void FixMovbedFluid::warn_fast_particles() {
                 "(%g m/s): the fluid sees it frozen for the interval; lower 'every'",
                 cells, speed);
   error->warning(FLERR, text);
+}
+
+// For a fluid error that names a cell: if a coupled sphere covers that cell, a sentence that
+// names it (the same on every rank), else "".
+std::string FixMovbedFluid::covering_particle(const std::string& message) {
+  int cell[3] = {0, 0, 0};
+  const std::size_t at = message.find("in cell (");
+  long tag = -1;
+  if (at != std::string::npos && std::sscanf(message.c_str() + at, "in cell (%d, %d, %d)", &cell[0],
+                                             &cell[1], &cell[2]) == 3) {
+    const fluid::BlockGeometry& g = solver_->geometry();
+    int local[3];
+    bool mine = true;
+    for (int a = 0; a < 3; ++a) {
+      local[a] = cell[a] - g.block.lo[a];
+      mine = mine && local[a] >= 0 && local[a] < g.n[a];
+    }
+    if (mine && !solid_.owner.empty()) {
+      const int slot =
+          solid_.owner[static_cast<std::size_t>(solid_.alpha.index(local[0], local[1], local[2]))];
+      if (slot >= 0) tag = atom->tag[slot_atom_[static_cast<std::size_t>(slot)]];
+    }
+  }
+  long any = -1;
+  MPI_Allreduce(&tag, &any, 1, MPI_LONG, MPI_MAX, world);
+  if (any < 0) return "";
+  return "; the cell is covered by coupled particle atom " + std::to_string(any) +
+         ": the coupling interval (every x timestep) may be too long for the fluid's resistance "
+         "to it (a particle at a contact in a viscous fluid), lower 'every'";
 }
 
 fluid::Real3 FixMovbedFluid::fluid_force_total() const {

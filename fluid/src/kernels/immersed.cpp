@@ -21,8 +21,8 @@ void subtract_solid_body_force(const Real3& gravity, const Vec& accel, const Vec
   }
 }
 
-void apply_direct_forcing(const BlockGeometry& g, const Field& p, const Vec& beta,
-                          double stage_dt, double weight, SolidFaces& s, Vec& u) {
+void apply_direct_forcing(const BlockGeometry& g, const Field& p, const Vec& beta, double stage_dt,
+                          double weight, SolidFaces& s, Vec& u) {
   const double dV = g.cell_volume();
   for (std::size_t q = 0; q < s.size(); ++q) {
     const int a = s.axis[q];

@@ -83,8 +83,8 @@ void subtract_solid_body_force(const Real3& gravity, const Vec& accel, const Vec
 //   delta_q = alpha_q (u_s,q - u*_q + beta_q (phi_est(c) - phi_est(c - s_a)) / h_a),
 //   u*_q += delta_q,   M_q -= weight rho_q delta_q dV.
 // Precondition: ghosts of p filled (the last projection's). Owned faces only.
-void apply_direct_forcing(const BlockGeometry& g, const Field& p, const Vec& beta,
-                          double stage_dt, double weight, SolidFaces& s, Vec& u);
+void apply_direct_forcing(const BlockGeometry& g, const Field& p, const Vec& beta, double stage_dt,
+                          double weight, SolidFaces& s, Vec& u);
 
 // The force density on the solid part at the current state, for a coupling interval that
 // starts without a step behind it: M_q = alpha_q (rho_q (rhs_q - g_a - accel_a) - dp/dx_a) dV

@@ -335,8 +335,8 @@ StepReport Solver::step(double dt) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (solids_) {  // 4b. forcing
       ScopedTimer timer(times_.forcing);
-      kernels::apply_direct_forcing(geometry_, state_.p, w.beta, kNew[s] * dt, kWeight[s],
-                                    *solids_, u);
+      kernels::apply_direct_forcing(geometry_, state_.p, w.beta, kNew[s] * dt, kWeight[s], *solids_,
+                                    u);
       fill_velocity(u);
     }
     // NOTE: the first two stages only feed the next right-hand side, the last one sets div u;

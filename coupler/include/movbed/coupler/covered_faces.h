@@ -22,9 +22,9 @@
 namespace movbed::coupler {
 
 struct CoveredFaces {
-  fluid::SolidFaces faces;      // what the fluid solver forces
-  std::vector<int> owner;       // per face: the sphere that receives its momentum
-  std::vector<double> position; // per face: x, y, z of the face centre, m
+  fluid::SolidFaces faces;       // what the fluid solver forces
+  std::vector<int> owner;        // per face: the sphere that receives its momentum
+  std::vector<double> position;  // per face: x, y, z of the face centre, m
   std::size_t size() const { return owner.size(); }
 };
 

@@ -32,10 +32,10 @@ struct SolidFraction {
 };
 
 struct MappingStats {
-  std::int64_t clumps = 0;       // connected clumps (periodic images counted apart)
-  std::int64_t cells = 0;        // cells tested against a clump
-  std::int64_t cut_cells = 0;    // cells integrated by columns
-  std::int64_t columns = 0;      // columns integrated
+  std::int64_t clumps = 0;     // connected clumps (periodic images counted apart)
+  std::int64_t cells = 0;      // cells tested against a clump
+  std::int64_t cut_cells = 0;  // cells integrated by columns
+  std::int64_t columns = 0;    // columns integrated
 };
 
 // Fills `out` (sized to the block with fluid::kHalo ghost layers on first use). Clumps are the

@@ -27,9 +27,7 @@ struct SolidFaces {
   std::vector<double> momentum;       // M_q, N s, accumulated since reset_momentum()
 
   std::size_t size() const { return index.size(); }
-  void clear() {
-    axis.clear(), index.clear(), alpha.clear(), target.clear(), momentum.clear();
-  }
+  void clear() { axis.clear(), index.clear(), alpha.clear(), target.clear(), momentum.clear(); }
   void add(int a, std::ptrdiff_t c, double alpha_q, double target_q) {
     axis.push_back(static_cast<std::int8_t>(a));
     index.push_back(c);
