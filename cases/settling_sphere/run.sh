@@ -41,7 +41,7 @@ dx = d / n
 dt_fluid = min(dx * dx * rho / (6 * mu), 0.5 * dx / u)
 r = d / 2
 lubrication = (rho_p + rho / 2) * 4 / 3 * math.pi * r ** 3 * (dx / 16) / (6 * math.pi * mu * r * r)
-print("%.3f %d" % (1.2 * 0.12 / u + 0.3, max(1, int(min(0.5 * dt_fluid, lubrication) / dt_dem))))
+print("%.3f %d" % (1.2 * 0.12 / u + 0.3, max(1, round(min(0.5 * dt_fluid, lubrication) / dt_dem))))
 PY
 )
 t_end=${T:-$t_end}

@@ -2,7 +2,8 @@
 // spheres and clumps on a block, covered faces, per-sphere forces and torques.
 // Oracles: the exact volume of a sphere (4/3 pi r^3) and of a clump (movbed::clump union mass
 // properties, round-off accurate) — the summed fraction within 0.5 % of it for the smallest
-// sphere at D/dx >= 4 (issue 8), at random positions against the grid; the face fractions sum
+// sphere at D/dx >= 4 (issue 8), at random positions against the grid (3 % at one cell per
+// diameter); the face fractions sum
 // to the cell fractions per axis; torques by the cross product written out; periodic images
 // of one body mapped as separate clumps; the owner of a cell inside a sphere is that sphere.
 #include <gtest/gtest.h>
@@ -63,6 +64,18 @@ TEST(SolidFraction, SphereVolumeWithinHalfPercentFromFourCellsPerDiameter) {
     std::printf("sphere D/dx = %4.1f: %d columns per axis, worst volume error %.3f %%\n", d_over_dx,
                 columns_per_axis(0.5 * d_over_dx, 1.0), 100 * worst);
     EXPECT_LT(worst, 0.005) << "D/dx = " << d_over_dx;
+  }
+}
+
+// Below 4 cells per diameter the fluid does not resolve a sphere, but its volume (its buoyancy)
+// still counts: within 3 % at one cell per diameter, 0.5 % from two.
+TEST(SolidFraction, UnresolvedSpheresKeepTheirVolume) {
+  std::mt19937 rng(3);
+  for (double d_over_dx : {1.0, 2.0, 3.0}) {
+    const double worst = worst_volume_error({{{0, 0, 0}, 0.5 * d_over_dx}}, 32, rng);
+    std::printf("sphere D/dx = %3.1f: %d columns per axis, worst volume error %.2f %%\n", d_over_dx,
+                columns_per_axis(0.5 * d_over_dx, 1.0), 100 * worst);
+    EXPECT_LT(worst, d_over_dx < 2 ? 0.03 : 0.005) << "D/dx = " << d_over_dx;
   }
 }
 

@@ -44,9 +44,11 @@ void find_clumps(const Spheres& s, std::vector<int>& members, std::vector<int>& 
   start.push_back(n);
 }
 
-// Total length of the union of intervals [lo, hi) (sorted in place by lo).
+// Total length of the union of intervals [lo, hi) (sorted in place by lo; usually one or two).
 double union_length(std::vector<std::pair<double, double>>& iv) {
-  std::sort(iv.begin(), iv.end());
+  if (iv.size() == 1) return iv[0].second - iv[0].first;
+  for (std::size_t i = 1; i < iv.size(); ++i)  // insertion sort: a handful of intervals
+    for (std::size_t j = i; j > 0 && iv[j].first < iv[j - 1].first; --j) std::swap(iv[j], iv[j - 1]);
   double length = 0, lo = 0, hi = -INFINITY;
   for (const auto& [a, b] : iv) {
     if (a > hi) {
@@ -105,7 +107,7 @@ void clump_cells(const fluid::BlockGeometry& g, const Spheres& s, const int* mem
 }  // namespace
 
 int columns_per_axis(double r_min, double dx) {
-  return std::clamp(static_cast<int>(std::ceil(16.0 * dx / r_min)), 1, 8);
+  return std::clamp(static_cast<int>(std::ceil(14.0 * dx / r_min)), 1, 8);
 }
 
 MappingStats map_solid_fraction(const fluid::BlockGeometry& g, const Spheres& s,
@@ -142,11 +144,13 @@ MappingStats map_solid_fraction(const fluid::BlockGeometry& g, const Spheres& s,
       for (int p = 0; p < count; ++p) {
         const int sp = member[p];
         const double dx = xc[0] - s.x[sp], dy = xc[1] - s.y[sp], dz = xc[2] - s.z[sp];
-        const double d = std::sqrt(dx * dx + dy * dy + dz * dz) - s.r[sp];
+        const double d2 = dx * dx + dy * dy + dz * dz, reach = s.r[sp] + half_diagonal;
+        if (d2 >= reach * reach) continue;  // outside this sphere: no sqrt
+        const double d = std::sqrt(d2) - s.r[sp];
         if (d < d_min) d_min = d, deepest = sp;
         if (d <= -half_diagonal)
           inside = true;
-        else if (d < half_diagonal)
+        else
           cut.push_back(sp);
       }
       if (!inside && cut.empty()) return;

@@ -370,7 +370,7 @@ StepReport Solver::advance_to(double t_end, const std::function<void(const StepR
     double dt = stable_dt();
     check_time_step(dt);
     const double left = t_end - state_.time;
-    if (dt >= left)
+    if (dt >= left * (1 - 1e-9))  // lands on t_end (also when dt_max is the interval itself)
       dt = left;
     else if (dt > 0.5 * left)
       dt = 0.5 * left;  // avoid a sliver of a last step

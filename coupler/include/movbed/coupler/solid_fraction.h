@@ -9,8 +9,8 @@
 // d_i = |x_c - x_i| - r_i: inside (d_i <= -h/2, h the cell diagonal), outside (d_i >= h/2) or
 // cut. A cut cell is integrated exactly along z and by the midpoint rule on m x m columns in
 // x and y: the union of the spheres' chords in each column is a union of intervals. m is
-// chosen from the smallest radius r of the clump, m = ceil(12 dx / r) capped to [1, 8] (tests:
-// a clump's summed volume within 0.5 % of its exact volume at D/dx >= 4).
+// chosen from the smallest radius r of the clump, m = ceil(14 dx / r) in [1, 8] (tests: a
+// clump's summed volume within 0.5 % of its exact volume at D/dx >= 4).
 #pragma once
 
 #include <cstdint>
