@@ -17,7 +17,8 @@ const std::vector<coupler::StyleEntry>& movbed_styles() {
           "multisphere/pgs",
           "clumps of spheres with PGS/FSC Hertz-Mindlin contacts (use pair_style none)"),
       fix_style<styles::FixMovbedFluid>(
-          "movbed/fluid", "LES/VOF fluid on a uniform grid over the box (water from a region)"),
+          "movbed/fluid",
+          "LES/VOF fluid on a uniform grid over the box (water from a region; couple: particles)"),
       compute_style<styles::ComputeClumpLocal>(
           "clump/local", "per-clump id, type, mass, xcm, vcm, omega, quat ... (local array)"),
   };

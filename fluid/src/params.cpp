@@ -70,6 +70,8 @@ void Params::check() const {
     require(b.discharge >= 0, key, "discharge must be >= 0 m^3/s", b.discharge);
     require(std::isfinite(b.inflow_velocity), key, "inflow velocity must be finite",
             b.inflow_velocity);
+    require(b.kind != BoundaryKind::inflow || b.discharge > 0 || b.inflow_velocity > 0, key,
+            "inflow velocity must be > 0 m/s (into the box)", b.inflow_velocity);
   }
 }
 

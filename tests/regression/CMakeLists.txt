@@ -237,6 +237,28 @@ movbed_fluid_error(gravity "cells 8 8 8 gravity 0 0 -1e12"
   "gravity: each component must be within .-1e6 m/s.2, got -1e.12")
 movbed_fluid_error(dt_min "cells 8 8 8 dt_max 0.1 dt_min 0.2"
   "dt_min: must be >= 0 s and below dt_max, got 0.2")
+movbed_fluid_error(cells_and_dx "cells 8 8 8 dx 0.125"
+  "give the grid by 'cells nx ny nz' or by 'dx h', not both")
+movbed_fluid_error(twice "cells 8 8 8 cfl 0.5 cfl 0.4" "keyword 'cfl' given twice")
+movbed_fluid_error(face_twice "cells 8 8 8 boundary zhi atmosphere boundary zhi wall"
+  "keyword 'boundary zhi' given twice .one kind per face.")
+movbed_fluid_error(lid_normal "cells 8 8 8 boundary zhi lid 1 0 0.5"
+  "keyword 'boundary zhi lid': a lid moves along the face. its z velocity must be 0, got 0.5")
+movbed_fluid_error(negative_inflow "cells 8 8 8 boundary xlo inflow velocity -1 boundary xhi outflow"
+  "keyword 'boundary xlo inflow velocity' must be > 0 m/s .into the box")
+movbed_fluid_error(output_folder "cells 8 8 8 output 1 /nonexistent/movbed/f"
+  "keyword 'output': the folder '/nonexistent/movbed/' does not exist or is not writable")
+movbed_fluid_error(restart_folder "cells 8 8 8 restart 1 /nonexistent/movbed/r"
+  "keyword 'restart': the folder '/nonexistent/movbed/' does not exist or is not writable")
+movbed_fluid_error(memory "cells 100000 100000 10000"
+  "keyword 'cells': the grid of 100000 x 100000 x 10000 cells does not fit in memory: about [0-9.e+]+ GB per rank")
+movbed_add_test(NAME fluid.warning.empty_water NP 1 LABELS quick
+  DRIVER ${_check}
+    --input "in.dry=${_fluid_box}\\nregion far block 5 6 5 6 5 6 units box\\nfix f all movbed/fluid cells 8 8 8 water far${_fluid_run}"
+    --expect "WARNING: fix movbed/fluid: keyword 'water': region 'far' holds no cell of the box"
+    -- $<TARGET_FILE:movbed> -in in.dry)
+movbed_add_test(NAME fluid.damaged_restart NP 1 2 LABELS quick
+  DRIVER ${_fluid} damaged_restart --np @NP@ --time 0.025)
 movbed_fluid_error(keyword "cells 8 8 8 colour blue"
   "unknown keyword .colour. .allowed: every, cells")
 movbed_fluid_error(density "cells 8 8 8 rho_water -1"

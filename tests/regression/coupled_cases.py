@@ -66,16 +66,6 @@ def thermo(out, columns):
     return np.array(rows)
 
 
-def clump_rows(path, columns):
-    """The numeric rows of a dump local file (all snapshots, in order)."""
-    rows = []
-    for line in open(path):
-        parts = line.split()
-        if len(parts) == columns and not line.startswith("ITEM"):
-            rows.append([float(x) for x in parts])
-    return rows
-
-
 def archimedes(args):
     bad = False
     work = os.path.join(args.work, "archimedes_%s_n%g" % (args.kind, args.n))
@@ -87,7 +77,7 @@ def archimedes(args):
     if args.kind == "sphere":
         volume = math.pi / 6 * 0.02 ** 3
     else:
-        volume = clump_rows(os.path.join(work, "clump_mass.txt"), 5)[-1][1] / 1e10  # mass / rho
+        volume = last_snapshot(os.path.join(work, "clump_mass.txt"))[0, 1] / 1e10  # mass / rho
     weight = 1000.0 * G * volume
     for label, row in (("set-up", rows[0]), ("end", rows[-1])):
         ratio = row[4] / weight
@@ -100,12 +90,22 @@ def archimedes(args):
     return bad
 
 
+def clump_snapshots(path):
+    """{step: rows sorted by id} of a dump local (compute clump/local rows, id first)."""
+    snaps = {}
+    for block in open(path).read().split("ITEM: TIMESTEP\n")[1:]:
+        lines = block.splitlines()
+        start = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ENTRIES")) + 1
+        rows = [[float(x) for x in l.split()] for l in lines[start:] if l.strip()]
+        if rows:
+            rows = np.array(rows)
+            snaps[int(lines[0])] = rows[np.argsort(rows[:, 0])]
+    return snaps
+
+
 def last_snapshot(path):
-    """Rows of the last snapshot of a dump local file, sorted by the first column (id)."""
-    block = open(path).read().split("ITEM: TIMESTEP\n")[-1].splitlines()
-    start = next(i for i, l in enumerate(block) if l.startswith("ITEM: ENTRIES")) + 1
-    rows = np.array([[float(x) for x in l.split()] for l in block[start:] if l.strip()])
-    return rows[np.argsort(rows[:, 0])]
+    snaps = clump_snapshots(path)
+    return snaps[max(snaps)]
 
 
 def bed(args):
@@ -138,7 +138,8 @@ def settling(args):
     if args.time > 0:
         env["T"] = str(args.time)
     r = subprocess.run([os.path.join(ROOT, "cases", "settling_sphere", "run.sh"), args.case_name,
-                        "%g" % args.n, out_dir], env=env, capture_output=True, text=True)
+                        "%g" % args.n, out_dir], env=env, capture_output=True, text=True,
+                       errors="replace")
     if r.returncode != 0:
         sys.stdout.write(r.stdout[-3000:] + r.stderr[-3000:])
         raise SystemExit("FAIL: cases/settling_sphere/run.sh exited with %d" % r.returncode)
@@ -255,17 +256,6 @@ def hard(args):
     return fail_if(not diff <= args.agree * scale, "%s: 1 and %d ranks agree along the whole path "
                    "to %.1e relative (limit %.0e, %d snapshots)"
                    % (args.variant, args.np, diff / scale, args.agree, len(steps)))
-
-
-def clump_snapshots(path):
-    """{step: rows} of a dump local of compute clump/local (id xcm vcm omega)."""
-    snaps = {}
-    for block in open(path).read().split("ITEM: TIMESTEP\n")[1:]:
-        lines = block.splitlines()
-        start = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ENTRIES")) + 1
-        snaps[int(lines[0])] = np.array([[float(x) for x in l.split()] for l in lines[start:]
-                                         if l.strip()])
-    return snaps
 
 
 def main():

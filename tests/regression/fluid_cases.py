@@ -27,6 +27,9 @@
   restart     the same box run for 2T straight and as T + restart + T (the second half at
               --np-read ranks): fields identical bit for bit at the same rank count, within
               --limit (solver tolerance) at another.
+  damaged_restart  a restart file of the same box with one water fraction set to 7 (a damaged or
+              foreign file): reading it stops with a clear error, naming the file; and output
+              files are written under a temporary name and renamed (no .part file is left).
 Each prints its numbers; a failed check exits non-zero with the reason.
 """
 import argparse
@@ -62,7 +65,7 @@ def run(args, script, np_, variables, cwd, copy=None):
     cmd += [args.movbed, "-in", script, "-echo", "none", "-log", "log.movbed"]
     for k, v in variables.items():
         cmd += ["-var", k, str(v)]
-    r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, errors="replace")
     if r.returncode != 0:
         sys.stdout.write(r.stdout[-3000:] + r.stderr[-3000:])
         raise SystemExit("FAIL: %s exited with %d" % (" ".join(cmd), r.returncode))
@@ -250,10 +253,33 @@ def restart(args):
     return bad
 
 
+def damaged_restart(args):
+    script = os.path.join(HERE, "inputs", "in.fluid_box3d")
+    steps = int(round(args.time / 0.005))
+    work = os.path.join(args.work, "damaged_restart")
+    run(args, script, args.np, {"px": args.np, "T": args.time,
+                                "extra": "restart %d rs output %d box" % (steps, steps)}, work)
+    bad = fail_if(bool(glob.glob(os.path.join(work, "*.part"))),
+                  "no temporary (.part) output file is left after the run")
+    rfile = os.path.join(work, "rs_%010d.h5" % steps)
+    with h5py.File(rfile, "r+") as f:
+        f["f"][0, 0, 0] = 7.0
+    cmd = [args.mpiexec, "-np", str(args.np)] if args.np > 1 else []
+    cmd += [args.movbed, "-in", script, "-echo", "none", "-log", "none", "-var", "px", str(args.np),
+            "-var", "T", str(args.time), "-var", "extra", "read_restart %s" % rfile]
+    r = subprocess.run(cmd, cwd=work, capture_output=True, text=True, errors="replace")
+    out = r.stdout + r.stderr
+    expected = "restart file '%s' holds water fractions outside [0, 1] (up to 7" % rfile
+    bad |= fail_if(r.returncode == 0 or expected not in out,
+                   "reading the damaged restart file stops (exit %d) with: %s"
+                   % (r.returncode, expected))
+    return bad
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("case", choices=["cavity", "dam_break", "balance", "reference", "decompose",
-                                     "restart"])
+                                     "restart", "damaged_restart"])
     ap.add_argument("--regenerate", action="store_true", help="reference: rewrite the files")
     ap.add_argument("--movbed", required=True)
     ap.add_argument("--mpiexec", default="mpiexec")
@@ -272,7 +298,7 @@ def main():
     args = ap.parse_args()
     args.work = os.path.abspath(args.work)
     cases = {"cavity": cavity, "dam_break": dam_break, "balance": balance, "reference": reference,
-             "decompose": decompose, "restart": restart}
+             "decompose": decompose, "restart": restart, "damaged_restart": damaged_restart}
     bad = cases[args.case](args)
     sys.exit(1 if bad else 0)
 

@@ -5,6 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <tuple>
+
+#include <mpi.h>
+#include <unistd.h>
 
 #include "atom.h"
 #include "comm.h"
@@ -62,8 +66,30 @@ void FixMovbedFluid::fail(const std::string& message) {
 }
 
 void FixMovbedFluid::init() {
-  if (!solver_) create_solver();
+  if (!solver_) {
+    check_folders();
+    create_solver();
+  }
   if (coupled()) init_coupling();
+}
+
+// The folders of the output and restart files must exist and be writable before the run, not
+// at the first write.
+void FixMovbedFluid::check_folders() {
+  for (const auto& [key, every, prefix] :
+       {std::tuple<const char*, int, std::string>{"output", settings_.output_every,
+                                                  settings_.output_prefix},
+        std::tuple<const char*, int, std::string>{"restart", settings_.restart_every,
+                                                  settings_.restart_prefix}}) {
+    if (every <= 0) continue;
+    const std::size_t slash = prefix.find_last_of('/');
+    const std::string folder = slash == std::string::npos ? "." : prefix.substr(0, slash + 1);
+    int bad = access(folder.c_str(), W_OK) != 0 ? 1 : 0, any = 0;
+    MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, world);
+    if (any)
+      fail(std::string("keyword '") + key + "': the folder '" + folder +
+           "' does not exist or is not writable");
+  }
 }
 
 void FixMovbedFluid::create_solver() {
@@ -104,17 +130,39 @@ void FixMovbedFluid::create_solver() {
   for (int a = 0; a < 3; ++a)
     for (int q = 1; q < comm->procgrid[a]; ++q)
       planes[a].push_back(lo[a] + split[a][q] * (hi[a] - lo[a]));
+  // NOTE: the state and the solver's work hold about 30 fields of doubles per cell; a grid that
+  // cannot fit is refused here (an allocation beyond memory may otherwise pass and be killed)
+  const double per_rank = static_cast<double>(grid.cell_count()) / comm->nprocs * 30 * 8;
+  const double physical = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * sysconf(_SC_PAGE_SIZE);
+  const long cores = sysconf(_SC_NPROCESSORS_ONLN);  // ranks sharing this machine, at most
+  if (physical > 0 && per_rank * static_cast<double>(std::min<long>(comm->nprocs, cores)) > physical)
+    fail_memory(grid);
   try {
     const fluid::Decomposition d = fluid::Decomposition::at_planes(grid, planes);
     solver_ = std::make_unique<fluid::Solver>(world, grid, d, p);
   } catch (const std::invalid_argument& e) {
     fail(std::string("keyword 'cells': ") + e.what());
+  } catch (const std::bad_alloc&) {
+    fail_memory(grid);
   }
   for (int a = 0; a < 3; ++a)
     if (solver_->comm().coords()[a] != comm->myloc[a])
       error->one(FLERR,
                  "fix movbed/fluid: LIGGGHTS' processor map is not the Cartesian one; "
                  "use 'processors * * * map cart'");
+}
+
+void FixMovbedFluid::fail_memory(const fluid::Grid& grid) {
+  char text[320];
+  const double cells = static_cast<double>(grid.cell_count()) / comm->nprocs;
+  std::snprintf(text, sizeof text,
+                "keyword '%s': the grid of %d x %d x %d cells does not fit in memory: about %.3g GB "
+                "per rank (%.3g million cells on each of %d ranks) are needed; use more ranks or "
+                "coarser cells",
+                settings_.dx > 0 ? "dx" : "cells", grid.cells[0], grid.cells[1], grid.cells[2],
+                cells * 30 * 8 / 1e9, cells / 1e6, comm->nprocs);
+  error->one(FLERR, text);
+  throw std::logic_error("unreachable");  // error->one does not return
 }
 
 void FixMovbedFluid::fill_water_from_region() {
@@ -140,10 +188,17 @@ void FixMovbedFluid::fill_water_from_region() {
         }
     f[c] = static_cast<double>(inside) / (kSub * kSub * kSub);
   });
+  if (solver_->water_volume() == 0 && comm->me == 0)
+    error->warning(FLERR, ("fix movbed/fluid: keyword 'water': region '" + settings_.water_region +
+                           "' holds no cell of the box: the fluid starts without water")
+                              .c_str());
 }
 
 void FixMovbedFluid::setup(int /*vflag*/) {
-  if (!coupled()) start();
+  if (coupled()) return;  // started in setup_pre_force
+  const bool first = wall_start_ == std::chrono::steady_clock::time_point{};
+  start();
+  if (first && settings_.output_every > 0) write_output();
 }
 
 // Coupled runs start here, before LIGGGHTS sums the set-up forces: the first run computes the
@@ -162,6 +217,7 @@ void FixMovbedFluid::setup_pre_force(int vflag) {
       solver_->solid_force(covered_.faces);  // N per face: an interval of unit length
       store_forces(1.0, false);
     }
+    if (settings_.output_every > 0) write_output();  // with alpha_s mapped
   }
   post_force(vflag);
 }
@@ -194,7 +250,6 @@ void FixMovbedFluid::start() {
     if (screen) std::fputs(line, screen);
     if (logfile) std::fputs(line, logfile);
   }
-  if (settings_.output_every > 0) write_output();
 }
 
 void FixMovbedFluid::end_of_step() {

@@ -76,7 +76,9 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   bool coupled() const { return !settings_.couple.empty(); }
 
  private:
-  void start();  // set-up of the first run: initial fields, first output
+  void start();  // set-up of the first run: initial fields
+  void check_folders();
+  [[noreturn]] void fail_memory(const fluid::Grid& grid);
   void create_solver();
   void fill_water_from_region();
   void advance_interval();

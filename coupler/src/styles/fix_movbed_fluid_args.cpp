@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -67,6 +68,8 @@ int face_of(const std::string& name) {
 void parse_boundary(Reader& r, FluidFixSettings& s) {
   const int face = face_of(r.value("boundary"));
   const std::string key = std::string("boundary ") + fluid::face_name(face);
+  if (s.boundary_set[face])
+    throw std::invalid_argument("keyword '" + key + "' given twice (one kind per face)");
   fluid::BoundaryFace& b = s.params.boundary[face];
   b = fluid::BoundaryFace{};
   const std::string kind = r.value(key);
@@ -83,11 +86,20 @@ void parse_boundary(Reader& r, FluidFixSettings& s) {
   else if (kind == "lid") {
     b.kind = BoundaryKind::wall;
     for (double& v : b.wall_velocity) v = r.number(key + " lid");
+    if (b.wall_velocity[face / 2] != 0)
+      throw std::invalid_argument("keyword '" + key + " lid': a lid moves along the face; its " +
+                                  std::string("xyz").substr(face / 2, 1) + " velocity must be 0, got " +
+                                  std::to_string(b.wall_velocity[face / 2]));
   } else if (kind == "inflow") {
     b.kind = BoundaryKind::inflow;
     const std::string how = r.value(key + " inflow");
-    if (how == "velocity")
+    if (how == "velocity") {
       b.inflow_velocity = r.number(key + " inflow velocity");
+      if (!(b.inflow_velocity > 0))
+        throw std::invalid_argument("keyword '" + key + " inflow velocity' must be > 0 m/s (into "
+                                    "the box; use outflow for water leaving it), got " +
+                                    std::to_string(b.inflow_velocity));
+    }
     else if (how == "discharge")
       b.discharge = r.number(key + " inflow discharge");
     else
@@ -197,8 +209,11 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
   FluidFixSettings s;
   Reader r(narg, arg);
   every = 1;
+  std::set<std::string> seen;
   while (!r.done()) {
     const std::string key = r.word();
+    if (key != "boundary" && !seen.insert(key).second)
+      throw std::invalid_argument("keyword '" + key + "' given twice");
     if (!parse_grid_and_physics(key, r, s, every) && !parse_numerics_and_output(key, r, s))
       throw std::invalid_argument(
           "unknown keyword '" + key +
@@ -214,6 +229,8 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
       throw std::invalid_argument("keyword '" + std::string(key) + "': every " + std::to_string(n) +
                                   " DEM steps is not a multiple of 'every " +
                                   std::to_string(every) + "'");
+  if (seen.count("cells") && seen.count("dx"))
+    throw std::invalid_argument("give the grid by 'cells nx ny nz' or by 'dx h', not both");
   if (s.dx <= 0 && (s.cells[0] < 1 || s.cells[1] < 1 || s.cells[2] < 1))
     throw std::invalid_argument("the grid is not set: give 'cells nx ny nz' or 'dx h'");
   s.params.check();

@@ -2,7 +2,9 @@
 // block as a hyperslab of a global (nz, ny, nx) dataset, collectively.
 #include <hdf5.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -12,26 +14,49 @@
 namespace movbed::fluid::io {
 namespace {
 
+// An HDF5 file opened collectively. A new file is written under `path.part` and renamed to
+// `path` by close() once every rank has finished, so that a crash or a full disk never leaves a
+// truncated file under the final name; a file not closed (an error on the way) is removed.
 class File {
  public:
-  File(const std::string& path, MPI_Comm comm, bool create) : path_(path) {
+  File(const std::string& path, HaloExchange& comm, bool create)
+      : path_(path), comm_(comm), create_(create) {
     const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-    H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL);
-    id_ = create ? H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl)
+    H5Pset_fapl_mpio(fapl, comm.comm(), MPI_INFO_NULL);
+    id_ = create ? H5Fcreate(part().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl)
                  : H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl);
     H5Pclose(fapl);
     if (id_ < 0)
       throw std::runtime_error("fluid: cannot " + std::string(create ? "create" : "open") +
-                               " HDF5 file '" + path + "'");
+                               " HDF5 file '" + (create ? part() : path) + "'");
   }
-  ~File() { H5Fclose(id_); }
+  ~File() {
+    if (id_ < 0) return;
+    H5Fclose(id_);
+    if (create_ && comm_.rank() == 0) std::remove(part().c_str());
+  }
   File(const File&) = delete;
   File& operator=(const File&) = delete;
+  // Closes (collectively) and gives the file its final name; throws on any rank's failure.
+  void close() {
+    const herr_t status = H5Fclose(id_);
+    id_ = -1;
+    bool bad = status < 0;
+    if (create_ && !bad && comm_.rank() == 0) bad = std::rename(part().c_str(), path_.c_str()) != 0;
+    check(bad, "cannot close and rename '" + part() + "' (disk full?)");
+  }
+  // Throws the same error on every rank if `bad` on any.
+  void check(bool bad, const std::string& what) const {
+    if (comm_.max(bad ? 1.0 : 0.0) > 0) throw std::runtime_error("fluid: " + what);
+  }
   hid_t id() const { return id_; }
   const std::string& path() const { return path_; }
 
  private:
+  std::string part() const { return path_ + ".part"; }
   std::string path_;
+  HaloExchange& comm_;
+  bool create_;
   hid_t id_ = -1;
 };
 
@@ -58,11 +83,10 @@ void transfer(const File& file, const char* name, const BlockGeometry& g, std::v
   hid_t set = write ? H5Dcreate2(file.id(), name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
                                  H5P_DEFAULT, H5P_DEFAULT)
                     : H5Dopen2(file.id(), name, H5P_DEFAULT);
-  if (set < 0) {
-    H5Sclose(space);
-    throw std::runtime_error("fluid: dataset '" + std::string(name) + "' missing in '" +
-                             file.path() + "'");
-  }
+  if (set < 0) H5Sclose(space);
+  file.check(set < 0, "dataset '" + std::string(name) + "' " + (write ? "cannot be created" :
+                                                                          "missing") + " in '" +
+                          file.path() + "'");
   H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
   hid_t memory = H5Screate_simple(3, count, nullptr);
   hid_t xfer = H5Pcreate(H5P_DATASET_XFER);
@@ -72,27 +96,28 @@ void transfer(const File& file, const char* name, const BlockGeometry& g, std::v
   H5Pclose(xfer);
   H5Sclose(memory);
   H5Sclose(space);
-  H5Dclose(set);
-  if (status < 0)
-    throw std::runtime_error("fluid: HDF5 transfer of '" + std::string(name) + "' failed in '" +
-                             file.path() + "'");
+  const herr_t closed = H5Dclose(set);
+  file.check(status < 0 || closed < 0, "HDF5 " + std::string(write ? "write" : "read") + " of '" +
+                                           name + "' failed in '" + file.path() +
+                                           (write ? "' (disk full?)" : "'"));
 }
 
 void attribute(const File& file, const char* name, double* value, bool write) {
   if (write) {
     hid_t space = H5Screate(H5S_SCALAR);
     hid_t attr = H5Acreate2(file.id(), name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
-    H5Awrite(attr, H5T_NATIVE_DOUBLE, value);
-    H5Aclose(attr);
+    const bool bad = attr < 0 || H5Awrite(attr, H5T_NATIVE_DOUBLE, value) < 0;
+    if (attr >= 0) H5Aclose(attr);
     H5Sclose(space);
+    file.check(bad, "cannot write attribute '" + std::string(name) + "' to '" + file.path() + "'");
     return;
   }
-  if (H5Aexists(file.id(), name) <= 0)
-    throw std::runtime_error("fluid: attribute '" + std::string(name) + "' missing in '" +
-                             file.path() + "'");
+  file.check(H5Aexists(file.id(), name) <= 0,
+             "attribute '" + std::string(name) + "' missing in '" + file.path() + "'");
   hid_t attr = H5Aopen(file.id(), name, H5P_DEFAULT);
-  H5Aread(attr, H5T_NATIVE_DOUBLE, value);
-  H5Aclose(attr);
+  const bool bad = attr < 0 || H5Aread(attr, H5T_NATIVE_DOUBLE, value) < 0;
+  if (attr >= 0) H5Aclose(attr);
+  file.check(bad, "cannot read attribute '" + std::string(name) + "' of '" + file.path() + "'");
 }
 
 // The fields of a restart file, the three staggered velocities first.
@@ -125,7 +150,7 @@ void scatter(const BlockGeometry& g, const std::vector<double>& in, Field& q, in
 void write_fields(const std::string& path, Solver& solver) {
   const BlockGeometry& g = solver.geometry();
   State& s = solver.state();
-  File file(path, solver.comm().comm(), true);
+  File file(path, solver.comm(), true);
   static const char* const kVelocity[3] = {"u", "v", "w"};
   for (int a = 0; a < 3; ++a) {
     std::vector<double> data;
@@ -145,12 +170,15 @@ void write_fields(const std::string& path, Solver& solver) {
   double time = s.time, step = static_cast<double>(s.step);
   attribute(file, "time", &time, true);
   attribute(file, "step", &step, true);
+  file.close();
 }
 
 void write_xdmf(const std::string& xdmf_path, const Grid& grid,
                 const std::vector<std::pair<std::string, double>>& entries) {
-  std::ofstream out(xdmf_path);
-  if (!out) throw std::runtime_error("fluid: cannot write '" + xdmf_path + "'");
+  // NOTE: written under a temporary name and renamed, so the index is never left half written
+  const std::string part = xdmf_path + ".part";
+  std::ofstream out(part);
+  if (!out) throw std::runtime_error("fluid: cannot write '" + part + "'");
   const int nx = grid.cells[0], ny = grid.cells[1], nz = grid.cells[2];
   out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
       << "<Grid Name=\"fluid\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
@@ -182,12 +210,17 @@ void write_xdmf(const std::string& xdmf_path, const Grid& grid,
     out << "</Grid>\n";
   }
   out << "</Grid>\n</Domain>\n</Xdmf>\n";
+  out.close();
+  if (!out || std::rename(part.c_str(), xdmf_path.c_str()) != 0) {
+    std::remove(part.c_str());
+    throw std::runtime_error("fluid: cannot write '" + xdmf_path + "' (disk full?)");
+  }
 }
 
 void write_restart(const std::string& path, Solver& solver) {
   const BlockGeometry& g = solver.geometry();
   State& s = solver.state();
-  File file(path, solver.comm().comm(), true);
+  File file(path, solver.comm(), true);
   const auto fields = restart_fields(s);
   for (int q = 0; q < 7; ++q) {  // the velocities with the domain's last face (open faces)
     const int axis = q < 3 ? q : -1;
@@ -202,6 +235,7 @@ void write_restart(const std::string& path, Solver& solver) {
                       static_cast<double>(g.grid.cells[2])};
   const char* names[6] = {"time", "step", "dt_previous", "nx", "ny", "nz"};
   for (int q = 0; q < 6; ++q) attribute(file, names[q], &values[q], true);
+  file.close();
 }
 
 void read_restart(const std::string& path, Solver& solver) {
@@ -211,7 +245,7 @@ void read_restart(const std::string& path, Solver& solver) {
   if (std::FILE* probe = std::fopen(path.c_str(), "rb")) missing = false, std::fclose(probe);
   if (solver.comm().max(missing ? 1.0 : 0.0) > 0)  // the same verdict on every rank
     throw std::runtime_error("fluid: restart file '" + path + "' does not exist");
-  File file(path, solver.comm().comm(), false);
+  File file(path, solver.comm(), false);
   double values[6] = {};
   const char* names[6] = {"time", "step", "dt_previous", "nx", "ny", "nz"};
   for (int q = 0; q < 6; ++q) attribute(file, names[q], &values[q], false);
@@ -232,6 +266,14 @@ void read_restart(const std::string& path, Solver& solver) {
     transfer(file, fields[q].first, g, data, false, axis);
     scatter(g, data, *fields[q].second, axis);
   }
+  // a damaged or foreign file: water fractions outside [0, 1] (NaN included)
+  double worst = 0;
+  for_each(s.f, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) {
+    const double f = s.f[c];
+    if (!(f >= -1e-12 && f <= 1 + 1e-12)) worst = std::max(worst, std::isnan(f) ? 1e300 : std::fabs(f));
+  });
+  file.check(worst > 0, "restart file '" + path + "' holds water fractions outside [0, 1] (up to " +
+                            std::to_string(solver.comm().max(worst)) + "): the file is damaged");
   s.time = values[0];
   s.step = static_cast<std::int64_t>(values[1]);
   solver.set_previous_dt(values[2]);
