@@ -48,7 +48,8 @@ void find_clumps(const Spheres& s, std::vector<int>& members, std::vector<int>& 
 double union_length(std::vector<std::pair<double, double>>& iv) {
   if (iv.size() == 1) return iv[0].second - iv[0].first;
   for (std::size_t i = 1; i < iv.size(); ++i)  // insertion sort: a handful of intervals
-    for (std::size_t j = i; j > 0 && iv[j].first < iv[j - 1].first; --j) std::swap(iv[j], iv[j - 1]);
+    for (std::size_t j = i; j > 0 && iv[j].first < iv[j - 1].first; --j)
+      std::swap(iv[j], iv[j - 1]);
   double length = 0, lo = 0, hi = -INFINITY;
   for (const auto& [a, b] : iv) {
     if (a > hi) {

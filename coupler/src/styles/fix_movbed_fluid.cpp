@@ -135,7 +135,8 @@ void FixMovbedFluid::create_solver() {
   const double per_rank = static_cast<double>(grid.cell_count()) / comm->nprocs * 30 * 8;
   const double physical = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * sysconf(_SC_PAGE_SIZE);
   const long cores = sysconf(_SC_NPROCESSORS_ONLN);  // ranks sharing this machine, at most
-  if (physical > 0 && per_rank * static_cast<double>(std::min<long>(comm->nprocs, cores)) > physical)
+  if (physical > 0 &&
+      per_rank * static_cast<double>(std::min<long>(comm->nprocs, cores)) > physical)
     fail_memory(grid);
   try {
     const fluid::Decomposition d = fluid::Decomposition::at_planes(grid, planes);
@@ -155,12 +156,13 @@ void FixMovbedFluid::create_solver() {
 void FixMovbedFluid::fail_memory(const fluid::Grid& grid) {
   char text[320];
   const double cells = static_cast<double>(grid.cell_count()) / comm->nprocs;
-  std::snprintf(text, sizeof text,
-                "keyword '%s': the grid of %d x %d x %d cells does not fit in memory: about %.3g GB "
-                "per rank (%.3g million cells on each of %d ranks) are needed; use more ranks or "
-                "coarser cells",
-                settings_.dx > 0 ? "dx" : "cells", grid.cells[0], grid.cells[1], grid.cells[2],
-                cells * 30 * 8 / 1e9, cells / 1e6, comm->nprocs);
+  std::snprintf(
+      text, sizeof text,
+      "keyword '%s': the grid of %d x %d x %d cells does not fit in memory: about %.3g GB "
+      "per rank (%.3g million cells on each of %d ranks) are needed; use more ranks or "
+      "coarser cells",
+      settings_.dx > 0 ? "dx" : "cells", grid.cells[0], grid.cells[1], grid.cells[2],
+      cells * 30 * 8 / 1e9, cells / 1e6, comm->nprocs);
   error->one(FLERR, text);
   throw std::logic_error("unreachable");  // error->one does not return
 }

@@ -88,7 +88,8 @@ void parse_boundary(Reader& r, FluidFixSettings& s) {
     for (double& v : b.wall_velocity) v = r.number(key + " lid");
     if (b.wall_velocity[face / 2] != 0)
       throw std::invalid_argument("keyword '" + key + " lid': a lid moves along the face; its " +
-                                  std::string("xyz").substr(face / 2, 1) + " velocity must be 0, got " +
+                                  std::string("xyz").substr(face / 2, 1) +
+                                  " velocity must be 0, got " +
                                   std::to_string(b.wall_velocity[face / 2]));
   } else if (kind == "inflow") {
     b.kind = BoundaryKind::inflow;
@@ -96,11 +97,11 @@ void parse_boundary(Reader& r, FluidFixSettings& s) {
     if (how == "velocity") {
       b.inflow_velocity = r.number(key + " inflow velocity");
       if (!(b.inflow_velocity > 0))
-        throw std::invalid_argument("keyword '" + key + " inflow velocity' must be > 0 m/s (into "
+        throw std::invalid_argument("keyword '" + key +
+                                    " inflow velocity' must be > 0 m/s (into "
                                     "the box; use outflow for water leaving it), got " +
                                     std::to_string(b.inflow_velocity));
-    }
-    else if (how == "discharge")
+    } else if (how == "discharge")
       b.discharge = r.number(key + " inflow discharge");
     else
       throw std::invalid_argument("keyword '" + key +

@@ -164,6 +164,40 @@ void FixMovbedFluid::post_force(int /*vflag*/) {
   }
 }
 
+namespace {
+
+// What the set-up checks need of the coupled particles (global).
+struct ParticleScales {
+  double r_max = 0, r_min = INFINITY;                // m
+  double stokes = INFINITY, lubrication = INFINITY;  // s, of the smallest particle
+};
+
+// Stokes relaxation time with added mass, (rho_p + rho/2) D^2 / (18 mu); and the same mass
+// against the lubrication resistance 6 pi mu r^2 / h of a gap of h = dx/16 (the narrowest the
+// grid resolves near a contact, measured: docs/theory/coupling.md).
+ParticleScales particle_scales(Atom* atom, int groupbit, const fluid::Phase& water, double dx,
+                               MPI_Comm world) {
+  double local[4] = {0, INFINITY, INFINITY, INFINITY};
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const double r = atom->radius[i];
+    local[0] = std::max(local[0], r);
+    local[1] = std::min(local[1], r);
+    if (water.mu <= 0) continue;
+    const double rho_p =
+        atom->density_flag ? atom->density[i] : atom->rmass[i] / (4.0 / 3.0 * kPi * r * r * r);
+    const double m = (rho_p + 0.5 * water.rho) * 4.0 / 3.0 * kPi * r * r * r;
+    local[2] = std::min(local[2], (rho_p + 0.5 * water.rho) * 4 * r * r / (18 * water.mu));
+    local[3] = std::min(local[3], m * (dx / 16) / (6 * kPi * water.mu * r * r));
+  }
+  double global[4];
+  MPI_Allreduce(&local[0], &global[0], 1, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(&local[1], &global[1], 3, MPI_DOUBLE, MPI_MIN, world);
+  return {global[0], global[1], global[2], global[3]};
+}
+
+}  // namespace
+
 // At set-up of the first run: the ghost cut-off the mapping needs, the resolution, and the
 // stability of the coupling interval.
 void FixMovbedFluid::check_coupling() {
@@ -171,30 +205,11 @@ void FixMovbedFluid::check_coupling() {
   double h_max = 0;
   for (int a = 0; a < 3; ++a)
     if (solver_->geometry().active[a]) h_max = std::max(h_max, grid.spacing[a]);
-  const fluid::Params& p = settings_.params;
-  // largest radius; smallest radius, Stokes relaxation time and lubrication time
-  double local[4] = {0, INFINITY, INFINITY, INFINITY};
-  for (int i = 0; i < atom->nlocal; ++i) {
-    if (!(atom->mask[i] & particle_groupbit_)) continue;
-    const double r = atom->radius[i];
-    local[0] = std::max(local[0], r);
-    local[1] = std::min(local[1], r);
-    const double rho_p =
-        atom->density_flag ? atom->density[i] : atom->rmass[i] / (4.0 / 3.0 * kPi * r * r * r);
-    if (p.water.mu <= 0) continue;
-    // Stokes relaxation time with added mass, (rho_p + rho/2) D^2 / (18 mu); and the same mass
-    // against the lubrication resistance 6 pi mu r^2 / h of a gap of h = dx/16 (the narrowest
-    // the grid resolves near a contact, measured: docs/theory/coupling.md)
-    const double m = (rho_p + 0.5 * p.water.rho) * 4.0 / 3.0 * kPi * r * r * r;
-    local[2] = std::min(local[2], (rho_p + 0.5 * p.water.rho) * 4 * r * r / (18 * p.water.mu));
-    local[3] = std::min(local[3], m * (h_max / 16) / (6 * kPi * p.water.mu * r * r));
-  }
-  double global[4];
-  MPI_Allreduce(&local[0], &global[0], 1, MPI_DOUBLE, MPI_MAX, world);
-  MPI_Allreduce(&local[1], &global[1], 3, MPI_DOUBLE, MPI_MIN, world);
-  if (global[0] == 0) return;  // no particles yet (inserted later)
+  const ParticleScales scales =
+      particle_scales(atom, particle_groupbit_, settings_.params.water, h_max, world);
+  if (scales.r_max == 0) return;  // no particles yet (inserted later)
   char text[512];
-  const double needed = global[0] + 2 * h_max;
+  const double needed = scales.r_max + 2 * h_max;
   const double cut = std::min({comm->cutghost[0], comm->cutghost[1], comm->cutghost[2]});
   const bool ghosts_matter =
       comm->nprocs > 1 || domain->xperiodic || domain->yperiodic || domain->zperiodic;
@@ -203,43 +218,43 @@ void FixMovbedFluid::check_coupling() {
                   "keyword 'couple': the ghost cut-off %g m is shorter than the coupling needs, "
                   "%g m (largest sphere radius %g m + 2 fluid cells of %g m): set it with "
                   "'communicate single vel yes cutoff %g' (or more)",
-                  cut, needed, global[0], h_max, needed);
+                  cut, needed, scales.r_max, h_max, needed);
     fail(text);
   }
   const double interval = nevery * update->dt;
-  if (interval > global[2]) {
+  if (interval > scales.stokes) {
     std::snprintf(text, sizeof text,
                   "keyword 'couple': the coupling interval every x timestep = %g s exceeds the "
                   "Stokes relaxation time of the smallest particle, %g s; the explicit coupling "
                   "is unstable beyond about twice that: lower 'every' or the timestep",
-                  interval, global[2]);
+                  interval, scales.stokes);
     fail(text);
   }
   if (comm->me != 0) return;
-  const double d_over_dx = 2 * global[1] / h_max;
+  const double d_over_dx = 2 * scales.r_min / h_max;
   if (d_over_dx < 4) {
     std::snprintf(text, sizeof text,
                   "fix movbed/fluid: the smallest coupled sphere spans D/dx = %.3g cells (D = %g "
                   "m, dx = %g m)%s; the drag error grows below about 8 cells per diameter "
                   "(docs/theory/coupling.md)",
-                  d_over_dx, 2 * global[1], h_max,
+                  d_over_dx, 2 * scales.r_min, h_max,
                   d_over_dx < 1 ? ": fluid cells are larger than the sphere" : "");
     error->warning(FLERR, text);
   }
-  if (interval > global[3]) {
+  if (interval > scales.lubrication) {
     std::snprintf(text, sizeof text,
                   "fix movbed/fluid: the coupling interval %g s is longer than the lubrication "
                   "time of the smallest particle near a contact, %g s: particles touching a wall "
                   "or each other in this viscous fluid may oscillate; lower 'every' if they do",
-                  interval, global[3]);
+                  interval, scales.lubrication);
     error->warning(FLERR, text);
   }
-  if (interval > 0.1 * global[2]) {
+  if (interval > 0.1 * scales.stokes) {
     std::snprintf(text, sizeof text,
                   "fix movbed/fluid: the coupling interval %g s is more than a tenth of the "
                   "smallest particle's Stokes relaxation time %g s: the force lags by one "
                   "interval, an error of order interval/time",
-                  interval, global[2]);
+                  interval, scales.stokes);
     error->warning(FLERR, text);
   }
 }

@@ -84,9 +84,8 @@ void transfer(const File& file, const char* name, const BlockGeometry& g, std::v
                                  H5P_DEFAULT, H5P_DEFAULT)
                     : H5Dopen2(file.id(), name, H5P_DEFAULT);
   if (set < 0) H5Sclose(space);
-  file.check(set < 0, "dataset '" + std::string(name) + "' " + (write ? "cannot be created" :
-                                                                          "missing") + " in '" +
-                          file.path() + "'");
+  file.check(set < 0, "dataset '" + std::string(name) + "' " +
+                          (write ? "cannot be created" : "missing") + " in '" + file.path() + "'");
   H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
   hid_t memory = H5Screate_simple(3, count, nullptr);
   hid_t xfer = H5Pcreate(H5P_DATASET_XFER);
@@ -270,7 +269,8 @@ void read_restart(const std::string& path, Solver& solver) {
   double worst = 0;
   for_each(s.f, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) {
     const double f = s.f[c];
-    if (!(f >= -1e-12 && f <= 1 + 1e-12)) worst = std::max(worst, std::isnan(f) ? 1e300 : std::fabs(f));
+    if (!(f >= -1e-12 && f <= 1 + 1e-12))
+      worst = std::max(worst, std::isnan(f) ? 1e300 : std::fabs(f));
   });
   file.check(worst > 0, "restart file '" + path + "' holds water fractions outside [0, 1] (up to " +
                             std::to_string(solver.comm().max(worst)) + "): the file is damaged");
