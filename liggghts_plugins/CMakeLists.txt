@@ -15,6 +15,7 @@ movbed_target_warnings(movbed_clump)
 
 add_library(movbed_styles STATIC
   styles/compute_clump_local.cpp
+  styles/fix_check_timestep_pgs.cpp
   styles/fix_multisphere_pgs.cpp
   styles/fix_multisphere_pgs_comm.cpp
   styles/fix_multisphere_pgs_templates.cpp

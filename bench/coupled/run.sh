@@ -10,11 +10,14 @@
 #      forces, DEM, fluid) and the ratios.
 # Usage: MOVBED=build/bin/movbed NP=2 bench/coupled/run.sh [quick]
 #   quick: E4 at 6 and 8 only, two intervals, one cost pair (a check of the script).
+#   RESUME=1: settling runs that finished in an earlier call (their summary.txt is there) are
+#   read back instead of run again (the cost runs are always timed afresh).
 # Prints the tables and writes docs/benchmarks/coupled.md (report.py). Takes about two hours.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 movbed=${MOVBED:-$root/build/bin/movbed}
+[[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed  # runs cd into their folders
 np=${NP:-2}
 mode=${1:-full}
 work=${WORK:-$root/build/bench/coupled}
@@ -29,14 +32,23 @@ results="$work/results.txt"
 # NOTE: each run stops after the peak (E4 at 1.15 s, E1 at 2.6 s), before the sphere lands.
 settle() {  # case n every(or "") tag
   local dir="$work/settling/$4"
-  if [[ -n "$3" ]]; then export EVERY=$3; else unset EVERY; fi
-  if [[ "$1" == E1 ]]; then export T=2.6; else export T=1.15; fi
-  MOVBED="$movbed" NP="$np" "$root/cases/settling_sphere/run.sh" "$1" "$2" "$dir" > "$dir.log" 2>&1 \
-    || { echo "run.sh: settling $1 $2 failed, see $dir.log" >&2; exit 1; }
+  if [[ "${RESUME:-0}" == 1 && -s "$dir/summary.txt" && -s "$dir/log.liggghts" ]]; then
+    echo "run.sh: settling $4 read back from $dir (RESUME=1)" >&2
+  else
+    settle_run "$@"
+  fi
   cells=$(grep -m1 -oE "[0-9]+ x [0-9]+ x [0-9]+ cells" "$dir/log.liggghts")
   every=$(grep -m1 -oE "every [0-9]+ DEM steps" "$dir/log.liggghts" | grep -oE "[0-9]+")
   echo "settling $4 case=$1 n=$2 every=$every cells=\"$cells\" ranks=$np $(cat "$dir/summary.txt")" \
     | tee -a "$results"
+}
+settle_run() {  # case n every(or "") tag
+  local dir="$work/settling/$4"
+  rm -f "$dir/summary.txt"
+  if [[ -n "$3" ]]; then export EVERY=$3; else unset EVERY; fi
+  if [[ "$1" == E1 ]]; then export T=2.6; else export T=1.15; fi
+  MOVBED="$movbed" NP="$np" "$root/cases/settling_sphere/run.sh" "$1" "$2" "$dir" > "$dir.log" 2>&1 \
+    || { echo "run.sh: settling $1 $2 failed, see $dir.log" >&2; exit 1; }
 }
 if [[ "$mode" == quick ]]; then
   for n in 6 8; do settle E4 $n "" "E4_n$n"; done

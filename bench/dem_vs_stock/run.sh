@@ -15,6 +15,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 work=${1:-$root/build/bench/dem_vs_stock}
 movbed=${MOVBED:-$root/build/bin/movbed}
+[[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed  # runs cd into their folders
 nsteps=${NSTEPS:-2000}
 settle=${SETTLE_TIME:-1.0}
 [[ -x "$movbed" ]] || { echo "run.sh: no movbed at $movbed (scripts/build.sh first)" >&2; exit 1; }

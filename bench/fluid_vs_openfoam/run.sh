@@ -20,6 +20,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 work=${1:-$root/build/bench/fluid_vs_openfoam}
 movbed=${MOVBED:-$root/build/bin/movbed}
+[[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed  # runs cd into their folders
 n=${N:-144} t_end=${T:-0.26} cfl=${CFL:-1.0} box=${BOX:-32 64 128}
 [[ -x "$movbed" ]] || { echo "run.sh: no movbed at $movbed (scripts/build.sh first)" >&2; exit 1; }
 bash "$root/scripts/install-deps.sh" --bench

@@ -9,6 +9,7 @@ root=$(cd "$here/../.." && pwd)
 re=${1:-100} n=${2:-128}
 out=${3:-$root/build/cases/cavity/re${re}_n${n}}
 movbed=${MOVBED:-$root/build/bin/movbed}
+[[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed  # runs cd into their folders
 np=${NP:-1}
 t_end=${T:-$(awk -v r="$re" 'BEGIN {print (r <= 100 ? 20 : 60)}')}
 [[ -x "$movbed" ]] || { echo "run.sh: no movbed at $movbed (scripts/build.sh first)" >&2; exit 1; }

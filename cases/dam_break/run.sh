@@ -9,6 +9,7 @@ root=$(cd "$here/../.." && pwd)
 n=${1:-144}
 out=${2:-$root/build/cases/dam_break/n$n}
 movbed=${MOVBED:-$root/build/bin/movbed}
+[[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed  # runs cd into their folders
 np=${NP:-1} t_end=${T:-0.3} cfl=${CFL:-0.5}
 schemes=${VOF:-both}
 [[ "$schemes" == both ]] && schemes="thinc donor"

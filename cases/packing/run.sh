@@ -8,6 +8,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 out=${1:-$root/build/cases/packing}
 movbed=${MOVBED:-$root/build/bin/movbed}
+[[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed  # runs cd into their folders
 np=${NP:-1}
 settle_time=${SETTLE_TIME:-0.8}
 

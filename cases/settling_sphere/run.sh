@@ -17,6 +17,7 @@ case_name=${1:?usage: run.sh E1|E4|custom D_OVER_DX [output-folder]}
 n=${2:?usage: run.sh E1|E4|custom D_OVER_DX [output-folder]}
 out=${3:-$root/build/cases/settling_sphere/${case_name}_n$n}
 movbed=${MOVBED:-$root/build/bin/movbed}
+[[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed  # runs cd into their folders
 np=${NP:-1}
 tool="/usr/bin/python3 $root/tools/settling_sphere.py"
 case "$case_name" in

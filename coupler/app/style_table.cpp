@@ -4,6 +4,7 @@
 #include "style_table.h"
 
 #include "styles/compute_clump_local.h"
+#include "styles/fix_check_timestep_pgs.h"
 #include "styles/fix_movbed_fluid.h"
 #include "styles/fix_multisphere_pgs.h"
 
@@ -16,6 +17,9 @@ const std::vector<coupler::StyleEntry>& movbed_styles() {
       fix_style<styles::FixMultispherePgs>(
           "multisphere/pgs",
           "clumps of spheres with PGS/FSC Hertz-Mindlin contacts (use pair_style none)"),
+      fix_style<styles::FixCheckTimestepPgs>(
+          "check/timestep/pgs",
+          "time step against Rayleigh/Hertz times without pair gran (as check/timestep/gran)"),
       fix_style<styles::FixMovbedFluid>(
           "movbed/fluid",
           "LES/VOF fluid on a uniform grid over the box (water from a region; couple: particles)"),

@@ -17,6 +17,7 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "compute.h"
 #include "domain.h"
 #include "error.h"
 #include "fix_gravity.h"
@@ -59,8 +60,9 @@ FixMultispherePgs::FixMultispherePgs(LAMMPS_NS::LAMMPS* instance, int narg, char
   delete[] accepts_restart_data_from_style;
   accepts_restart_data_from_style = new char[sizeof("multisphere")];
   std::strcpy(accepts_restart_data_from_style, "multisphere");
+  check_commands_needing_pair();  // those defined before this fix (init catches the rest)
   vector_flag = 1;
-  size_vector = 5;
+  size_vector = 6;
   global_freq = 1;
   extvector = 0;
   history_.resize(atom->nmax);
@@ -104,14 +106,20 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
       if (*end != '\0' || n < 1 || n > 1024)
         illegal(std::string("keyword 'threads' expects an integer 1..1024, got '") + value + "'");
       threads_ = static_cast<int>(n);
+    } else if (key == "max_overlap" || key == "lost_limit") {
+      char* end = nullptr;
+      const double x = std::strtod(value, &end);
+      if (*end != '\0' || !(x > 0.0 && x <= 1.0))
+        illegal("keyword '" + key + "' expects a number in (0, 1], got '" + value + "'");
+      (key == "max_overlap" ? max_overlap_limit_ : lost_limit_) = x;
     } else if (key == "allow_group_and_set") {
       allow_group_and_set_ = parse_yes_no(error, "allow_group_and_set", value);
     } else if (key == "allow_heatsource") {
       allow_heatsource_ = parse_yes_no(error, "allow_heatsource", value);
     } else {
       illegal("unknown keyword '" + key +
-              "' (allowed: history, lost, mass_properties, threads, allow_group_and_set, "
-              "allow_heatsource)");
+              "' (allowed: history, lost, lost_limit, max_overlap, mass_properties, threads, "
+              "allow_group_and_set, allow_heatsource)");
     }
   }
 }
@@ -126,6 +134,87 @@ void FixMultispherePgs::init() {
   check_setup();
   read_materials();
   if (exact_mass_properties_) correct_templates();
+  check_time_step();
+}
+
+// Stock commands that read pair gran, which this fix replaces (pair_style none): stop with
+// what to use instead (docs/commands/fix_multisphere_pgs.md, "Stock commands").
+void FixMultispherePgs::check_commands_needing_pair() {
+  if (modify->find_fix_style("check/timestep/gran", 0) != nullptr)
+    error->all(FLERR,
+               "fix check/timestep/gran needs pair gran, which fix multisphere/pgs replaces "
+               "(pair_style none): use 'fix ID all check/timestep/pgs nevery fraction_r "
+               "fraction_h [warn yes|no] [error yes|no] [vmax v]' instead, the same check with "
+               "the same arguments, warnings and outputs f_ID[1..3]");
+  for (int k = 0; k < modify->ncompute; ++k) {
+    const char* name = modify->compute[k]->style;
+    if (std::strcmp(name, "contact/atom") == 0)
+      error->all(FLERR,
+                 "compute contact/atom needs pair gran, which fix multisphere/pgs replaces "
+                 "(pair_style none): the number of touching sphere pairs is f_ID[3] of fix "
+                 "multisphere/pgs; for contacts per sphere run stock fix multisphere with pair "
+                 "gran (same trajectories with 'history liggghts mass_properties template')");
+  }
+}
+
+// The time step against the Rayleigh time of the smallest sphere (present or in a template
+// still to be inserted), as fix check/timestep/gran computes it: warn above 20 % (LIGGGHTS'
+// advice), stop above 100 % (contacts cannot be resolved; the run would blow up).
+void FixMultispherePgs::check_time_step() {
+  check_commands_needing_pair();
+  struct Smallest {
+    double t = 1e300, r = 0, rho = 0, type = 0;
+  } mine;
+  double r_min = 1e300;
+  auto consider = [&](double r, double rho, int type) {
+    if (!(r > 0.0) || !(rho > 0.0) || type < 1 || type > atom->ntypes) return;
+    r_min = std::min(r_min, r);
+    const double t = clump::rayleigh_time(r, rho, youngs_[type - 1], poisson_[type - 1]);
+    if (t < mine.t) mine = {t, r, rho, static_cast<double>(type)};
+  };
+  for (int i = 0; i < atom->nlocal; ++i)
+    consider(atom->radius[i], atom->density ? atom->density[i] : 0.0, atom->type[i]);
+  for (int k = 0; k < modify->nfix; ++k) {
+    if (std::strncmp(modify->fix[k]->style, "particletemplate/", 17) != 0) continue;
+    auto* tpl = static_cast<LAMMPS_NS::FixTemplateSphere*>(modify->fix[k]);
+    const double rho = tpl->volexpect() > 0 ? tpl->massexpect() / tpl->volexpect() : 0.0;
+    for (int type = tpl->mintype(); type <= tpl->maxtype(); ++type)
+      consider(tpl->min_rad(), rho, type);
+  }
+  struct {
+    double t;
+    int rank;
+  } in{mine.t, comm->me}, out{};
+  MPI_Allreduce(&in, &out, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
+  MPI_Allreduce(&r_min, &r_min_, 1, MPI_DOUBLE, MPI_MIN, world);
+  double where[3] = {mine.r, mine.rho, mine.type};
+  MPI_Bcast(where, 3, MPI_DOUBLE, out.rank, world);
+  if (!(out.t < 1e300)) {  // no spheres and no templates yet
+    rayleigh_time_ = r_min_ = 0.0;
+    return;
+  }
+  rayleigh_time_ = out.t;
+  const double dt = update->dt, fraction = dt / rayleigh_time_;
+  char msg[640];
+  std::snprintf(msg, sizeof msg,
+                "fix multisphere/pgs: the time step %g s is %.0f %% of the Rayleigh time %g s "
+                "of the smallest sphere (radius %g m, density %g kg/m^3, atom type %d)",
+                dt, 100.0 * fraction, rayleigh_time_, where[0], where[1],
+                static_cast<int>(where[2]));
+  if (fraction > 1.0) {
+    char advice[200];
+    std::snprintf(advice, sizeof advice,
+                  ": contacts cannot be resolved and the run would blow up; use a time step of at "
+                  "most %g s (20 %% of the Rayleigh time), or softer particles (youngsModulus)",
+                  0.2 * rayleigh_time_);
+    error->all(FLERR, (std::string(msg) + advice).c_str());
+  }
+  if (fraction > 0.2 && dt != warned_dt_ && comm->me == 0)
+    error->warning(FLERR, (std::string(msg) +
+                           "; LIGGGHTS advises at most 20 % (fix check/timestep/pgs also checks "
+                           "the Hertz time at the particle speeds)")
+                              .c_str());
+  if (fraction > 0.2) warned_dt_ = dt;
 }
 
 // Input checks beyond stock fix multisphere's own (newton off, atom map, rmass/omega).
@@ -166,8 +255,12 @@ void FixMultispherePgs::read_materials() {
     error->all(FLERR, ("fix multisphere/pgs: " + what).c_str());
   };
   coefficients_ = clump::CoefficientTable(ntypes);
+  youngs_.assign(ntypes, 0.0);
+  poisson_.assign(ntypes, 0.0);
   for (int i = 1; i <= ntypes; ++i) {
     const double Yi = Y->compute_vector(i - 1), nui = nu->compute_vector(i - 1);
+    youngs_[i - 1] = Yi;
+    poisson_[i - 1] = nui;
     // The bounds of stock pair gran (Debian LIGGGHTS 3.8), with its override commands.
     if (!(Yi >= 5e6) && !atom->get_properties()->allow_soft_particles())
       range_error("youngsModulus >= 5e6 Pa required for SI units, got " + std::to_string(Yi) +
@@ -308,6 +401,7 @@ void FixMultispherePgs::pre_force(int vflag) {
   last_stats_ =
       pairs_.compute_forces(s, coefficients_, update->dt, update_history, history_mode_, threads_);
   check_contacts(last_stats_);
+  check_overlap(last_stats_);
   pairs_.add_to_spheres(s, atom->f[0], atom->torque[0], threads_);
 }
 
@@ -324,6 +418,33 @@ void FixMultispherePgs::check_contacts(const clump::ContactStats& stats) {
                 "too large for the contact stiffness (check with fix check/timestep/gran)",
                 static_cast<long>(update->ntimestep), atom->tag[i], body_[i], atom->x[i][0],
                 atom->x[i][1], atom->x[i][2], atom->tag[j], body_[j]);
+  error->one(FLERR, msg);
+}
+
+// An overlap beyond max_overlap of the smaller radius between two clumps is no physical Hertz
+// contact: the run blew up (or, at set-up, the clumps were placed overlapping). Stop, naming
+// the pair.
+void FixMultispherePgs::check_overlap(const clump::ContactStats& stats) {
+  if (!(stats.max_overlap > max_overlap_limit_) || stats.max_overlap_pair < 0) return;
+  const clump::SphereData s = sorted_.view();
+  const int i = s.atom_index(pairs_.sphere_i(stats.max_overlap_pair));
+  const int j = s.atom_index(pairs_.sphere_j(stats.max_overlap_pair));
+  // Spheres left behind by a clump that 'lost delete' just removed (no body any more) overlap
+  // their former neighbours until LIGGGHTS drops them: not a blow-up.
+  if (body_[i] < 0 || body_[j] < 0) return;
+  double dv = 0.0;
+  for (int a = 0; a < 3; ++a) dv += std::pow(atom->v[i][a] - atom->v[j][a], 2);
+  char msg[768];
+  std::snprintf(msg, sizeof msg,
+                "fix multisphere/pgs: at step %ld spheres %d (clump %d) at (%g %g %g) and %d "
+                "(clump %d) overlap by %.0f %% of the smaller radius (limit %.0f %%, keyword "
+                "max_overlap), relative speed %g m/s: the run blew up, or clumps were placed on "
+                "each other (insertion with overlapcheck no, a data file). The time step %g s "
+                "is %.0f %% of the Rayleigh time (f_ID[6]; check the Hertz time with fix "
+                "check/timestep/pgs)",
+                static_cast<long>(update->ntimestep), atom->tag[i], body_[i], atom->x[i][0],
+                atom->x[i][1], atom->x[i][2], atom->tag[j], body_[j], 100.0 * stats.max_overlap,
+                100.0 * max_overlap_limit_, std::sqrt(dv), update->dt, 100.0 * compute_vector(5));
   error->one(FLERR, msg);
 }
 
@@ -379,7 +500,8 @@ void FixMultispherePgs::calc_force(bool) {
 }
 
 // f_ID[1] clumps removed (lost policy delete), [2] candidate pairs, [3] touching pairs,
-// [4] PGS rebuilds, [5] largest overlap / smaller radius (all ranks).
+// [4] PGS rebuilds, [5] largest overlap / smaller radius (all ranks), [6] time step / Rayleigh
+// time of the smallest sphere (0 without spheres).
 double FixMultispherePgs::compute_vector(int i) {
   double mine = 0.0, all = 0.0;
   switch (i) {
@@ -396,6 +518,8 @@ double FixMultispherePgs::compute_vector(int i) {
     case 4:
       MPI_Allreduce(&last_stats_.max_overlap, &all, 1, MPI_DOUBLE, MPI_MAX, world);
       return all;
+    case 5:
+      return rayleigh_time_ > 0 ? update->dt / rayleigh_time_ : 0.0;
     default:
       return 0.0;
   }

@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fix_multisphere.h"
@@ -47,6 +48,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   int size_restart(int nlocal) override;
   int maxsize_restart() override;
   void write_restart(FILE* fp) override;
+  void restart(char* buf) override;
 
   clump::HistoryMode history_mode() const { return history_mode_; }
 
@@ -61,16 +63,29 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void sort_pairs_by_first(std::vector<int>& pairs, int n);
   void index_bodies();
   void check_contacts(const clump::ContactStats& stats);
+  void check_overlap(const clump::ContactStats& stats);
+  void check_time_step();
+  void check_commands_needing_pair();
   void store_history();
   void import_stock_history();
   void check_lost_bodies(int nbody_all_before, const std::vector<int>& tags,
-                         const std::vector<double>& xcm);
+                         const std::vector<double>& xcm, const std::vector<double>& speed);
+  int lost_in_window(int lost);
 
   clump::HistoryMode history_mode_ = clump::HistoryMode::reset;
   LostPolicy lost_policy_ = LostPolicy::error;
   bool exact_mass_properties_ = true;  // keyword mass_properties exact|template
   int threads_ = 1;
-  int max_contacts_ = 64;  // per sphere, sizes the exchange and restart buffers
+  int max_contacts_ = 64;           // per sphere, sizes the exchange and restart buffers
+  double max_overlap_limit_ = 0.5;  // keyword max_overlap: larger overlaps stop the run
+  double lost_limit_ = 0.1;         // keyword lost_limit: lost delete stops above this fraction
+
+  std::vector<double> youngs_, poisson_;  // per atom type (index type - 1)
+  double rayleigh_time_ = 0;              // s, smallest of the spheres and templates (0: none)
+  double r_min_ = 0;                      // m, smallest sphere radius (spheres and templates)
+  double warned_dt_ = -1;                 // the time step last warned about
+  bool from_restart_ = false;             // bodies read from a restart file, not yet run
+  std::vector<std::pair<long, int>> recent_losses_;  // (step, clumps lost) within the window
 
   clump::CoefficientTable coefficients_;
   clump::SortedGrid grid_;
@@ -82,7 +97,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   bool table_valid_ = false;                    // the pair table matches the current atom indices
   std::vector<std::string> corrected_templates_;
 
-  // Totals for thermo output (f_ID[1..5]).
+  // Totals for thermo output (f_ID[1..6]).
   double bodies_removed_ = 0;
   long rebuilds_ = 0;
   clump::ContactStats last_stats_;

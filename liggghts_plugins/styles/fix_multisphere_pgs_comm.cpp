@@ -4,6 +4,8 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <set>
 #include <string>
 
@@ -84,6 +86,11 @@ void FixMultispherePgs::write_restart(FILE* fp) {
   FixMultisphere::write_restart(fp);
 }
 
+void FixMultispherePgs::restart(char* buf) {
+  FixMultisphere::restart(buf);
+  from_restart_ = true;  // clumps that lose spheres at the next set-up: a damaged file
+}
+
 void FixMultispherePgs::grow_arrays(int nmax) {
   FixMultisphere::grow_arrays(nmax);
   history_.resize(nmax);
@@ -149,23 +156,65 @@ int FixMultispherePgs::maxsize_restart() {
 void FixMultispherePgs::pre_neighbor() {
   const int before = multisphere_.n_body_all();
   std::vector<int> tags;
-  std::vector<double> xcm;
+  std::vector<double> xcm, speed;
   for (int b = 0; b < multisphere_.n_body(); ++b) {
-    double x[3];
+    double x[3], v[3];
     multisphere_.xcm(x, b);
+    multisphere_.vcm(v, b);
     tags.push_back(multisphere_.tag(b));
     xcm.insert(xcm.end(), x, x + 3);
+    speed.push_back(std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
   }
   FixMultisphere::pre_neighbor();
   if (multisphere_.n_body_all() < before && fix_remove_.empty())
-    check_lost_bodies(before, tags, xcm);
+    check_lost_bodies(before, tags, xcm, speed);
+  if (!update->setupflag) from_restart_ = false;
+}
+
+// Clumps lost within the last kLostWindow steps, this loss included (lost delete: more than
+// lost_limit of the clumps in that window is a blow-up).
+constexpr long kLostWindow = 100;
+int FixMultispherePgs::lost_in_window(int lost) {
+  const long step = static_cast<long>(update->ntimestep);
+  recent_losses_.emplace_back(step, lost);
+  std::vector<std::pair<long, int>> kept;
+  int total = 0;
+  for (const auto& loss : recent_losses_)
+    if (loss.first > step - kLostWindow) {
+      kept.push_back(loss);
+      total += loss.second;
+    }
+  recent_losses_.swap(kept);
+  return total;
 }
 
 void FixMultispherePgs::check_lost_bodies(int nbody_all_before, const std::vector<int>& tags,
-                                          const std::vector<double>& xcm) {
+                                          const std::vector<double>& xcm,
+                                          const std::vector<double>& speed) {
   const int lost = nbody_all_before - multisphere_.n_body_all();
   const long step = static_cast<long>(update->ntimestep);
+  if (from_restart_ && update->setupflag) {
+    const std::string msg =
+        "fix multisphere/pgs: " + std::to_string(lost) +
+        " clump(s) have lost spheres right after read_restart (set-up of step " +
+        std::to_string(step) +
+        "): the restart file is damaged, probably cut short (a crash or a full disk while it "
+        "was written); continue from an earlier restart file";
+    error->all(FLERR, msg.c_str());
+  }
   if (lost_policy_ == LostPolicy::remove) {
+    const int recent = lost_in_window(lost);
+    const int present = nbody_all_before + recent - lost;  // clumps at the window's start
+    if (recent > 1 && recent > lost_limit_ * present) {    // one clump alone never stops it
+      char msg[512];
+      std::snprintf(msg, sizeof msg,
+                    "fix multisphere/pgs: %d of %d clumps lost within %ld steps (step %ld), more "
+                    "than lost_limit %g of them: so many at once is usually a blow-up (the time "
+                    "step is %.0f %% of the Rayleigh time, f_ID[6]); raise lost_limit (at most "
+                    "1) if clumps are meant to leave in such numbers",
+                    recent, present, kLostWindow, step, lost_limit_, 100.0 * compute_vector(5));
+      error->all(FLERR, msg);
+    }
     bodies_removed_ += lost;
     if (comm->me == 0) {
       char msg[256];
@@ -190,13 +239,25 @@ void FixMultispherePgs::check_lost_bodies(int nbody_all_before, const std::vecto
   const std::set<int> alive(all.begin(), all.end());
   for (std::size_t k = 0; k < tags.size(); ++k) {
     if (alive.count(tags[k])) continue;
-    char msg[512];
-    std::snprintf(msg, sizeof msg,
-                  "fix multisphere/pgs: clump %d lost a sphere or left the domain at step %ld "
-                  "(last centre of mass %g %g %g); stock fix multisphere would delete it "
-                  "silently. Enlarge the domain or use 'lost delete' to delete and count such "
-                  "clumps",
-                  tags[k], step, xcm[3 * k], xcm[3 * k + 1], xcm[3 * k + 2]);
+    char msg[768];
+    const double per_step = speed[k] * update->dt;
+    if (r_min_ > 0 && per_step > 0.5 * r_min_) {  // no physical clump moves like that
+      std::snprintf(msg, sizeof msg,
+                    "fix multisphere/pgs: the run blew up: clump %d flew out of the domain at "
+                    "step %ld (last centre of mass %g %g %g, speed %g m/s: %g m per step, more "
+                    "than half the smallest sphere radius %g m); the time step %g s is %.0f %% "
+                    "of the Rayleigh time (f_ID[6]): lower it (fix check/timestep/pgs) or check "
+                    "the materials and initial overlaps",
+                    tags[k], step, xcm[3 * k], xcm[3 * k + 1], xcm[3 * k + 2], speed[k], per_step,
+                    r_min_, update->dt, 100.0 * compute_vector(5));
+    } else {
+      std::snprintf(msg, sizeof msg,
+                    "fix multisphere/pgs: clump %d lost a sphere or left the domain at step %ld "
+                    "(last centre of mass %g %g %g, speed %g m/s); stock fix multisphere would "
+                    "delete it silently. Enlarge the domain or use 'lost delete' to delete and "
+                    "count such clumps",
+                    tags[k], step, xcm[3 * k], xcm[3 * k + 1], xcm[3 * k + 2], speed[k]);
+    }
     error->one(FLERR, msg);
   }
   MPI_Barrier(world);

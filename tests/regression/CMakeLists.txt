@@ -20,6 +20,11 @@ function(movbed_tutorial_test tutorial script scale thermo)
 endfunction()
 
 movbed_tutorial_test(multisphere_stone_restitution in.multisphere 0.5 1000)
+# The same tutorial switched to fix multisphere/pgs as a user would (compare_thermo.py --pgs):
+# identical thermo, including fix check/timestep/pgs in place of check/timestep/gran (issue 11).
+movbed_add_test(NAME launcher.tutorial.multisphere_stone_restitution.pgs NP 1 2 LABELS quick
+  DRIVER ${_compare} --tutorial ${LIGGGHTS_TUTORIALS_DIR}/multisphere_stone_restitution
+         --script in.multisphere --scale 0.1 --thermo 1000 --min-rows 4 --pgs)
 movbed_tutorial_test(packing in.packing 0.1 500)
 movbed_tutorial_test(meshGran in.meshGran 0.4 1000)
 
@@ -158,7 +163,7 @@ movbed_add_test(NAME styles.multisphere_pgs.lost_error NP 1 LABELS quick
 movbed_add_test(NAME styles.multisphere_pgs.lost_delete NP 1 LABELS quick
   DRIVER ${_check} --copy ${_inputs}
     --expect "1 clump\\(s\\) lost a sphere or left the domain at step [0-9]+ and were deleted"
-    --expect "^ +2000 +0 +1 *$"
+    --expect "^ +2000 +0 +1 +0.158[0-9]* *$"
     -- $<TARGET_FILE:movbed> -in in.lost -var clumpfix multisphere/pgs -var options "lost delete"
        -log none)
 
@@ -170,7 +175,7 @@ function(movbed_pgs_error name lines regex)
     -- $<TARGET_FILE:movbed> -in in.${name} -log none)
 endfunction()
 movbed_pgs_error(keyword "${_ms}\\npair_style none\\nfix c all multisphere/pgs histroy reset"
-  "unknown keyword 'histroy' \\(allowed: history, lost, mass_properties, threads")
+  "unknown keyword 'histroy' \\(allowed: history, lost, lost_limit, max_overlap, mass_properties, threads")
 movbed_pgs_error(value "${_ms}\\npair_style none\\nfix c all multisphere/pgs history sticky"
   "keyword 'history' expects reset or liggghts, got 'sticky'")
 movbed_pgs_error(threads "${_ms}\\npair_style none\\nfix c all multisphere/pgs threads 0"
@@ -187,6 +192,58 @@ movbed_pgs_error(material "units si\\natom_style sphere\\natom_modify map array\
   "needs 'fix ID all property/global youngsModulus peratomtype' with 1 values")
 movbed_pgs_error(restitution "${_ms}\\nfix m3 all property/global coefficientRestitution peratomtypepair 1 1.5\\npair_style none\\nfix c all multisphere/pgs\\nrun 0"
   "0.05 < coefficientRestitution <= 1 required, got 1.5")
+
+movbed_pgs_error(max_overlap "${_ms}\npair_style none\nfix c all multisphere/pgs max_overlap 2"
+  "keyword 'max_overlap' expects a number in .0, 1., got '2'")
+movbed_pgs_error(lost_limit "${_ms}\npair_style none\nfix c all multisphere/pgs lost_limit 0"
+  "keyword 'lost_limit' expects a number in .0, 1., got '0'")
+# Stock commands that need pair gran (issue 11, item 5): the error names what to use, whether
+# the command comes before the clump fix (its constructor) or after it (its init).
+movbed_pgs_error(check_timestep_before "${_ms}\npair_style none\nfix ts all check/timestep/gran 1000 0.1 0.1\nfix c all multisphere/pgs\nrun 0"
+  "fix check/timestep/gran needs pair gran, which fix multisphere/pgs replaces \\(pair_style none\\): use 'fix ID all check/timestep/pgs nevery fraction_r fraction_h")
+movbed_pgs_error(check_timestep_after "${_ms}\npair_style none\nfix c all multisphere/pgs\nfix ts all check/timestep/gran 1000 0.1 0.1\nrun 0"
+  "fix check/timestep/gran needs pair gran, which fix multisphere/pgs replaces")
+movbed_pgs_error(contact_atom "${_ms}\npair_style none\nfix c all multisphere/pgs\ncompute n all contact/atom\nrun 0"
+  "compute contact/atom needs pair gran, which fix multisphere/pgs replaces.*f_ID\\[3\\]")
+movbed_pgs_error(check_timestep_nevery "${_ms}\npair_style none\nfix ts all check/timestep/pgs 0 0.1 0.1"
+  "Illegal fix check/timestep/pgs command: nevery expects an integer >= 1, got '0'")
+movbed_pgs_error(check_timestep_keyword "${_ms}\npair_style none\nfix ts all check/timestep/pgs 10 0.1 0.1 warm no"
+  "unknown keyword 'warm' \\(allowed: warn, error, vmax\\)")
+movbed_pgs_error(check_timestep_error "${_ms}\ncreate_atoms 1 single 0.5 0.5 0.5 units box\nset atom * diameter 0.01 density 2500\nneighbor 0.003 bin\npair_style none\nfix ts all check/timestep/pgs 1 0.1 0.1 error yes\ntimestep 1e-4\nrun 1"
+  "fix check/timestep/pgs at step 1: time step is [0-9.]+ % of the Rayleigh time \\(limit 10 %\\)")
+
+# A run gone wrong (issue 11, item 5), on the scene of in.lost: a time step beyond the Rayleigh
+# time stops at set-up, one above 20 % of it warns; clumps placed on each other stop with the
+# pair; 'lost delete' stops when most clumps go at once unless lost_limit allows it; a restart
+# file cut short is named as such, not as a lost clump.
+function(movbed_lost_case name rc)
+  movbed_add_test(NAME styles.multisphere_pgs.${name} NP 1 LABELS quick
+    DRIVER ${_check} --copy ${_inputs} --rc ${rc} ${ARGN})
+endfunction()
+movbed_lost_case(rayleigh_error nonzero
+  --expect "ERROR: fix multisphere/pgs: the time step 0.001 s is 317 % of the Rayleigh time 0.000315[0-9]* s of the smallest sphere \\(radius 0.008 m, density 2650 kg/m\\^3, atom type 1\\): contacts cannot be resolved"
+  -- $<TARGET_FILE:movbed> -in in.lost -var clumpfix multisphere/pgs -var dt 1e-3 -log none)
+movbed_lost_case(rayleigh_warning 0
+  --expect "WARNING: fix multisphere/pgs: the time step 0.0002 s is 63 % of the Rayleigh time"
+  --expect "^ +2000 +0 +1 +0.634[0-9]* *$"
+  -- $<TARGET_FILE:movbed> -in in.lost -var clumpfix multisphere/pgs -var dt 2e-4
+     -var options "lost delete" -log none)
+movbed_lost_case(overlap nonzero
+  --expect "at step 1 spheres [0-9]+ \\(clump 1\\) at .* and [0-9]+ \\(clump 2\\) overlap by [0-9]+ % of the smaller radius \\(limit 50 %, keyword max_overlap\\)"
+  -- $<TARGET_FILE:movbed> -in in.lost -var clumpfix multisphere/pgs -var n 2
+     -var overlapcheck no -log none)
+movbed_lost_case(lost_limit nonzero
+  --expect "ERROR: fix multisphere/pgs: [0-9] of 9 clumps lost within 100 steps \\(step [0-9]+\\), more than lost_limit 0.1 of them"
+  -- $<TARGET_FILE:movbed> -in in.lost -var clumpfix multisphere/pgs -var n 9 -var at wall
+     -var options "lost delete" -log none)
+movbed_lost_case(lost_limit_raised 0
+  --expect "^ +2000 +0 +9 +0.158[0-9]* *$"
+  -- $<TARGET_FILE:movbed> -in in.lost -var clumpfix multisphere/pgs -var n 9 -var at wall
+     -var options "lost delete lost_limit 1" -log none)
+movbed_lost_case(damaged_restart nonzero
+  --expect "1 clump\\(s\\) have lost spheres right after read_restart \\(set-up of step 1\\): the restart file is damaged"
+  --reject "lost a sphere or left the domain"
+  -- sh -c "$<TARGET_FILE:movbed> -in in.collide.setup -var pairstyle gran -log none > /dev/null && truncate -s -100 collide.restart && $<TARGET_FILE:movbed> -in in.collide -var clumpfix multisphere/pgs -var pairstyle none -var options '' -var tag x -log none")
 
 # Template mass properties: a Monte Carlo estimate worse than 1 % is reported.
 movbed_add_test(NAME styles.multisphere_pgs.template_warning NP 1 LABELS quick

@@ -11,8 +11,15 @@ every `run N` (and the integer `variable X equal N` that a `run ${X}` uses) is s
 --scale, `thermo N` is set to --thermo, dumps are removed, and for np > 1 a `processors 1 1 1`
 line is dropped.
 
+With --pgs the movbed run uses the script switched to movbed's clump contacts as a user would
+switch it: `fix ... multisphere` becomes `multisphere/pgs history liggghts mass_properties
+template` (stock's history rule and mass properties, so the trajectories stay bit-identical),
+`pair_style gran ...` becomes `pair_style none` (no pair_coeff), and `fix check/timestep/gran`
+becomes `fix check/timestep/pgs` (same arguments and outputs).
+
 Usage: compare_thermo.py --liggghts EXE --movbed EXE --mpiexec EXE --np N
                          --tutorial DIR --script in.x [--scale S] [--thermo K] [--workdir D]
+                         [--pgs]
 """
 import argparse
 import difflib
@@ -52,6 +59,24 @@ def shorten(text, scale, thermo, np):
             line = " ".join(words)
         elif cmd == "thermo" and thermo is not None and len(words) == 2:
             line = "thermo %d" % thermo
+        out.append(line)
+    return "\n".join(out) + "\n"
+
+
+def to_pgs(text):
+    """The script switched to fix multisphere/pgs (see the module docstring)."""
+    out = []
+    for line in text.splitlines():
+        words = line.split("#", 1)[0].split()
+        if words[:1] == ["pair_coeff"]:
+            continue
+        if words[:1] == ["pair_style"]:
+            line = "pair_style none"
+        elif words[:1] == ["fix"] and len(words) >= 4 and words[3] == "multisphere":
+            line = " ".join(words[:3] + ["multisphere/pgs", "history", "liggghts",
+                                         "mass_properties", "template"] + words[4:])
+        elif words[:1] == ["fix"] and len(words) >= 4 and words[3] == "check/timestep/gran":
+            line = " ".join(words[:3] + ["check/timestep/pgs"] + words[4:])
         out.append(line)
     return "\n".join(out) + "\n"
 
@@ -104,6 +129,7 @@ def main():
     p.add_argument("--min-rows", type=int, default=5, help="fewest thermo data rows accepted")
     p.add_argument("--workdir", default=".")
     p.add_argument("--timeout", type=float, default=900)
+    p.add_argument("--pgs", action="store_true", help="movbed runs the script switched to pgs")
     args = p.parse_args()
     args.mpiexec_flags = args.mpiexec_flags.split()
 
@@ -111,7 +137,8 @@ def main():
         text = shorten(f.read(), args.scale, args.thermo, args.np)
     screens = {}
     for name, exe in (("liggghts", args.liggghts), ("movbed", args.movbed)):
-        screens[name] = run_case(exe, args, os.path.join(args.workdir, name), text, args.script)
+        script = to_pgs(text) if name == "movbed" and args.pgs else text
+        screens[name] = run_case(exe, args, os.path.join(args.workdir, name), script, args.script)
 
     ref, new = thermo_lines(screens["liggghts"]), thermo_lines(screens["movbed"])
     data_rows = sum(1 for r in ref if not r.startswith("Step"))

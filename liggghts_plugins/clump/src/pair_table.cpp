@@ -89,6 +89,7 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
   long touching = 0;
   int nonfinite = -1;
   double max_overlap = 0.0;
+  int max_pair = -1;
   const int npairs = size();
   threaded_ = threads > 1;
   if (threaded_ && !slots_ready_) index_spheres(s.n);
@@ -96,6 +97,7 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
 #pragma omp parallel num_threads(threads)
   {
     double local_max = 0.0;
+    int local_pair = -1;
 #pragma omp for schedule(static) reduction(+ : touching)
     for (int p = 0; p < npairs; ++p) {
       const int i = i_[p], j = j_[p];
@@ -132,14 +134,22 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
         if (nonfinite < 0) nonfinite = p;
       }
       const double overlap = (radsum - std::sqrt(rsq)) / std::min(c.r_i, c.r_j);
-      local_max = std::max(local_max, overlap);
+      if (overlap > local_max) {  // pairs run in increasing order within a thread
+        local_max = overlap;
+        local_pair = p;
+      }
     }
 #pragma omp critical(movbed_overlap)
-    max_overlap = std::max(max_overlap, local_max);
+    if (local_max > max_overlap ||
+        (local_max == max_overlap && local_pair >= 0 && (max_pair < 0 || local_pair < max_pair))) {
+      max_overlap = local_max;
+      max_pair = local_pair;
+    }
   }
   ContactStats stats;
   stats.touching = touching;
   stats.max_overlap = max_overlap;
+  stats.max_overlap_pair = max_pair;
   stats.nonfinite_pair = nonfinite;
   return stats;
 }

@@ -53,6 +53,22 @@ inline double damping_beta(double restitution) {
   return log_e / std::sqrt(log_e * log_e + kPi * kPi);
 }
 
+// Time-step limits of an explicit Hertz contact, as LIGGGHTS' fix check/timestep/gran defines
+// them (docs/theory/clump_contacts.md, "Time step"):
+// Rayleigh time of a sphere of radius r, density rho, Young's modulus Y, Poisson's ratio nu:
+//   t_R = pi r sqrt(rho / G) / (0.1631 nu + 0.8766), G = Y / (2 (1 + nu));
+inline double rayleigh_time(double r, double rho, double Y, double nu) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double G = Y / (2. * (1. + nu));
+  return kPi * r * std::sqrt(rho / G) / (0.1631 * nu + 0.8766);
+}
+
+// Hertz contact time of a sphere hitting its twin at speed v (m* = its mass, R* = r/2):
+//   t_H = 2.87 (m*^2 / (R* Y*^2 v))^(1/5).
+inline double hertz_time(double mass, double r, double Y_eff, double v) {
+  return 2.87 * std::pow(mass * mass / (0.5 * r * Y_eff * Y_eff * v), 0.2);
+}
+
 // The two spheres of a contact, as plain values.
 struct ContactPair {
   double delta[3];    // m, x_i - x_j

@@ -54,9 +54,10 @@ class CoefficientTable {
 };
 
 struct ContactStats {
-  long touching = 0;        // pairs in contact
-  double max_overlap = 0;   // largest overlap / smaller radius
-  int nonfinite_pair = -1;  // a pair whose force is NaN or infinite, or -1
+  long touching = 0;          // pairs in contact
+  double max_overlap = 0;     // largest overlap / smaller radius
+  int max_overlap_pair = -1;  // the pair with that overlap (lowest index on ties), or -1
+  int nonfinite_pair = -1;    // a pair whose force is NaN or infinite, or -1
 };
 
 class PairTable {
