@@ -285,6 +285,12 @@ function(movbed_fluid_error name fix_args expect)
            --expect "${expect}"
            -- $<TARGET_FILE:movbed> -in in.bad)
 endfunction()
+# np1 against np2 in a sloshing tank parts exactly as np1 against a 1e-14 perturbation of
+# gravity does: round-off amplified by the breaking wave, not a decomposition defect (issue 11,
+# item 7; bench/reproducibility/run.sh draws the curves into docs/benchmarks/reproducibility.md).
+movbed_add_test(NAME fluid.reproducibility NP 2 LABELS quick
+  DRIVER ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/reproducibility/slosh.py
+    --movbed $<TARGET_FILE:movbed> --mpiexec ${MPIEXEC_EXECUTABLE} --work slosh --T 1.2 --check)
 movbed_add_test(NAME fluid.blowup_stops NP 1 2 LABELS quick
   DRIVER ${_check} --copy ${_inputs} --rc nonzero
     --expect "the time step collapsed to [0-9.e+-]+ s before step [0-9]+ .*dt_min [0-9.e+-]+ s, 1e-6 of the first step.: advective rate [0-9.e+-]+ 1/s in cell .*field u: the flow is blowing up"
