@@ -1,6 +1,7 @@
 // compute clump/local: per-clump rows from the multisphere body table (see the header).
 #include "compute_clump_local.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "error.h"
@@ -85,6 +86,8 @@ void ComputeClumpLocal::parse_arguments(int iarg, int narg, char** arg) {
     if (std::strcmp(arg[iarg], "fix") == 0) {
       if (iarg + 1 >= narg)
         error->all(FLERR, "Illegal compute clump/local command: keyword 'fix' needs a fix ID");
+      if (!fix_id_.empty())
+        error->all(FLERR, "Illegal compute clump/local command: keyword 'fix' given twice");
       fix_id_ = arg[++iarg];
       continue;
     }
@@ -95,6 +98,10 @@ void ComputeClumpLocal::parse_arguments(int iarg, int narg, char** arg) {
           "' (allowed: " + allowed_keywords() + ")";
       error->all(FLERR, msg.c_str());
     }
+    if (std::find(fields_.begin(), fields_.end(), info->field) != fields_.end())
+      error->all(FLERR, (std::string("Illegal compute clump/local command: field '") + arg[iarg] +
+                         "' given twice")
+                            .c_str());
     fields_.push_back(info->field);
   }
   if (fields_.empty())

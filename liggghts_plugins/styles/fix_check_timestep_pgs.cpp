@@ -37,8 +37,8 @@ FixCheckTimestepPgs::FixCheckTimestepPgs(LAMMPS_NS::LAMMPS* instance, int narg, 
     char* end = nullptr;
     const double x = std::strtod(text, &end);
     if (*end != '\0' || !(low_open ? x > low : x >= low))
-      illegal(std::string(name) + " expects a number " + (low_open ? "> " : ">= ") +
-              std::to_string(low) + ", got '" + text + "'");
+      illegal(std::string(name) + " expects a number " + (low_open ? "> 0" : ">= 0") + ", got '" +
+              text + "'");
     return x;
   };
   if (narg < 6)

@@ -285,6 +285,11 @@ function(movbed_fluid_error name fix_args expect)
            --expect "${expect}"
            -- $<TARGET_FILE:movbed> -in in.bad)
 endfunction()
+# Every keyword of every movbed command refuses bad input with a clean error (table
+# bad_inputs.txt); a keyword without a line there fails the test (issue 11, "Also").
+movbed_add_test(NAME input.bad_inputs NP 1 LABELS quick
+  DRIVER ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.py
+    --movbed $<TARGET_FILE:movbed> --work work)
 # np1 against np2 in a sloshing tank parts exactly as np1 against a 1e-14 perturbation of
 # gravity does: round-off amplified by the breaking wave, not a decomposition defect (issue 11,
 # item 7; bench/reproducibility/run.sh draws the curves into docs/benchmarks/reproducibility.md).
