@@ -25,7 +25,8 @@ add_library(movbed_coupler_styles STATIC
   src/styles/fix_movbed_fluid_args.cpp
   src/styles/fix_movbed_fluid_coupling.cpp)
 target_include_directories(movbed_coupler_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(movbed_coupler_styles PUBLIC LIGGGHTS::LIGGGHTS movbed::fluid movbed::exchange)
+target_link_libraries(movbed_coupler_styles PUBLIC LIGGGHTS::LIGGGHTS movbed::fluid movbed::exchange
+                      movbed::styles)  # styles/keyword_reader.h
 movbed_target_warnings(movbed_coupler_styles)
 
 add_library(movbed_style_table STATIC app/style_table.cpp)

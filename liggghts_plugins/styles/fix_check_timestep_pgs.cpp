@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 
 #include "atom.h"
@@ -15,6 +16,7 @@
 #include "error.h"
 #include "fix_mesh_surface.h"
 #include "fix_property_global.h"
+#include "keyword_reader.h"
 #include "modify.h"
 #include "movbed/clump/contact_law.h"
 #include "neighbor.h"
@@ -30,40 +32,27 @@ constexpr double kPi = 3.14159265358979323846;
 
 FixCheckTimestepPgs::FixCheckTimestepPgs(LAMMPS_NS::LAMMPS* instance, int narg, char** arg)
     : Fix(instance, narg, arg) {
-  auto illegal = [&](const std::string& what) {
-    error->all(FLERR, ("Illegal fix check/timestep/pgs command: " + what).c_str());
-  };
-  auto number = [&](const char* name, const char* text, double low, bool low_open) {
-    char* end = nullptr;
-    const double x = std::strtod(text, &end);
-    if (*end != '\0' || !(low_open ? x > low : x >= low))
-      illegal(std::string(name) + " expects a number " + (low_open ? "> 0" : ">= 0") + ", got '" +
-              text + "'");
-    return x;
-  };
-  if (narg < 6)
-    illegal("expects nevery fraction_r fraction_h [warn yes|no] [error yes|no] [vmax v]");
-  char* end = nullptr;
-  const long every = std::strtol(arg[3], &end, 10);
-  if (*end != '\0' || every < 1 || every > 1000000000)
-    illegal(std::string("nevery expects an integer >= 1, got '") + arg[3] + "'");
-  nevery = static_cast<int>(every);
-  limit_rayleigh_ = number("fraction_r", arg[4], 0.0, true);
-  limit_hertz_ = number("fraction_h", arg[5], 0.0, true);
-  for (int iarg = 6; iarg < narg; iarg += 2) {
-    const std::string key = arg[iarg];
-    if (iarg + 1 >= narg) illegal("keyword '" + key + "' needs a value");
-    const char* value = arg[iarg + 1];
-    if (key == "warn" || key == "error") {
-      const bool yes = std::strcmp(value, "yes") == 0;
-      if (!yes && std::strcmp(value, "no") != 0)
-        illegal("keyword '" + key + "' expects yes or no, got '" + value + "'");
-      (key == "warn" ? warn_ : stop_) = yes;
-    } else if (key == "vmax") {
-      vmax_user_ = number("keyword 'vmax'", value, 0.0, false);
-    } else {
-      illegal("unknown keyword '" + key + "' (allowed: warn, error, vmax)");
+  KeywordReader r(narg, arg, 3);
+  try {
+    if (narg < 6)
+      throw std::invalid_argument(
+          "expects nevery fraction_r fraction_h [warn yes|no] [error yes|no] [vmax v]");
+    nevery = r.integer("nevery", 1, 1000000000);
+    limit_rayleigh_ = r.number_above("fraction_r", 0.0, true);
+    limit_hertz_ = r.number_above("fraction_h", 0.0, true);
+    while (!r.done()) {
+      const std::string key = r.word();
+      if (key == "warn")
+        warn_ = r.yes_no(key);
+      else if (key == "error")
+        stop_ = r.yes_no(key);
+      else if (key == "vmax")
+        vmax_user_ = r.number_above(key, 0.0, false);
+      else
+        throw std::invalid_argument("unknown keyword '" + key + "' (allowed: warn, error, vmax)");
     }
+  } catch (const std::invalid_argument& e) {
+    error->all(FLERR, (std::string("Illegal fix check/timestep/pgs command: ") + e.what()).c_str());
   }
   vector_flag = 1;
   size_vector = 3;

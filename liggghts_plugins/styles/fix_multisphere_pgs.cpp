@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 
 #include "atom.h"
@@ -24,6 +25,7 @@
 #include "fix_property_global.h"
 #include "fix_template_sphere.h"
 #include "force.h"
+#include "keyword_reader.h"
 #include "modify.h"
 #include "multisphere.h"
 #include "neighbor.h"
@@ -32,15 +34,6 @@
 
 namespace movbed::styles {
 namespace {
-
-bool parse_yes_no(LAMMPS_NS::Error* error, const char* keyword, const char* value) {
-  if (std::strcmp(value, "yes") == 0) return true;
-  if (std::strcmp(value, "no") == 0) return false;
-  error->all(FLERR, (std::string("Illegal fix multisphere/pgs command: keyword '") + keyword +
-                     "' expects yes or no, got '" + value + "'")
-                        .c_str());
-  return false;
-}
 
 int default_threads() {
   const char* env = std::getenv("OMP_NUM_THREADS");
@@ -71,56 +64,37 @@ FixMultispherePgs::FixMultispherePgs(LAMMPS_NS::LAMMPS* instance, int narg, char
 FixMultispherePgs::~FixMultispherePgs() = default;
 
 void FixMultispherePgs::parse_arguments(int narg, char** arg) {
-  auto illegal = [&](const std::string& what) {
-    error->all(FLERR, ("Illegal fix multisphere/pgs command: " + what).c_str());
-  };
-  for (int iarg = 3; iarg < narg; iarg += 2) {
-    const std::string key = arg[iarg];
-    if (iarg + 1 >= narg) illegal("keyword '" + key + "' needs a value");
-    const char* value = arg[iarg + 1];
-    if (key == "history") {
-      if (std::strcmp(value, "reset") == 0)
-        history_mode_ = clump::HistoryMode::reset;
-      else if (std::strcmp(value, "liggghts") == 0)
-        history_mode_ = clump::HistoryMode::liggghts;
+  KeywordReader r(narg, arg, 3);
+  try {
+    while (!r.done()) {
+      const std::string key = r.word();
+      if (key == "history")
+        history_mode_ = r.choice<clump::HistoryMode>(
+            key,
+            {{"reset", clump::HistoryMode::reset}, {"liggghts", clump::HistoryMode::liggghts}});
+      else if (key == "lost")
+        lost_policy_ = r.choice<LostPolicy>(
+            key, {{"error", LostPolicy::error}, {"delete", LostPolicy::remove}});
+      else if (key == "lost_limit")
+        lost_limit_ = r.number_in(key, 0.0, 1.0, true);
+      else if (key == "max_overlap")
+        max_overlap_limit_ = r.number_in(key, 0.0, 1.0, true);
+      else if (key == "mass_properties")
+        exact_mass_properties_ = r.choice<bool>(key, {{"exact", true}, {"template", false}});
+      else if (key == "threads")
+        threads_ = r.integer(key, 1, 1024);
+      else if (key == "allow_group_and_set")
+        allow_group_and_set_ = r.yes_no(key);
+      else if (key == "allow_heatsource")
+        allow_heatsource_ = r.yes_no(key);
       else
-        illegal(std::string("keyword 'history' expects reset or liggghts, got '") + value + "'");
-    } else if (key == "lost") {
-      if (std::strcmp(value, "error") == 0)
-        lost_policy_ = LostPolicy::error;
-      else if (std::strcmp(value, "delete") == 0)
-        lost_policy_ = LostPolicy::remove;
-      else
-        illegal(std::string("keyword 'lost' expects error or delete, got '") + value + "'");
-    } else if (key == "mass_properties") {
-      if (std::strcmp(value, "exact") == 0)
-        exact_mass_properties_ = true;
-      else if (std::strcmp(value, "template") == 0)
-        exact_mass_properties_ = false;
-      else
-        illegal(std::string("keyword 'mass_properties' expects exact or template, got '") + value +
-                "'");
-    } else if (key == "threads") {
-      char* end = nullptr;
-      const long n = std::strtol(value, &end, 10);
-      if (*end != '\0' || n < 1 || n > 1024)
-        illegal(std::string("keyword 'threads' expects an integer 1..1024, got '") + value + "'");
-      threads_ = static_cast<int>(n);
-    } else if (key == "max_overlap" || key == "lost_limit") {
-      char* end = nullptr;
-      const double x = std::strtod(value, &end);
-      if (*end != '\0' || !(x > 0.0 && x <= 1.0))
-        illegal("keyword '" + key + "' expects a number in (0, 1], got '" + value + "'");
-      (key == "max_overlap" ? max_overlap_limit_ : lost_limit_) = x;
-    } else if (key == "allow_group_and_set") {
-      allow_group_and_set_ = parse_yes_no(error, "allow_group_and_set", value);
-    } else if (key == "allow_heatsource") {
-      allow_heatsource_ = parse_yes_no(error, "allow_heatsource", value);
-    } else {
-      illegal("unknown keyword '" + key +
-              "' (allowed: history, lost, lost_limit, max_overlap, mass_properties, threads, "
-              "allow_group_and_set, allow_heatsource)");
+        throw std::invalid_argument("unknown keyword '" + key +
+                                    "' (allowed: history, lost, lost_limit, max_overlap, "
+                                    "mass_properties, threads, allow_group_and_set, "
+                                    "allow_heatsource)");
     }
+  } catch (const std::invalid_argument& e) {
+    error->all(FLERR, (std::string("Illegal fix multisphere/pgs command: ") + e.what()).c_str());
   }
 }
 

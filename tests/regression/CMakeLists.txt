@@ -177,7 +177,7 @@ endfunction()
 movbed_pgs_error(keyword "${_ms}\\npair_style none\\nfix c all multisphere/pgs histroy reset"
   "unknown keyword 'histroy' \\(allowed: history, lost, lost_limit, max_overlap, mass_properties, threads")
 movbed_pgs_error(value "${_ms}\\npair_style none\\nfix c all multisphere/pgs history sticky"
-  "keyword 'history' expects reset or liggghts, got 'sticky'")
+  "keyword 'history' expects reset.liggghts, got 'sticky'")
 movbed_pgs_error(threads "${_ms}\\npair_style none\\nfix c all multisphere/pgs threads 0"
   "keyword 'threads' expects an integer 1..1024, got '0'")
 movbed_pgs_error(pair_style "${_ms}\\ncreate_atoms 1 single 0.5 0.5 0.5 units box\\nset atom * diameter 0.01 density 2500\\nneighbor 0.003 bin\\npair_style gran model hertz tangential history\\npair_coeff * *\\nfix c all multisphere/pgs\\nrun 0"
@@ -206,7 +206,7 @@ movbed_pgs_error(check_timestep_after "${_ms}\npair_style none\nfix c all multis
 movbed_pgs_error(contact_atom "${_ms}\npair_style none\nfix c all multisphere/pgs\ncompute n all contact/atom\nrun 0"
   "compute contact/atom needs pair gran, which fix multisphere/pgs replaces.*f_ID\\[3\\]")
 movbed_pgs_error(check_timestep_nevery "${_ms}\npair_style none\nfix ts all check/timestep/pgs 0 0.1 0.1"
-  "Illegal fix check/timestep/pgs command: nevery expects an integer >= 1, got '0'")
+  "Illegal fix check/timestep/pgs command: keyword 'nevery' expects an integer 1..1000000000, got '0'")
 movbed_pgs_error(check_timestep_keyword "${_ms}\npair_style none\nfix ts all check/timestep/pgs 10 0.1 0.1 warm no"
   "unknown keyword 'warm' \\(allowed: warn, error, vmax\\)")
 movbed_pgs_error(check_timestep_error "${_ms}\ncreate_atoms 1 single 0.5 0.5 0.5 units box\nset atom * diameter 0.01 density 2500\nneighbor 0.003 bin\npair_style none\nfix ts all check/timestep/pgs 1 0.1 0.1 error yes\ntimestep 1e-4\nrun 1"

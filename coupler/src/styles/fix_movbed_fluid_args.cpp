@@ -8,55 +8,14 @@
 #include <string>
 
 #include "fix_movbed_fluid.h"
+#include "styles/keyword_reader.h"
 
 namespace movbed::styles {
 namespace {
 
 using fluid::BoundaryKind;
 
-class Reader {
- public:
-  Reader(int narg, char** arg) : narg_(narg), arg_(arg) {}
-  bool done() const { return i_ >= narg_; }
-  std::string word() { return arg_[i_++]; }
-  bool peek(const char* w) const { return i_ < narg_ && std::strcmp(arg_[i_], w) == 0; }
-  std::string value(const std::string& key) {
-    if (i_ >= narg_) throw std::invalid_argument("keyword '" + key + "' needs a value");
-    return arg_[i_++];
-  }
-  double number(const std::string& key) {
-    const std::string v = value(key);
-    char* end = nullptr;
-    const double x = std::strtod(v.c_str(), &end);
-    if (*end != '\0' || !std::isfinite(x))
-      throw std::invalid_argument("keyword '" + key + "' expects a number, got '" + v + "'");
-    return x;
-  }
-  int integer(const std::string& key, int lo, int hi) {
-    const std::string v = value(key);
-    char* end = nullptr;
-    const long x = std::strtol(v.c_str(), &end, 10);
-    if (*end != '\0' || x < lo || x > hi)
-      throw std::invalid_argument("keyword '" + key + "' expects an integer " + std::to_string(lo) +
-                                  ".." + std::to_string(hi) + ", got '" + v + "'");
-    return static_cast<int>(x);
-  }
-  template <class E>
-  E choice(const std::string& key, std::initializer_list<std::pair<const char*, E>> options) {
-    const std::string v = value(key);
-    std::string allowed;
-    for (const auto& [name, e] : options) {
-      if (v == name) return e;
-      allowed += (allowed.empty() ? "" : "|") + std::string(name);
-    }
-    throw std::invalid_argument("keyword '" + key + "' expects " + allowed + ", got '" + v + "'");
-  }
-
- private:
-  int narg_;
-  char** arg_;
-  int i_ = 0;
-};
+using Reader = KeywordReader;
 
 int face_of(const std::string& name) {
   for (int f = 0; f < 6; ++f)

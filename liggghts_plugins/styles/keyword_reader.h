@@ -1,0 +1,90 @@
+// The one keyword reader of every movbed input command: reads `keyword value ...` arguments in
+// order and throws std::invalid_argument with a message that names the keyword, the allowed
+// values or range, and what was given ("keyword 'cfl' expects a number, got 'x'"). Each
+// command turns the message into its LIGGGHTS error ("Illegal fix ... command: <message>").
+#pragma once
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <initializer_list>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace movbed::styles {
+
+class KeywordReader {
+ public:
+  KeywordReader(int narg, char** arg, int first = 0) : narg_(narg), arg_(arg), i_(first) {}
+  bool done() const { return i_ >= narg_; }
+  std::string word() { return arg_[i_++]; }
+  bool peek(const char* w) const { return i_ < narg_ && std::strcmp(arg_[i_], w) == 0; }
+  std::string value(const std::string& key) {
+    if (i_ >= narg_) throw std::invalid_argument("keyword '" + key + "' needs a value");
+    return arg_[i_++];
+  }
+  double number(const std::string& key) {
+    const std::string v = value(key);
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !std::isfinite(x))
+      throw std::invalid_argument("keyword '" + key + "' expects a number, got '" + v + "'");
+    return x;
+  }
+  // A number in (lo, hi] (lo_open) or [lo, hi]; the message names the range.
+  double number_in(const std::string& key, double lo, double hi, bool lo_open) {
+    const std::string v = value(key);
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !(lo_open ? x > lo : x >= lo) || !(x <= hi))
+      throw std::invalid_argument("keyword '" + key + "' expects a number in " +
+                                  (lo_open ? "(" : "[") + format(lo) + ", " + format(hi) +
+                                  "], got '" + v + "'");
+    return x;
+  }
+  // A number > lo (strictly) or >= lo.
+  double number_above(const std::string& key, double lo, bool strictly) {
+    const std::string v = value(key);
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !std::isfinite(x) || !(strictly ? x > lo : x >= lo))
+      throw std::invalid_argument("keyword '" + key + "' expects a number " +
+                                  (strictly ? "> " : ">= ") + format(lo) + ", got '" + v + "'");
+    return x;
+  }
+  int integer(const std::string& key, int lo, int hi) {
+    const std::string v = value(key);
+    char* end = nullptr;
+    const long x = std::strtol(v.c_str(), &end, 10);
+    if (v.empty() || *end != '\0' || x < lo || x > hi)
+      throw std::invalid_argument("keyword '" + key + "' expects an integer " + std::to_string(lo) +
+                                  ".." + std::to_string(hi) + ", got '" + v + "'");
+    return static_cast<int>(x);
+  }
+  template <class E>
+  E choice(const std::string& key, std::initializer_list<std::pair<const char*, E>> options) {
+    const std::string v = value(key);
+    std::string allowed;
+    for (const auto& [name, e] : options) {
+      if (v == name) return e;
+      allowed += (allowed.empty() ? "" : "|") + std::string(name);
+    }
+    throw std::invalid_argument("keyword '" + key + "' expects " + allowed + ", got '" + v + "'");
+  }
+  bool yes_no(const std::string& key) { return choice<bool>(key, {{"yes", true}, {"no", false}}); }
+
+ private:
+  static std::string format(double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", x);
+    return text;
+  }
+
+  int narg_;
+  char** arg_;
+  int i_;
+};
+
+}  // namespace movbed::styles
