@@ -199,7 +199,7 @@ void FixMultispherePgs::check_lost_bodies(int nbody_all_before, const std::vecto
         " clump(s) have lost spheres right after read_restart (set-up of step " +
         std::to_string(step) +
         "): the restart file is damaged, probably cut short (a crash or a full disk while it "
-        "was written); continue from an earlier restart file";
+        "was written; or the box no longer holds them); continue from an earlier restart file";
     error->all(FLERR, msg.c_str());
   }
   if (lost_policy_ == LostPolicy::remove) {
