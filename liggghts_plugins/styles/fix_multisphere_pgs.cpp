@@ -106,6 +106,7 @@ int FixMultispherePgs::setmask() {
 void FixMultispherePgs::init() {
   FixMultisphere::init();
   check_setup();
+  check_commands_needing_pair();  // also those defined after this fix
   read_materials();
   if (exact_mass_properties_) correct_templates();
   check_time_step();
@@ -135,7 +136,6 @@ void FixMultispherePgs::check_commands_needing_pair() {
 // still to be inserted), as fix check/timestep/gran computes it: warn above 20 % (LIGGGHTS'
 // advice), stop above 100 % (contacts cannot be resolved; the run would blow up).
 void FixMultispherePgs::check_time_step() {
-  check_commands_needing_pair();
   struct Smallest {
     double t = 1e300, r = 0, rho = 0, type = 0;
   } mine;
