@@ -23,7 +23,13 @@ them (issue 8). Each case prints its numbers; a failed check exits non-zero with
   restart     the couple scene (a clump falling from the air into water) run for 2 x --steps
               straight and as --steps + restart + --steps (LIGGGHTS write_restart with the fix's
               pending forces, and the fluid's own restart file): the clump's state equal bit for
-              bit at the same rank count, within --limit at another (--np-read).
+              bit at 1 rank, within --limit at another rank count (--np-read). At 2 ranks and
+              more, LIGGGHTS reads the restart into another local order of the spheres, and
+              stock fix multisphere (like multisphere/pgs, kept bit-identical to it) sums the
+              sphere forces onto the clump in that order, so the continued run may differ by
+              round-off (measured: 1e-15 relative after 1760 steps): there the same restart is
+              also run with stock fix multisphere, and both must give the same clump bit for
+              bit, and differ from the straight run by at most --roundoff (relative).
   hard        the couple scene as --variant: drop (a 2650 kg/m^3 clump of 80 mm falls from the
               air into water, cells of 10 mm), d4 (a 40 mm clump, 4 cells per nominal size: the
               seed's resolution), cross (a clump thrown along x through a periodic x axis,
@@ -193,27 +199,45 @@ def restart(args):
     and as --steps + restart + --steps (the second half at --np-read ranks)."""
     work = os.path.join(args.work, "restart_np%d_%d" % (args.np, args.np_read or args.np))
     steps = args.steps
-    pgs = {"clumpfix": "multisphere/pgs", "options": "history liggghts"}
     run(args, os.path.join(INPUTS, "in.couple.setup"), 1, {"pairstyle": "gran"}, work,
         copy=INPUTS)
-    run(args, os.path.join(INPUTS, "in.couple"), args.np,
-        dict(pgs, tag="straight", steps=2 * steps), work)
-    run(args, os.path.join(INPUTS, "in.couple"), args.np,
-        dict(pgs, tag="first", steps=steps, extra="restart %d rs" % steps, to="half.restart"),
-        work)
-    run(args, os.path.join(INPUTS, "in.couple"), args.np_read or args.np,
-        dict(pgs, tag="second", steps=steps, **{"from": "half.restart"},
-             extra="read_restart rs_%010d.h5" % steps), work)
-    a = last_snapshot(os.path.join(work, "clumps_straight.txt"))
-    b = last_snapshot(os.path.join(work, "clumps_second.txt"))
+
+    def continued(fix, options, tag):
+        """Straight and restarted runs with clump fix `fix`: the last clump states."""
+        common = {"clumpfix": fix, "options": options}
+        run(args, os.path.join(INPUTS, "in.couple"), args.np,
+            dict(common, tag=tag + "straight", steps=2 * steps), work)
+        run(args, os.path.join(INPUTS, "in.couple"), args.np,
+            dict(common, tag=tag + "first", steps=steps, to=tag + "half.restart",
+                 extra="restart %d %srs" % (steps, tag)), work)
+        run(args, os.path.join(INPUTS, "in.couple"), args.np_read or args.np,
+            dict(common, tag=tag + "second", steps=steps, **{"from": tag + "half.restart"},
+                 extra="read_restart %srs_%010d.h5" % (tag, steps)), work)
+        return (last_snapshot(os.path.join(work, "clumps_%sstraight.txt" % tag)),
+                last_snapshot(os.path.join(work, "clumps_%ssecond.txt" % tag)))
+
+    a, b = continued("multisphere/pgs", "history liggghts", "")
     diff = np.abs(a - b).max() / np.abs(a[:, 1:]).max()
-    if (args.np_read or args.np) == args.np:
-        return fail_if(diff != 0.0, "coupled restart at %d rank(s): the clump after %d + %d steps "
+    np_read = args.np_read or args.np
+    if np_read != args.np:
+        return fail_if(not diff <= args.limit, "coupled restart written at %d ranks, continued at "
+                       "%d: largest relative difference %.1e (limit %.0e)"
+                       % (args.np, np_read, diff, args.limit))
+    if args.np == 1:
+        return fail_if(diff != 0.0, "coupled restart at 1 rank: the clump after %d + %d steps "
                        "equals the straight run bit for bit (largest relative difference %.1e)"
-                       % (args.np, steps, steps, diff))
-    return fail_if(not diff <= args.limit, "coupled restart written at %d ranks, continued at %d: "
-                   "largest relative difference %.1e (limit %.0e)"
-                   % (args.np, args.np_read, diff, args.limit))
+                       % (steps, steps, diff))
+    stock_a, stock_b = continued("multisphere", "", "stock_")
+    stock = np.abs(stock_b - b).max() / np.abs(a[:, 1:]).max()
+    bad = fail_if(np.abs(stock_a - a).max() != 0.0 or stock != 0.0,
+                  "coupled restart at %d ranks: stock fix multisphere gives the same clump as "
+                  "multisphere/pgs, straight and continued, bit for bit (continued: largest "
+                  "relative difference %.1e)" % (args.np, stock))
+    return bad | fail_if(not diff <= args.roundoff, "coupled restart at %d ranks: the clump after "
+                         "%d + %d steps equals the straight run to round-off (largest relative "
+                         "difference %.1e, limit %.0e; stock fix multisphere: %.1e)"
+                         % (args.np, steps, steps, diff, args.roundoff,
+                            np.abs(stock_a - stock_b).max() / np.abs(a[:, 1:]).max()))
 
 
 HARD = {"drop": {}, "d4": {"D": 0.040}, "cross": {"xbc": "p", "x0": -0.015, "vx": 0.8}}
@@ -272,6 +296,7 @@ def main():
     ap.add_argument("--n", type=float, default=8)
     ap.add_argument("--time", type=float, default=0)
     ap.add_argument("--limit", type=float, default=0.01)
+    ap.add_argument("--roundoff", type=float, default=1e-12)
     ap.add_argument("--umax", type=float, default=1e-6)
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--variant", choices=sorted(HARD), default="drop")

@@ -317,8 +317,6 @@ StepReport Solver::step(double dt) {
   }
   for (int a = 0; a < 3; ++a) w.u0[a] = u[a];
   static constexpr double kOld[3] = {0.0, 0.75, 1.0 / 3.0}, kNew[3] = {1.0, 0.25, 2.0 / 3.0};
-  // the weight of each stage's increment in u^{n+1} (momentum of the forcing, immersed.h)
-  static constexpr double kWeight[3] = {1.0 / 6.0, 2.0 / 3.0, 1.0};
   for (int s = 0; s < 3; ++s) {
     const auto start = std::chrono::steady_clock::now();
     momentum_rhs(u, w.rhs);
@@ -333,10 +331,13 @@ StepReport Solver::step(double dt) {
     check_velocity(s);
     times_.momentum +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (solids_) {  // 4b. forcing
+    // 4b. forcing, once per step on the last stage's prediction (Kajishima et al. 2001): forcing
+    // every stage as well made the effective particle too large, more so the more fluid steps
+    // per unit time (docs/theory/coupling.md, "Where the forcing acts"). Its increment enters
+    // u^{n+1} with weight 1, so all of the exchanged momentum is booked here.
+    if (solids_ && s == 2) {
       ScopedTimer timer(times_.forcing);
-      kernels::apply_direct_forcing(geometry_, state_.p, w.beta, kNew[s] * dt, kWeight[s], *solids_,
-                                    u);
+      kernels::apply_direct_forcing(geometry_, state_.p, w.beta, kNew[s] * dt, 1.0, *solids_, u);
       fill_velocity(u);
     }
     // NOTE: the first two stages only feed the next right-hand side, the last one sets div u;
