@@ -85,9 +85,9 @@ def main():
     out += ["", "## The coupling interval", "",
             "E4 at D/Δx = 6 with the interval set by hand (DEM steps of 0.2 ms; the fluid takes one "
             "step per interval here, so a shorter interval is also a shorter fluid step). The "
-            "solid-fraction forcing is applied at every RK stage, and more stages per unit time "
-            "drive the partially covered faces closer to the rigid velocity: the effective body "
-            "grows and the peak falls (docs/theory/coupling.md).", "",
+            "forcing acts once per fluid step; each forcing pulls the partially covered faces "
+            "towards the rigid velocity, so more steps per unit time make the effective body "
+            "larger and the peak lower (docs/theory/coupling.md, \"Accuracy\").", "",
             "| every | interval (ms) | wall time (s) | peak u_z (m/s) | error |", "|---|---|---|---|---|"]
     for r in settle:
         if "every" in r["tag"]:

@@ -30,6 +30,6 @@ mpirun -np "$np" "$movbed" -in in.packing -var settle_time "$settle_time" -log l
   | grep -E --line-buffered "^ +Step|^ +[0-9]+ |ERROR|WARNING: .*lost|inserted [0-9]+"
 echo "simulation took $(( $(date +%s) - start )) s"
 /usr/bin/python3 "$root/tools/plot_bed.py" --spheres post/spheres.txt --clumps post/clumps.txt \
-  --energy post/energy.txt --dt 5e-5 --classes "1-4:40 mm,5-8:70 mm,9-12:120 mm" \
+  --energy post/energy.txt --dt 3.5e-5 --classes "1-4:40 mm,5-8:70 mm,9-12:120 mm" \
   --title "Packing demo" --out bed.png --summary summary.txt
 echo "picture of the packed bed: $out/bed.png"

@@ -273,6 +273,8 @@ movbed_add_test(NAME fluid.restart NP 1 2 LABELS quick
   DRIVER ${_fluid} restart --np @NP@ --time 0.025)
 movbed_add_test(NAME fluid.restart_np2_to_np1 NP 2 LABELS quick
   DRIVER ${_fluid} restart --np 2 --np-read 1 --time 0.025 --limit 1e-10)
+movbed_add_test(NAME fluid.initial_flow NP 1 2 LABELS quick
+  DRIVER ${_fluid} initial_flow --np @NP@ --limit 1e-12)
 
 string(CONCAT _fluid_box "units si\\natom_style sphere\\natom_modify map array sort 0 0\\n"
   "boundary f f f\\nregion b block 0 1 0 1 0 1 units box\\ncreate_box 1 b\\n"
@@ -368,10 +370,11 @@ foreach(variant drop d4 cross)
   movbed_add_test(NAME coupler.hard.${variant} NP 2 LABELS quick
     DRIVER ${_coupled} hard --variant ${variant} --steps 8000 --vmax 3 --limit 1e-10 --agree 1e-6)
 endforeach()
-# ten Cate et al. (2002) settling sphere: E4 at 8 cells per diameter in CI (ten Cate's 5 % is
-# asked at 12 and more; 8 must meet it too), E1 and E4 at 12 as long variants (bench/coupled).
+# ten Cate et al. (2002) settling sphere: E4 at 8 cells per diameter in CI, held to the 3 % goal
+# (the 5 % limit is asked at 12 and more; bench/coupled measured -2.2 % at 8), E1 and E4 at 12
+# as long variants (bench/coupled).
 movbed_add_test(NAME coupler.settling_e4_n8 NP 1 2 LABELS quick TIMEOUT 1200
-  DRIVER ${_coupled} settling --case-name E4 --n 8 --limit 0.05)
+  DRIVER ${_coupled} settling --case-name E4 --n 8 --limit 0.03)
 foreach(case E1 E4)
   movbed_add_test(NAME coupler.settling_${case}_n12 NP 2 LABELS long TIMEOUT 7200
     DRIVER ${_coupled} settling --case-name ${case} --n 12 --limit 0.05)
@@ -425,5 +428,7 @@ movbed_couple_error(ghost_cutoff 2 yes "cells 5 5 5 couple s"
   "the ghost cut-off [0-9.e-]+ m is shorter than the coupling needs, 0.05 m .largest sphere radius 0.01 m . 2 fluid cells of 0.02 m.: set it with 'communicate single vel yes cutoff 0.05'")
 movbed_couple_error(interval 1 yes "cells 10 10 10 every 5000 mu_water 1 couple s"
   "the coupling interval every x timestep = 0.5 s exceeds the Stokes relaxation time of the smallest particle, 0.0555556 s")
+movbed_couple_error(substeps 1 yes "cells 10 10 10 every 20 dt_max 0.0005 couple s"
+  "WARNING: fix movbed/fluid: the fluid needed 4 steps of 0.0005 s for the coupling interval of 0.002 s .every 20 DEM steps.: the particles stay frozen over several fluid steps.*use 'every [45]' or less" 0)
 movbed_couple_error(coarse_cells 1 yes "cells 4 4 4 couple s"
   "WARNING: fix movbed/fluid: the smallest coupled sphere spans D/dx = 0.8 cells .*fluid cells are larger than the sphere" 0)

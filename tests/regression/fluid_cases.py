@@ -30,6 +30,10 @@
   damaged_restart  a restart file of the same box with one water fraction set to 7 (a damaged or
               foreign file): reading it stops with a clear error, naming the file; and output
               files are written under a temporary name and renamed (no .part file is left).
+  initial_flow  keyword 'initial_flow log u* z0 z_bed' in a periodic box of water under air: the
+              velocity of the set-up fields equals (u*/0.41) ln(1 + (z - z_bed)/z0) along x in
+              the water cells above z_bed to --limit relative, zero below z_bed and in the air,
+              and v = w = 0 (the set-up projection keeps a profile that varies along z only).
 Each prints its numbers; a failed check exits non-zero with the reason.
 """
 import argparse
@@ -276,10 +280,47 @@ def damaged_restart(args):
     return bad
 
 
+INITIAL_FLOW = """units si
+atom_style sphere
+atom_modify map array sort 0 0
+boundary p p f
+region b block 0 0.2 0 0.1 0 0.2 units box
+create_box 1 b
+region w block INF INF INF INF INF 0.15 units box
+fix f all movbed/fluid dx 0.01 water w boundary zhi atmosphere initial_flow log 0.05 0.002 0.04 output 1 flow
+timestep 1e-6
+run 1
+"""
+
+
+def initial_flow(args):
+    work = os.path.join(args.work, "initial_flow_np%d" % args.np)
+    os.makedirs(work, exist_ok=True)
+    with open(os.path.join(work, "in.initial_flow"), "w") as f:
+        f.write(INITIAL_FLOW)
+    run(args, "in.initial_flow", args.np, {}, work)
+    with h5py.File(os.path.join(work, "flow_0000000000.h5"), "r") as f:
+        u, v, w, frac = (f[k][:] for k in ("u", "v", "w", "f"))
+    z = (np.arange(u.shape[0]) + 0.5) * 0.01
+    expected = np.where(z > 0.04, 0.05 / 0.41 * np.log1p(np.maximum(z - 0.04, 0) / 0.002), 0.0)
+    water = frac.min(axis=(1, 2)) > 1 - 1e-12
+    air = frac.max(axis=(1, 2)) < 1e-12
+    err = np.abs(u[water] - expected[water][:, None, None]).max() / expected.max()
+    bad = fail_if(not err <= args.limit, "initial_flow: u in the water equals the log law to %.1e "
+                  "relative (limit %.0e; %d water layers, largest %.4f m/s)"
+                  % (err, args.limit, int(water.sum()), expected[water].max()))
+    bad |= fail_if(np.abs(u[air]).max() != 0.0 or np.abs(u[z < 0.04]).max() != 0.0,
+                   "initial_flow: air and the layers below z_bed at rest (largest %.1e m/s)"
+                   % max(np.abs(u[air]).max(), np.abs(u[z < 0.04]).max()))
+    return bad | fail_if(max(np.abs(v).max(), np.abs(w).max()) > args.limit * expected.max(),
+                         "initial_flow: v = w = 0 (largest %.1e m/s)"
+                         % max(np.abs(v).max(), np.abs(w).max()))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("case", choices=["cavity", "dam_break", "balance", "reference", "decompose",
-                                     "restart", "damaged_restart"])
+                                     "restart", "damaged_restart", "initial_flow"])
     ap.add_argument("--regenerate", action="store_true", help="reference: rewrite the files")
     ap.add_argument("--movbed", required=True)
     ap.add_argument("--mpiexec", default="mpiexec")
@@ -298,7 +339,8 @@ def main():
     args = ap.parse_args()
     args.work = os.path.abspath(args.work)
     cases = {"cavity": cavity, "dam_break": dam_break, "balance": balance, "reference": reference,
-             "decompose": decompose, "restart": restart, "damaged_restart": damaged_restart}
+             "decompose": decompose, "restart": restart, "damaged_restart": damaged_restart,
+             "initial_flow": initial_flow}
     bad = cases[args.case](args)
     sys.exit(1 if bad else 0)
 

@@ -196,6 +196,26 @@ void FixMovbedFluid::fill_water_from_region() {
                               .c_str());
 }
 
+// keyword 'initial_flow log ustar z0 zbed': u_x = (ustar/kappa) ln(1 + (z - zbed)/z0) above
+// zbed, weighted by the water fraction of the face's cell (air and the bed below zbed at rest);
+// the set-up projection that follows keeps it (it varies along z only).
+void FixMovbedFluid::fill_initial_flow() {
+  if (settings_.flow_ustar <= 0) return;
+  constexpr double kKappa = 0.41;  // von Karman
+  const fluid::BlockGeometry& g = solver_->geometry();
+  if (!g.active[0])
+    fail("keyword 'initial_flow': the flow is along x, and the grid has one cell in x");
+  fluid::Field& u = solver_->state().u[0];
+  const fluid::Field& f = solver_->state().f;
+  fluid::for_each(u, g.face_lo(0), g.face_hi(0), [&](int i, int j, int k, std::ptrdiff_t c) {
+    const int cell = std::min(i, g.n[0] - 1);
+    const double height = g.centre(cell, j, k)[2] - settings_.flow_zbed;
+    u[c] = height > 0 ? f(cell, j, k) * settings_.flow_ustar / kKappa *
+                            std::log1p(height / settings_.flow_z0)
+                      : 0.0;
+  });
+}
+
 void FixMovbedFluid::setup(int /*vflag*/) {
   if (coupled()) return;  // started in setup_pre_force
   const bool first = wall_start_ == std::chrono::steady_clock::time_point{};
@@ -232,6 +252,7 @@ void FixMovbedFluid::start() {
       solver_->initialise(false);
     } else {
       fill_water_from_region();
+      fill_initial_flow();
       solver_->initialise(true);
     }
   } catch (const std::runtime_error& e) {
@@ -274,8 +295,10 @@ void FixMovbedFluid::advance_interval() {
   const double t_end = s.state().time + nevery * update->dt;
   if (coupled()) map_particles(true);
   auto mark = std::chrono::steady_clock::now();
+  int steps = 0;
   try {
     s.advance_to(t_end, [&](const fluid::StepReport& report) {
+      ++steps;
       const auto now = std::chrono::steady_clock::now();
       wall_in_fluid_ += std::chrono::duration<double>(now - mark).count();
       mark = now;
@@ -292,7 +315,28 @@ void FixMovbedFluid::advance_interval() {
     fail(e.what() + (coupled() ? covering_particle(e.what()) : std::string()));
   }
   water_volume_ = s.water_volume();
-  if (coupled()) store_forces(nevery * update->dt, true);
+  if (coupled()) {
+    store_forces(nevery * update->dt, true);
+    if (steps > 1) warn_substeps(steps, last_.dt);
+  }
+}
+
+// The particles are frozen for the fluid during an interval; with several fluid steps in it the
+// forcing keeps pulling the covered faces towards a velocity the particles no longer have, and
+// light or sub-cell particles oscillate and blow up (docs/theory/coupling.md, "Time stepping").
+void FixMovbedFluid::warn_substeps(int steps, double dt) {
+  if (warned_substeps_ || comm->me != 0) return;
+  warned_substeps_ = true;
+  const int every_max = std::max(1, static_cast<int>(dt / update->dt));
+  char line[640];
+  std::snprintf(line, sizeof line,
+                "fix movbed/fluid: the fluid needed %d steps of %.3g s for the coupling interval "
+                "of %.3g s (every %d DEM steps): the particles stay frozen over several fluid "
+                "steps, which makes light or sub-cell particles oscillate and blow up (a 30 mm "
+                "gravel rod in cases/channel did at 2 steps per interval); use 'every %d' or "
+                "less, so that one fluid step spans an interval (docs/theory/coupling.md)",
+                steps, dt, nevery * update->dt, nevery, every_max);
+  error->warning(FLERR, line);
 }
 
 void FixMovbedFluid::progress_line(const fluid::StepReport& r) {

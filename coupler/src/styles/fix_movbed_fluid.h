@@ -28,7 +28,9 @@ struct FluidFixSettings {
   double dx = 0;  // cubic cells of edge dx instead of `cells`
   std::array<bool, 6> boundary_set{};
   std::string water_region;  // initial water: cells (fractions) inside this region
-  int output_every = 0;      // DEM steps between field files (0: none)
+  // initial flow 'initial_flow log ustar z0 zbed': a rough-wall log law along x above zbed
+  double flow_ustar = 0, flow_z0 = 0, flow_zbed = 0;  // m/s, m, m (ustar 0: water at rest)
+  int output_every = 0;                               // DEM steps between field files (0: none)
   std::string output_prefix = "fluid";
   int restart_every = 0;  // DEM steps between restart files (0: none)
   std::string restart_prefix = "fluid_restart";
@@ -81,6 +83,8 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   [[noreturn]] void fail_memory(const fluid::Grid& grid);
   void create_solver();
   void fill_water_from_region();
+  void fill_initial_flow();
+  void warn_substeps(int steps, double dt);
   void advance_interval();
   void write_output();
   void progress_line(const fluid::StepReport& report);
@@ -125,6 +129,7 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   int rows_ = 0;                      // rows of fluid_force_ allocated (and zeroed)
   bool forces_from_restart_ = false;  // the pending forces came with a LIGGGHTS restart
   bool warned_fast_ = false;
+  bool warned_substeps_ = false;         // warn_substeps() said it once
   double coupling_wall_[3] = {0, 0, 0};  // s: mapping, faces, forces (cost summary)
   std::int64_t intervals_ = 0;
 };

@@ -93,7 +93,12 @@ bool parse_grid_and_physics(const std::string& key, Reader& r, FluidFixSettings&
     if (!(s.dx > 0)) throw std::invalid_argument("keyword 'dx' must be > 0 m");
   } else if (key == "water")
     s.water_region = r.value(key);
-  else if (key == "rho_water")
+  else if (key == "initial_flow") {
+    r.choice<int>(key, {{"log", 0}});
+    s.flow_ustar = r.number_above(key + " log ustar", 0.0, true);
+    s.flow_z0 = r.number_above(key + " log z0", 0.0, true);
+    s.flow_zbed = r.number(key + " log zbed");
+  } else if (key == "rho_water")
     p.water.rho = r.number(key);
   else if (key == "mu_water")
     p.water.mu = r.number(key);
@@ -177,7 +182,8 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
     if (!parse_grid_and_physics(key, r, s, every) && !parse_numerics_and_output(key, r, s))
       throw std::invalid_argument(
           "unknown keyword '" + key +
-          "' (allowed: every, cells, dx, water, rho_water, mu_water, rho_air, mu_air, "
+          "' (allowed: every, cells, dx, water, initial_flow, rho_water, mu_water, rho_air, "
+          "mu_air, "
           "gravity, boundary, vof, thinc_beta, les, cs, van_driest, momentum, cfl, "
           "dt_max, dt_min, tolerance, stage_tolerance, max_iterations, preconditioner, output, "
           "restart, "
@@ -189,6 +195,10 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
       throw std::invalid_argument("keyword '" + std::string(key) + "': every " + std::to_string(n) +
                                   " DEM steps is not a multiple of 'every " +
                                   std::to_string(every) + "'");
+  if (seen.count("initial_flow") && seen.count("read_restart"))
+    throw std::invalid_argument(
+        "keyword 'initial_flow' sets the flow of a new run; a run continued by 'read_restart' "
+        "takes the restart file's");
   if (seen.count("cells") && seen.count("dx"))
     throw std::invalid_argument("give the grid by 'cells nx ny nz' or by 'dx h', not both");
   if (s.dx <= 0 && (s.cells[0] < 1 || s.cells[1] < 1 || s.cells[2] < 1))

@@ -1,11 +1,11 @@
 // Faces covered by particles: the immersed solids of the coupler (docs/theory/coupling.md).
-// Volume-fraction direct forcing (Kajishima et al. 2001; the forcing on the predicted velocity
-// with the pressure of the last solve, Uhlmann 2005) drives each covered MAC face towards the
-// rigid velocity of the particle covering it,
+// Volume-fraction direct forcing (Kajishima et al. 2001, once per step on the last RK stage; the
+// forcing on the predicted velocity with the pressure of the last solve, Uhlmann 2005) drives
+// each covered MAC face towards the rigid velocity of the particle covering it,
 //   u*_q += delta_q,  delta_q = alpha_q (u_s,q - (u*_q - beta_q d(phi_est)/dx_a)),
 // and every face records the momentum that its solid part took from the fluid,
 //   M_q = sum over steps of [ rho alpha (u^{n+1} - u^n) - dt rho alpha (g + a) ] dV
-//         - sum over RK stages of w_s rho delta_s dV,     w = (1/6, 2/3, 1) for SSP-RK3,
+//         - sum over steps of rho delta dV   (the last stage's delta enters u^{n+1} whole)
 // (N s; rho = 1/beta of the face), which the coupler turns into the particle forces. The sum
 // over the covered faces of what the fluid receives is minus the sum of M: momentum is
 // exchanged, not created (Breugem 2012, Kempe & Froehlich 2012: the virtual fluid inside the

@@ -8,7 +8,7 @@
 //                   u* = combination of u^n and u^(s-1) + dt L(u^(s-1)),
 //                   L(u) = -div(u u) + (1/rho) div(mu_eff (grad u + grad u^T)) + g + accel
 //                 with accel (State::accel) a body acceleration field (e.g. a slope);
-//   4b. forcing   each stage, with particles (set_solids): direct forcing of the covered faces
+//   4b. forcing   last stage, with particles (set_solids): direct forcing of the covered faces
 //                 towards the rigid particle velocity (immersed.h): the only place where
 //                 particles act on the fluid;
 //   5. project    each stage: div(beta grad phi) = div u*,  u = u* - beta grad phi,

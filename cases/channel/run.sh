@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# The movbed channel (recirculating flume): packs and settles the gravel bed (in.channel.setup),
+# floods it and runs the coupled flow (in.channel), then draws and tabulates the transport
+# (tools/channel_post.py).
+# Usage: cases/channel/run.sh [output-folder]          (default: build/cases/channel)
+# Environment: MOVBED (executable, default build/bin/movbed), NP (ranks, default 2),
+#   T (s of flow, default 3), S (bed slope, default 0.04), DEPTH (water depth over the bed
+#   surface, m, default 0.11), DX (fluid cell, m, default 0.015), SETTLE (s, default 0.6),
+#   GRADING (the grading file, default cases/channel/grading.txt), LES (smagorinsky or none),
+#   EVERY (DEM steps per coupling interval; default 10 with LES, 40 without: one fluid step
+#   per interval).
+# Writes in the output folder: transport.csv, transport.png, bed.png, flow.png, summary.txt,
+# the LIGGGHTS logs (log.setup, log.flow) and post/ (clump snapshots, fluid fields).
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+root=$(cd "$here/../.." && pwd)
+out=${1:-$root/build/cases/channel}
+movbed=${MOVBED:-$root/build/bin/movbed}
+[[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed  # runs cd into their folders
+np=${NP:-2}
+T=${T:-3}
+S=${S:-0.04}
+depth=${DEPTH:-0.11}
+dx=${DX:-0.015}
+settle=${SETTLE:-0.6}
+grading=${GRADING:-$here/grading.txt}
+les=${LES:-smagorinsky}
+if [[ "$les" == none ]]; then every=${EVERY:-40}; else every=${EVERY:-10}; fi
+[[ -x "$movbed" ]] || { echo "run.sh: no movbed at $movbed (scripts/build.sh first)" >&2; exit 1; }
+if [[ $(id -u) -eq 0 ]]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
+py=/usr/bin/python3
+mkdir -p "$out/post" "$out/data"
+cp "$here"/in.channel* "$here"/materials.in "$root"/cases/packing/pair_*.in "$out/"
+cp "$root"/cases/packing/data/*.multisphere "$out/data/"
+cd "$out"
+rm -f post/clumps.txt post/flow_*.h5 post/flow.xdmf
+$py "$root/tools/channel_templates.py" "$grading" --out . \
+  --shapes data/rod.multisphere data/disc.multisphere data/block.multisphere data/irregular.multisphere
+start=$(date +%s)
+echo "channel: packing and settling the bed (${settle} s, 1 rank)"
+"$movbed" -in in.channel.setup -var settle "$settle" -echo none -log log.setup \
+  | grep -E --line-buffered "inserted [0-9]+ particle|ERROR|WARNING: fix"
+# the bed surface from the settled clumps: the mean top of the highest clump per 60 mm column
+read -r z_bed level ustar z0 < <($py - "$depth" "$S" <<'PY'
+import csv, math, sys
+import numpy as np
+depth, slope = float(sys.argv[1]), float(sys.argv[2])
+sizes = {int(r["type"]): float(r["size_mm"]) / 1000 for r in csv.DictReader(open("classes.csv"))}
+lines = open("post/settle_clumps.txt").read().split("\n")
+n = int(lines[3])
+rows = np.array([l.split() for l in lines[9:9 + n]], dtype=float)
+x0, x1 = (float(v) for v in lines[5].split()[:2]); y0, y1 = (float(v) for v in lines[6].split()[:2])
+d = max(sizes.values())
+nx, ny = max(1, int((x1 - x0) / d)), max(1, int((y1 - y0) / d))
+top = {}
+for r in rows:
+    key = (int((r[3] - x0) / (x1 - x0) * nx) % nx, int((r[4] - y0) / (y1 - y0) * ny) % ny)
+    top[key] = max(top.get(key, 0.0), r[5] + 0.5 * sizes[int(r[1])])
+# the bed surface a quarter of the largest size below the mean top of the surface grains
+z_bed = float(np.mean(list(top.values()))) - 0.25 * d
+ustar = math.sqrt(9.81 * depth * slope)
+d84 = sorted(sizes.values())[-1]
+print("%.4f %.4f %.4f %.5f" % (z_bed, z_bed + depth, ustar, 2 * d84 / 30))
+PY
+)
+echo "channel: bed surface at z = $z_bed m, water surface at $level m, slope $S, log-law start" \
+     "u* $ustar m/s, z0 $z0 m"
+echo "channel: $T s of coupled flow at $np rank(s), cells of $dx m, LES $les, every $every"
+mpirun -np "$np" "$movbed" -in in.channel -var T "$T" -var S "$S" -var dx "$dx" \
+  -var les "$les" -var every "$every" \
+  -var level "$level" -var flow "initial_flow log $ustar $z0 $z_bed" -echo none -log log.flow \
+  | grep -E --line-buffered "^fluid step|^fix movbed|ERROR|WARNING"
+wall=$(( $(date +%s) - start ))
+dt=$(grep -m1 -oE "^variable +dt index [0-9.e+-]+" materials.in | awk '{print $4}')
+$py "$root/tools/channel_post.py" . --slope "$S" --dt "$dt" \
+  --title "movbed channel: S = $S, cells of $dx m, $np rank(s)"
+echo "channel: $wall s of wall time for $T s of flow and the set-up ($(awk -v w="$wall" -v t="$T" \
+  'BEGIN {printf "%.0f", w / t}') s per simulated second); plots in $out"

@@ -1,0 +1,369 @@
+#!/usr/bin/python3
+"""Post-processing of a movbed channel run (cases/channel): transport per size class, the bed
+before and after, the flow over it, and bedload formulas at the measured bed shear stress.
+
+Reads the run folder: post/clumps.txt (LIGGGHTS dump local of compute clump/local id type mass
+xcm vcm, one snapshot per output interval), classes.csv (type -> size, tools/channel_templates.py),
+post/flow_<step>.h5 (fluid fields, cell centres, arrays [z][y][x]). Writes there
+
+  transport.csv   t_s,size_mm,rate_kg_s_m: per size class and output interval, the mass of
+                  gravel that crossed the measuring section x = --section (downstream positive)
+                  per unit time and unit width;
+  transport.png   rate per size against time, and the cumulative transported mass per size;
+  bed.png         top view of the bed coloured by size (first and last snapshot), the surface
+                  grain size map, bed elevation change, and the longitudinal bed and water
+                  surface profile;
+  flow.png        mean velocity profile over the depth with the fitted log law, and the Shields
+                  number of each size against the critical range;
+  summary.txt     the numbers printed: flow (depth, U, u*, U/u*, Froude), per-size transport
+                  and Shields numbers, bedload formulas.
+
+Crossings: a clump moving from x0 to x1 between two snapshots (less than half the box length,
+the periodic image taken nearest) crosses the section floor((x1 - xs)/L) - floor((x0 - xs)/L)
+times (signed), L the box length along x; its mass counts for each.
+
+Bedload formulas (R = rho_s/rho_w - 1, theta = tau_b/(rho_w R g D), q* = q_b/sqrt(R g D^3),
+q_b the volumetric transport per unit width):
+  Meyer-Peter & Mueller (1948): q* = 8 (theta - 0.047)^1.5;
+  Wong & Parker (2006): q* = 3.97 (theta - 0.0495)^1.5 (both with the surface's median size);
+  Wilcock & Crowe (2003), per size i with surface fraction F_i: W*_i = R g q_bi / (F_i u*^3)
+  = 0.002 phi^7.5 for phi < 1.35, else 14 (1 - 0.894/sqrt(phi))^4.5, phi = tau_b/tau_ri,
+  tau_ri = tau_rm (D_i/D_sm)^b, b = 0.67/(1 + exp(1.5 - D_i/D_sm)), tau*_rm = 0.036 (no sand),
+  D_sm the geometric mean surface size.
+(Wilcock, P. R., Crowe, J. C. 2003, J. Hydraul. Eng. 129, 120-128; Wong, M., Parker, G. 2006,
+J. Hydraul. Eng. 132, 1159-1168; Meyer-Peter, E., Mueller, R. 1948, Proc. 2nd IAHR, 39-64.)
+The flow: u* = sqrt(g h S) (steady uniform flow of depth h over the bed surface on slope S);
+Ferguson (2007) U/u* = a1 a2 (h/D84) / sqrt(a1^2 + a2^2 (h/D84)^(5/3)), a1 = 6.5, a2 = 2.5
+(J. Hydraul. Eng. 133, 1134); Keulegan (1938) U/u* = 6.25 + 5.75 log10(h/ks), ks = 2 D84.
+
+Usage: channel_post.py RUN_FOLDER --slope S --dt DEM_STEP [--section XS] [--rho-s 2650] [--rho-w 1000]
+       [--g 9.81] [--from T0] [--title TEXT]
+"""
+import argparse
+import csv
+import glob
+import math
+import os
+import sys
+
+import numpy as np
+
+KAPPA = 0.41
+
+
+def read_classes(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        sys.exit("channel_post.py: %s lists no clump types" % path)
+    return {int(r["type"]): float(r["size_mm"]) for r in rows}
+
+
+def read_snapshots(path):
+    """LIGGGHTS dump local of compute clump/local id type mass xcm(3) vcm(3): {step: array}."""
+    snaps, box = {}, None
+    with open(path) as f:
+        lines = f.read().split("\n")
+    i = 0
+    while i < len(lines):
+        if lines[i].startswith("ITEM: TIMESTEP"):
+            step = int(lines[i + 1])
+            n = int(lines[i + 3])
+            box = [[float(v) for v in lines[i + 5 + k].split()[:2]] for k in range(3)]
+            rows = [lines[i + 9 + k].split() for k in range(n)]
+            snaps[step] = np.array(rows, dtype=float).reshape(n, -1)
+            i += 9 + n
+        else:
+            i += 1
+    if not snaps:
+        sys.exit("channel_post.py: no snapshots in %s" % path)
+    return snaps, np.array(box)
+
+
+def crossings(x0, x1, xs, length):
+    step = x1 - x0
+    step -= length * np.round(step / length)
+    end = x0 + step
+    return np.floor((end - xs) / length) - np.floor((x0 - xs) / length)
+
+
+def surface_layer(snap, box, sizes, pixel):
+    """Top view raster of --pixel m: per pixel, the size (mm) and top height (m) of the highest
+    clump whose footprint (a disc of its nominal size, periodic in x and y) covers it."""
+    (x0, x1), (y0, y1) = box[0], box[1]
+    nx, ny = max(4, int(round((x1 - x0) / pixel))), max(2, int(round((y1 - y0) / pixel)))
+    hx, hy = (x1 - x0) / nx, (y1 - y0) / ny
+    size = np.array([sizes[int(t)] for t in snap[:, 1]]) / 1000.0
+    top = snap[:, 5] + 0.5 * size  # the clump's top, taking its nominal size as its height
+    height = np.full((ny, nx), np.nan)
+    grain = np.full((ny, nx), np.nan)
+    for k in np.argsort(top):  # higher clumps paint over lower ones
+        r = 0.5 * size[k]
+        i0, i1 = int(np.floor((snap[k, 3] - r - x0) / hx)), int(np.ceil((snap[k, 3] + r - x0) / hx))
+        j0, j1 = int(np.floor((snap[k, 4] - r - y0) / hy)), int(np.ceil((snap[k, 4] + r - y0) / hy))
+        ii, jj = np.meshgrid(np.arange(i0, i1 + 1), np.arange(j0, j1 + 1))
+        inside = ((x0 + (ii + 0.5) * hx - snap[k, 3]) ** 2
+                  + (y0 + (jj + 0.5) * hy - snap[k, 4]) ** 2) <= r * r
+        height[jj[inside] % ny, ii[inside] % nx] = top[k]
+        grain[jj[inside] % ny, ii[inside] % nx] = size[k] * 1000.0
+    return height, grain
+
+
+def half_crossing(profile, z, level):
+    """Height where `profile` (solid fraction against z, from the floor up) first falls below
+    `level`, linearly interpolated between cell centres."""
+    k = int(np.argmax(profile < level))
+    if k == 0:
+        return z[0]
+    return z[k - 1] + (level - profile[k - 1]) / (profile[k] - profile[k - 1]) * (z[k] - z[k - 1])
+
+
+def flow_profile(path, box, g, slope):
+    """Horizontally averaged profiles and the flow numbers from one fluid field file."""
+    import h5py
+    with h5py.File(path, "r") as f:
+        u = f["u"][:]
+        frac = f["f"][:]
+        alpha = f["alpha_s"][:]
+        time = float(f.attrs["time"])
+    nz = u.shape[0]
+    dz = (box[2][1] - box[2][0]) / nz
+    z = box[2][0] + (np.arange(nz) + 0.5) * dz
+    solid = alpha.mean(axis=(1, 2))
+    water = (frac * (1 - alpha)).mean(axis=(1, 2))
+    bulk = solid[: max(1, np.argmax(solid < 0.05 * solid.max()))].max()
+    # bed surface: where the mean solid fraction falls through half of its bulk value
+    z_bed = half_crossing(solid, z, 0.5 * bulk)
+    z_surface = box[2][0] + (frac.mean(axis=(1, 2)) * dz).sum()  # water column height
+    depth = z_surface - z_bed
+    weight = frac * (1 - alpha)
+    mean_u = (u * weight).sum(axis=(1, 2)) / np.maximum(weight.sum(axis=(1, 2)), 1e-12)
+    q = (u * weight).mean(axis=(1, 2)).sum() * dz  # discharge per unit width, m^2/s
+    above = z > z_bed
+    q_above = ((u * weight).mean(axis=(1, 2)) * dz)[above].sum()
+    return {"time": time, "z": z, "u": mean_u, "solid": solid, "water": water, "z_bed": z_bed,
+            "z_surface": z_surface, "depth": depth, "q": q, "U": q_above / depth,
+            "ustar": math.sqrt(g * depth * slope),
+            "surface_x": box[2][0] + (frac.mean(axis=1) * dz).sum(axis=0),
+            "bed_x": bed_by_x(alpha, z, bulk)}
+
+
+def bed_by_x(alpha, z, bulk):
+    column = alpha.mean(axis=1)  # [z][x]
+    return np.array([half_crossing(column[:, i], z, 0.5 * bulk) for i in range(column.shape[1])])
+
+
+def wilcock_crowe(tau, sizes_m, fractions, rho_w, big_r, g):
+    d_sm = math.exp(sum(f * math.log(d) for d, f in zip(sizes_m, fractions)))
+    tau_rm = 0.036 * rho_w * big_r * g * d_sm
+    ustar = math.sqrt(tau / rho_w)
+    out = []
+    for d, f in zip(sizes_m, fractions):
+        b = 0.67 / (1 + math.exp(1.5 - d / d_sm))
+        phi = tau / (tau_rm * (d / d_sm) ** b)
+        w = 0.002 * phi ** 7.5 if phi < 1.35 else 14 * (1 - 0.894 / math.sqrt(phi)) ** 4.5
+        out.append(w * f * ustar ** 3 / (big_r * g))  # q_bi, m^2/s
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run")
+    ap.add_argument("--slope", type=float, required=True)
+    ap.add_argument("--dt", type=float, required=True, help="DEM time step (s)")
+    ap.add_argument("--section", type=float, default=None, help="x of the section (m; default mid)")
+    ap.add_argument("--rho-s", type=float, default=2650.0)
+    ap.add_argument("--rho-w", type=float, default=1000.0)
+    ap.add_argument("--g", type=float, default=9.81)
+    ap.add_argument("--from", dest="t0", type=float, default=None,
+                    help="start of the averaging window (s of flow; default half the run)")
+    ap.add_argument("--title", default="movbed channel")
+    args = ap.parse_args()
+    run = args.run
+    sizes = read_classes(os.path.join(run, "classes.csv"))
+    snaps, box = read_snapshots(os.path.join(run, "post", "clumps.txt"))
+    dt = args.dt
+    steps = sorted(snaps)
+    length, width = box[0][1] - box[0][0], box[1][1] - box[1][0]
+    xs = args.section if args.section is not None else box[0][0] + 0.5 * length
+    classes = sorted(set(sizes.values()))
+    t = np.array([(s - steps[0]) * dt for s in steps])
+    rates = np.zeros((len(steps) - 1, len(classes)))
+    for k in range(1, len(steps)):
+        a, b = snaps[steps[k - 1]], snaps[steps[k]]
+        ia = {int(i): r for r, i in enumerate(a[:, 0])}
+        common = [(ia[int(i)], r) for r, i in enumerate(b[:, 0]) if int(i) in ia]
+        if len(common) != len(a) or len(common) != len(b):
+            sys.exit("channel_post.py: clumps differ between steps %d and %d (%d and %d clumps): "
+                     "the recirculating channel keeps every clump" % (steps[k - 1], steps[k],
+                                                                      len(a), len(b)))
+        ra, rb = np.array([c[0] for c in common]), np.array([c[1] for c in common])
+        n = crossings(a[ra, 3], b[rb, 3], xs, length)
+        span = t[k] - t[k - 1]
+        for c, size in enumerate(classes):
+            sel = np.array([sizes[int(ty)] == size for ty in b[rb, 1]])
+            rates[k - 1, c] = (n[sel] * b[rb, 2][sel]).sum() / (span * width)
+    t_mid = 0.5 * (t[1:] + t[:-1])
+    with open(os.path.join(run, "transport.csv"), "w") as f:
+        f.write("t_s,size_mm,rate_kg_s_m\n")
+        for k in range(len(t_mid)):
+            for c, size in enumerate(classes):
+                f.write("%.4f,%g,%.6g\n" % (t[k + 1], size, rates[k, c]))
+    t0 = args.t0 if args.t0 is not None else 0.5 * t[-1]
+    window = t_mid >= t0
+    if not window.any():
+        window = np.ones_like(t_mid, dtype=bool)
+    mean_rate = rates[window].mean(axis=0) if len(t_mid) else np.zeros(len(classes))
+
+    # the bed surface before and after
+    pixel = min(classes) / 1000.0 / 6
+    h0, g0 = surface_layer(snaps[steps[0]], box, sizes, pixel)
+    h1, g1 = surface_layer(snaps[steps[-1]], box, sizes, pixel)
+    fractions = []
+    for size in classes:  # surface fractions by area (bins covered by each size, last snapshot)
+        fractions.append(float(np.mean(g1[np.isfinite(g1)] == size)))
+    fractions = np.array(fractions) / max(sum(fractions), 1e-12)
+
+    # the flow, from the last field file
+    fields = sorted(glob.glob(os.path.join(run, "post", "flow_*.h5")))
+    flow = flow_profile(fields[-1], box, args.g, args.slope) if fields else None
+    big_r = args.rho_s / args.rho_w - 1
+    lines = ["%s: %d clumps, %d snapshots over %.2f s of flow, section x = %.3f m"
+             % (args.title, len(snaps[steps[-1]]), len(steps), t[-1], xs)]
+    if flow:
+        tau = args.rho_w * flow["ustar"] ** 2
+        d84 = np.interp(0.84, np.cumsum(fractions), np.array(classes)) / 1000.0
+        rel = flow["depth"] / d84
+        ferguson = 6.5 * 2.5 * rel / math.sqrt(6.5 ** 2 + 2.5 ** 2 * rel ** (5.0 / 3.0))
+        keulegan = 6.25 + 5.75 * math.log10(flow["depth"] / (2 * d84))
+        lines += ["flow at t = %.2f s: bed surface z = %.4f m, water surface z = %.4f m, depth h = "
+                  "%.4f m, q = %.4g m^2/s, U = %.3f m/s, u* = sqrt(g h S) = %.4f m/s, tau_b = %.2f "
+                  "Pa, U/u* = %.2f (Ferguson 2007: %.2f, Keulegan ks = 2 D84: %.2f), Froude %.2f"
+                  % (flow["time"], flow["z_bed"], flow["z_surface"], flow["depth"], flow["q"],
+                     flow["U"], flow["ustar"], tau, flow["U"] / flow["ustar"], ferguson, keulegan,
+                     flow["U"] / math.sqrt(args.g * flow["depth"]))]
+        sizes_m = [s / 1000.0 for s in classes]
+        wc = wilcock_crowe(tau, sizes_m, fractions, args.rho_w, big_r, args.g)
+        d50 = np.interp(0.5, np.cumsum(fractions), np.array(classes)) / 1000.0
+        theta50 = tau / (args.rho_w * big_r * args.g * d50)
+        scale = math.sqrt(big_r * args.g * d50 ** 3) * args.rho_s  # q* -> kg/s/m
+        mpm = 8 * max(theta50 - 0.047, 0) ** 1.5 * scale
+        wp = 3.97 * max(theta50 - 0.0495, 0) ** 1.5 * scale
+    lines.append("")
+    lines.append("| size (mm) | surface fraction | Shields number | transport (kg/s/m) | "
+                 "Wilcock-Crowe (kg/s/m) |")
+    lines.append("|---|---|---|---|---|")
+    for c, size in enumerate(classes):
+        theta = tau / (args.rho_w * big_r * args.g * size / 1000.0) if flow else float("nan")
+        lines.append("| %g | %.3f | %.4f | %.4g | %s |" % (
+            size, fractions[c], theta, mean_rate[c],
+            "%.4g" % (wc[c] * args.rho_s) if flow else "-"))
+    total = mean_rate.sum()
+    lines.append("| all | 1 | %s | %.4g | %s |" % (
+        "%.4f (D50)" % theta50 if flow else "-", total,
+        "%.4g" % (sum(wc) * args.rho_s) if flow else "-"))
+    if flow:
+        lines.append("")
+        lines.append("mixture at the surface D50 = %.0f mm: Meyer-Peter & Mueller %.4g kg/s/m, Wong "
+                     "& Parker %.4g kg/s/m; measured %.4g kg/s/m (mean over t >= %.2f s)"
+                     % (d50 * 1000, mpm, wp, total, t0))
+    text = "\n".join(lines)
+    print(text)
+    with open(os.path.join(run, "summary.txt"), "w") as f:
+        f.write(text + "\n")
+    plot(run, args, t, t_mid, rates, classes, (h0, g0, h1, g1), box, flow)
+
+
+def plot(run, args, t, t_mid, rates, classes, surface, box, flow):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    colours = plt.cm.viridis(np.linspace(0, 0.9, len(classes)))
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    for c, size in enumerate(classes):
+        ax[0].step(t[1:], rates[:, c], where="pre", color=colours[c], label="%g mm" % size)
+        dt = np.diff(t)
+        ax[1].plot(t[1:], np.cumsum(rates[:, c] * dt), color=colours[c], label="%g mm" % size)
+    ax[0].set_xlabel("t (s of flow)")
+    ax[0].set_ylabel("transport rate (kg/s/m)")
+    ax[0].set_title("transport across x = section, per size")
+    ax[1].set_xlabel("t (s of flow)")
+    ax[1].set_ylabel("cumulative transported mass (kg/m)")
+    for a in ax:
+        a.legend()
+        a.grid(alpha=0.3)
+    fig.suptitle(args.title)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run, "transport.png"), dpi=120)
+    plt.close(fig)
+
+    h0, g0, h1, g1 = surface
+    extent = [box[0][0], box[0][1], box[1][0], box[1][1]]
+    fig, ax = plt.subplots(2, 2, figsize=(12, 6))
+    vmin, vmax = min(classes), max(classes)
+    for a, grid, title in ((ax[0, 0], g0, "surface grain size, start (mm)"),
+                           (ax[0, 1], g1, "surface grain size, end (mm)")):
+        im = a.imshow(grid, origin="lower", extent=extent, vmin=vmin, vmax=vmax, cmap="viridis")
+        a.set_title(title)
+        a.set_xlabel("x (m)")
+        a.set_ylabel("y (m)")
+        fig.colorbar(im, ax=a)
+    change = (h1 - h0) * 1000
+    lim = np.nanmax(np.abs(change)) if np.isfinite(change).any() else 1
+    im = ax[1, 0].imshow(change, origin="lower", extent=extent, cmap="RdBu", vmin=-lim, vmax=lim)
+    ax[1, 0].set_title("bed surface change, end - start (mm)")
+    ax[1, 0].set_xlabel("x (m)")
+    fig.colorbar(im, ax=ax[1, 0])
+    if flow:
+        x = np.linspace(box[0][0], box[0][1], len(flow["bed_x"]), endpoint=False)
+        x += 0.5 * (x[1] - x[0])
+        ax[1, 1].plot(x, flow["surface_x"], "b-", label="water surface")
+        ax[1, 1].plot(x, flow["bed_x"], "k-", label="bed surface (half the bulk solid fraction)")
+        ax[1, 1].set_ylim(0, box[2][1])
+        ax[1, 1].legend(fontsize=8)
+    ax[1, 1].plot([box[0][0], box[0][1]], [np.nanmean(h1)] * 2, "k:",
+                  label="mean top of the surface grains")
+    ax[1, 1].set_title("longitudinal profile (averaged over y), end")
+    ax[1, 1].set_xlabel("x (m)")
+    ax[1, 1].set_ylabel("z (m)")
+    fig.suptitle(args.title)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run, "bed.png"), dpi=120)
+    plt.close(fig)
+
+    if not flow:
+        return
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
+    water = flow["water"] > 0.5 * (1 - flow["solid"])  # layers mostly water (not air)
+    z, u = flow["z"][water], flow["u"][water]
+    wet = (z > flow["z_bed"]) & (z < flow["z_surface"])
+    ax[0].plot(u, z, "ko-", ms=3, label="movbed, horizontal mean of the water")
+    ax[0].axhline(flow["z_bed"], color="brown", ls="--", label="bed surface")
+    ax[0].axhline(flow["z_surface"], color="b", ls="--", label="water surface")
+    if wet.sum() >= 2:
+        # log law u = u*/kappa ln((z - z_bed + z0') / z0'), z0' fitted with u* = sqrt(g h S)
+        zz = z[wet] - flow["z_bed"]
+        z0 = np.exp(np.mean(np.log(zz) - KAPPA * u[wet] / flow["ustar"]))
+        zf = np.linspace(max(z0, 1e-4), flow["depth"], 50)
+        ax[0].plot(flow["ustar"] / KAPPA * np.log(zf / z0), zf + flow["z_bed"], "r-",
+                   label="log law, u* = sqrt(ghS), z0 = %.2g m" % z0)
+    ax[0].set_xlabel("u (m/s)")
+    ax[0].set_ylabel("z (m)")
+    ax[0].set_title("velocity profile, t = %.2f s" % flow["time"])
+    ax[0].legend(fontsize=8)
+    big_r = args.rho_s / args.rho_w - 1
+    tau = args.rho_w * flow["ustar"] ** 2
+    theta = [tau / (args.rho_w * big_r * args.g * s / 1000.0) for s in classes]
+    ax[1].bar([str(int(s)) for s in classes], theta, color=colours)
+    ax[1].axhspan(0.03, 0.06, color="grey", alpha=0.3, label="critical range 0.03-0.06")
+    ax[1].set_xlabel("size (mm)")
+    ax[1].set_ylabel("Shields number tau_b / (rho R g D)")
+    ax[1].legend()
+    fig.suptitle(args.title)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run, "flow.png"), dpi=120)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    main()
