@@ -183,11 +183,9 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
       throw std::invalid_argument(
           "unknown keyword '" + key +
           "' (allowed: every, cells, dx, water, initial_flow, rho_water, mu_water, rho_air, "
-          "mu_air, "
-          "gravity, boundary, vof, thinc_beta, les, cs, van_driest, momentum, cfl, "
+          "mu_air, gravity, boundary, vof, thinc_beta, les, cs, van_driest, momentum, cfl, "
           "dt_max, dt_min, tolerance, stage_tolerance, max_iterations, preconditioner, output, "
-          "restart, "
-          "read_restart, progress, couple)");
+          "restart, read_restart, progress, couple)");
   }
   for (const auto& [key, n] : {std::pair<const char*, int>{"output", s.output_every},
                                std::pair<const char*, int>{"restart", s.restart_every}})
