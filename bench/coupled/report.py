@@ -61,6 +61,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results")
     ap.add_argument("--out")
+    ap.add_argument("--note", default="", help="a sentence on the conditions of this run")
     args = ap.parse_args()
     lines = open(args.results).read().splitlines()
     settle = settling_rows(lines)
@@ -68,7 +69,8 @@ def main():
     out = ["# Coupled benchmark", "",
            "Written by `bench/coupled/run.sh` (%s); every number below comes from that run. "
            "Machine: the project's 2-core Debian 12 machine, shared (timings vary by tens of "
-           "per cent between runs)." % ("quick mode" if len(settle) < 6 else "full"), ""]
+           "per cent between runs)." % ("quick mode" if len(settle) < 6 else "full")
+           + (" " + args.note if args.note else ""), ""]
     out += ["## ten Cate et al. (2002) settling sphere: speed against error", "",
             "Peak settling velocity against the measured u_max (tests/reference/"
             "tencate2002_settling.csv), with the wall time of the run (cases/settling_sphere/"

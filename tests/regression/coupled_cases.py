@@ -27,9 +27,9 @@ them (issue 8). Each case prints its numbers; a failed check exits non-zero with
               more, LIGGGHTS reads the restart into another local order of the spheres, and
               stock fix multisphere (like multisphere/pgs, kept bit-identical to it) sums the
               sphere forces onto the clump in that order, so the continued run may differ by
-              round-off (measured: 1e-15 relative after 1760 steps): there the same restart is
-              also run with stock fix multisphere, and both must give the same clump bit for
-              bit, and differ from the straight run by at most --roundoff (relative).
+              round-off (measured: 1.3e-16 relative after 2000 + 2000 steps): there the same
+              restart is also run with stock fix multisphere, and both must give the same clump
+              bit for bit, and differ from the straight run by at most --roundoff (relative).
   hard        the couple scene as --variant: drop (a 2650 kg/m^3 clump of 80 mm falls from the
               air into water, cells of 10 mm), d4 (a 40 mm clump, 4 cells per nominal size: the
               seed's resolution), cross (a clump thrown along x through a periodic x axis,
