@@ -12,6 +12,7 @@
 #   quick: E4 at 6 and 8 only, two intervals, one cost pair (a check of the script).
 #   RESUME=1: settling runs that finished in an earlier call (their summary.txt is there) are
 #   read back instead of run again (the cost runs are always timed afresh).
+#   NOTE: a sentence on the conditions of the run, printed at the top of the report.
 # Prints the tables and writes docs/benchmarks/coupled.md (report.py). Takes about two hours.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -75,4 +76,4 @@ for k in $(seq "$pairs"); do
       | tee -a "$results"
   done
 done
-/usr/bin/python3 "$here/report.py" "$results" --out "$root/docs/benchmarks/coupled.md"
+/usr/bin/python3 "$here/report.py" "$results" --out "$root/docs/benchmarks/coupled.md" ${NOTE:+--note "$NOTE"}
