@@ -314,15 +314,15 @@ def plot(run, args, t, t_mid, rates, classes, surface, box, flow):
     ax[1, 0].set_title("bed surface change, end - start (mm)")
     ax[1, 0].set_xlabel("x (m)")
     fig.colorbar(im, ax=ax[1, 0])
+    ax[1, 1].plot([box[0][0], box[0][1]], [np.nanmean(h1)] * 2, "k:",
+                  label="mean top of the surface grains")
     if flow:
         x = np.linspace(box[0][0], box[0][1], len(flow["bed_x"]), endpoint=False)
         x += 0.5 * (x[1] - x[0])
         ax[1, 1].plot(x, flow["surface_x"], "b-", label="water surface")
         ax[1, 1].plot(x, flow["bed_x"], "k-", label="bed surface (half the bulk solid fraction)")
         ax[1, 1].set_ylim(0, box[2][1])
-        ax[1, 1].legend(fontsize=8)
-    ax[1, 1].plot([box[0][0], box[0][1]], [np.nanmean(h1)] * 2, "k:",
-                  label="mean top of the surface grains")
+    ax[1, 1].legend(fontsize=8)
     ax[1, 1].set_title("longitudinal profile (averaged over y), end")
     ax[1, 1].set_xlabel("x (m)")
     ax[1, 1].set_ylabel("z (m)")
