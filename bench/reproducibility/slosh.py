@@ -13,7 +13,7 @@ Runs the three cases, compares the fields at every output (tools/compare_runs.py
 velocity difference relative to the largest speed, largest volume-fraction difference), and
   --check: asserts (a CTest) that np1 and np2 agree to 1e-9 before t = 0.45 s, and that the
            times at which the np2 and the perturbed differences first pass 1e-6 and 1e-3 lie
-           within 0.15 s of each other (T >= 1.2 s);
+           within 0.15 s of each other (T >= 1.6 s: the difference passes 1e-3 near 1.4 s);
   --report FILE: writes a Markdown table and FILE's .png plot (bench/reproducibility/run.sh).
 """
 import argparse

@@ -297,7 +297,7 @@ movbed_add_test(NAME input.bad_inputs NP 1 LABELS quick
 # item 7; bench/reproducibility/run.sh draws the curves into docs/benchmarks/reproducibility.md).
 movbed_add_test(NAME fluid.reproducibility NP 2 LABELS quick
   DRIVER ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/reproducibility/slosh.py
-    --movbed $<TARGET_FILE:movbed> --mpiexec ${MPIEXEC_EXECUTABLE} --work slosh --T 1.2 --check)
+    --movbed $<TARGET_FILE:movbed> --mpiexec ${MPIEXEC_EXECUTABLE} --work slosh --T 1.6 --check)
 movbed_add_test(NAME fluid.blowup_stops NP 1 2 LABELS quick
   DRIVER ${_check} --copy ${_inputs} --rc nonzero
     --expect "the time step collapsed to [0-9.e+-]+ s before step [0-9]+ .*dt_min [0-9.e+-]+ s, 1e-6 of the first step.: advective rate [0-9.e+-]+ 1/s in cell .*field u: the flow is blowing up"

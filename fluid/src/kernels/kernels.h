@@ -25,10 +25,18 @@ void face_beta(const BlockGeometry& g, const Field& rho, Vec& beta);
 // velocities averaged to the control-volume faces and QUICK (Leonard 1979) or central values.
 void add_advection(const BlockGeometry& g, MomentumScheme scheme, const Vec& u, Vec& rhs);
 
+// The viscosity on the cell edges parallel to axis k (edge[k]; lower corner of cell e in the
+// two other axes): the harmonic mean of the four cells around the edge, so that an edge of the
+// free surface carries the air's viscosity, not the water's (continuity of the shear stress
+// across the interface; with the arithmetic mean an air face next to the water would carry a
+// quarter of the water's eddy viscosity divided by the air's density). Every edge whose four
+// cells are in the block (ghosts included).
+void edge_viscosity(const BlockGeometry& g, const Field& mu_eff, Vec& edge);
+
 // rhs_a += beta_a div(mu_eff (grad u + grad u^T))_a: normal stresses with cell mu, shear
-// stresses with the mean mu of the four cells around each edge.
-void add_viscous(const BlockGeometry& g, const Vec& u, const Field& mu_eff, const Vec& beta,
-                 Vec& rhs);
+// stresses with the edge viscosity of edge_viscosity.
+void add_viscous(const BlockGeometry& g, const Vec& u, const Field& mu_eff, const Vec& edge,
+                 const Vec& beta, Vec& rhs);
 
 // rhs_a += g_a + accel_a (gravity and the coupler's external acceleration).
 void add_body_force(const BlockGeometry& g, const Real3& gravity, const Vec& accel, Vec& rhs);
@@ -46,10 +54,11 @@ void subtract_gradient(const BlockGeometry& g, const Field& phi, const Vec& beta
                        const std::array<Index3, 3>& lo, const std::array<Index3, 3>& hi, Vec& u);
 
 // Largest advective rate max_cell sum_a (|u_a,lo| + |u_a,hi|) / (2 h_a) (1/s; dt times it is the
-// Courant number as OpenFOAM defines it) and viscous rate
-// max_cell sum_a 2 nu/h_a^2 with nu = mu_eff / (smallest neighbouring rho), over owned cells.
+// Courant number as OpenFOAM defines it), over owned cells, and viscous rate
+// max_face sum_a 2 nu/h_a^2 with nu = beta times the largest viscosity in the face's stresses
+// (its two cells and its four edges), over the updated faces.
 double advective_rate(const BlockGeometry& g, const Vec& u, Index3* where = nullptr);
-double viscous_rate(const BlockGeometry& g, const Field& mu_eff, const Field& rho);
+double viscous_rate(const BlockGeometry& g, const Field& mu_eff, const Vec& edge, const Vec& beta);
 double max_axis_courant(const BlockGeometry& g, const Vec& u, double dt);
 
 // Water volumes (cell units) of one VOF sweep: clipped to keep f bounded, and crossing the

@@ -54,7 +54,23 @@ void add_advection(const BlockGeometry& g, MomentumScheme scheme, const Vec& u, 
   }
 }
 
-void add_viscous(const BlockGeometry& g, const Vec& u, const Field& mu, const Vec& beta, Vec& rhs) {
+void edge_viscosity(const BlockGeometry& g, const Field& mu, Vec& edge) {
+  for (int k = 0; k < 3; ++k) {
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    if (!g.active[a] || !g.active[b]) continue;
+    const std::ptrdiff_t sa = mu.stride(a), sb = mu.stride(b);
+    const int h = mu.halo();
+    const Index3 lo{1 - h, 1 - h, 1 - h}, hi{g.n[0] + h, g.n[1] + h, g.n[2] + h};
+    for_each(mu, lo, hi, [&](int, int, int, std::ptrdiff_t e) {
+      // harmonic: a zero viscosity gives 0 (1/0 = inf), an air cell keeps the edge air-like
+      edge[k][e] =
+          4.0 / (1.0 / mu[e] + 1.0 / mu[e - sa] + 1.0 / mu[e - sb] + 1.0 / mu[e - sa - sb]);
+    });
+  }
+}
+
+void add_viscous(const BlockGeometry& g, const Vec& u, const Field& mu, const Vec& edge,
+                 const Vec& beta, Vec& rhs) {
   for (int a = 0; a < 3; ++a) {
     if (!g.active[a]) continue;
     const Field& ua = u[a];
@@ -67,12 +83,12 @@ void add_viscous(const BlockGeometry& g, const Vec& u, const Field& mu, const Ve
       for (int b = 0; b < 3; ++b) {
         if (b == a || !g.active[b]) continue;
         const Field& ub = u[b];
+        const Field& m = edge[3 - a - b];
         const std::ptrdiff_t sb = ua.stride(b);
         const double hb = g.grid.spacing[b];
         // shear stress mu (du_a/dx_b + du_b/dx_a) on the edge at offset e (c or c + sb)
         auto tau = [&](std::ptrdiff_t e) {
-          const double m = 0.25 * (mu[e] + mu[e - sa] + mu[e - sb] + mu[e - sa - sb]);
-          return m * ((ua[e] - ua[e - sb]) / hb + (ub[e] - ub[e - sa]) / ha);
+          return m[e] * ((ua[e] - ua[e - sb]) / hb + (ub[e] - ub[e - sa]) / ha);
         };
         sum += (tau(c + sb) - tau(c)) / hb;
       }
@@ -125,20 +141,25 @@ double advective_rate(const BlockGeometry& g, const Vec& u, Index3* where) {
   return best;
 }
 
-double viscous_rate(const BlockGeometry& g, const Field& mu, const Field& rho) {
+double viscous_rate(const BlockGeometry& g, const Field& mu, const Vec& edge, const Vec& beta) {
   double sum_inv_h2 = 0;
   for (int a = 0; a < 3; ++a)
     if (g.active[a]) sum_inv_h2 += 2.0 / (g.grid.spacing[a] * g.grid.spacing[a]);
   double best = 0;
-  for_each(mu, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) {
-    double rho_min = rho[c];
-    for (int a = 0; a < 3; ++a)
-      if (g.active[a]) {
-        const std::ptrdiff_t s = rho.stride(a);
-        rho_min = std::min({rho_min, rho[c - s], rho[c + s]});
-      }
-    best = std::max(best, mu[c] / rho_min * sum_inv_h2);
-  });
+  for (int a = 0; a < 3; ++a) {
+    if (!g.active[a]) continue;
+    const std::ptrdiff_t sa = mu.stride(a);
+    for_each(mu, g.face_lo(a), g.face_hi(a), [&](int, int, int, std::ptrdiff_t c) {
+      // the largest viscosity the face's momentum equation sees, over the face density
+      double m = std::max(mu[c], mu[c - sa]);
+      for (int b = 0; b < 3; ++b)
+        if (b != a && g.active[b]) {
+          const Field& e = edge[3 - a - b];
+          m = std::max({m, e[c], e[c + mu.stride(b)]});
+        }
+      best = std::max(best, beta[a][c] * m * sum_inv_h2);
+    });
+  }
   return best;
 }
 

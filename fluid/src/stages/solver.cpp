@@ -14,7 +14,7 @@ namespace movbed::fluid {
 
 struct Solver::Work {
   Field rho, mu_eff, div, phi, f_c, flux;
-  std::array<Field, 3> beta, u0, rhs;
+  std::array<Field, 3> beta, mu_edge, u0, rhs;
   explicit Work(const Index3& n)
       : rho(n, kHalo),
         mu_eff(n, kHalo),
@@ -23,7 +23,8 @@ struct Solver::Work {
         f_c(n, kHalo),
         flux(n, kHalo) {
     for (int a = 0; a < 3; ++a)
-      beta[a] = Field(n, kHalo, 0.0), u0[a] = Field(n, kHalo), rhs[a] = Field(n, kHalo);
+      beta[a] = Field(n, kHalo, 0.0), mu_edge[a] = Field(n, kHalo, 0.0), u0[a] = Field(n, kHalo),
+      rhs[a] = Field(n, kHalo);
   }
 };
 
@@ -78,6 +79,7 @@ void Solver::update_mixture() {
   {
     ScopedTimer timer(times_.mixture);
     kernels::mixture(params_, state_.f, state_.nu_t, w.rho, w.mu_eff);
+    kernels::edge_viscosity(geometry_, w.mu_eff, w.mu_edge);
     kernels::face_beta(geometry_, w.rho, w.beta);
   }
   ScopedTimer timer(times_.pressure_setup);
@@ -177,7 +179,7 @@ void Solver::momentum_rhs(std::array<Field, 3>& u, std::array<Field, 3>& rhs) {
   for (int a = 0; a < 3; ++a)
     if (geometry_.active[a]) rhs[a].fill(0.0);
   kernels::add_advection(geometry_, params_.momentum, u, rhs);
-  kernels::add_viscous(geometry_, u, work_->mu_eff, work_->beta, rhs);
+  kernels::add_viscous(geometry_, u, work_->mu_eff, work_->mu_edge, work_->beta, rhs);
   kernels::add_body_force(geometry_, params_.gravity, state_.accel, rhs);
 }
 
@@ -229,7 +231,8 @@ double Solver::stable_dt() {
       if (geometry_.active[a]) boundary = std::max(boundary, speed / geometry_.grid.spacing[a]);
   }
   const double adv = std::max(halo_->max(kernels::advective_rate(geometry_, state_.u)), boundary);
-  const double visc = halo_->max(kernels::viscous_rate(geometry_, work_->mu_eff, work_->rho));
+  const double visc =
+      halo_->max(kernels::viscous_rate(geometry_, work_->mu_eff, work_->mu_edge, work_->beta));
   double dt = params_.dt_max;
   if (adv > 0) dt = std::min(dt, params_.cfl / adv);
   // the explicit-diffusion limit of Euler; SSP-RK3 reaches 2.51 on the negative real axis, but
@@ -255,7 +258,8 @@ void Solver::check_time_step(double dt) {
   Index3 where{};
   const double adv_local = kernels::advective_rate(geometry_, state_.u, &where);
   const double adv = halo_->max(adv_local);
-  const double visc = halo_->max(kernels::viscous_rate(geometry_, work_->mu_eff, work_->rho));
+  const double visc =
+      halo_->max(kernels::viscous_rate(geometry_, work_->mu_eff, work_->mu_edge, work_->beta));
   double g = 0;
   for (double ga : params_.gravity) g += ga * ga;
   std::ostringstream message;
@@ -305,6 +309,7 @@ StepReport Solver::step(double dt) {
   } else {
     ScopedTimer timer(times_.mixture);
     kernels::mixture(params_, state_.f, state_.nu_t, work_->rho, work_->mu_eff);
+    kernels::edge_viscosity(geometry_, work_->mu_eff, work_->mu_edge);
   }
   // 4-5. momentum in three SSP-RK3 stages, each forced where particles cover it and projected
   Work& w = *work_;
