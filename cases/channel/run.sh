@@ -7,8 +7,7 @@
 #   T (s of flow, default 3), S (bed slope, default 0.04), DEPTH (water depth over the bed
 #   surface, m, default 0.11), DX (fluid cell, m, default 0.015), SETTLE (s, default 0.6),
 #   GRADING (the grading file, default cases/channel/grading.txt), LES (smagorinsky or none),
-#   EVERY (DEM steps per coupling interval; default 10 with LES, 40 without: one fluid step
-#   per interval).
+#   EVERY (DEM steps per coupling interval, default 40: 3 ms, one fluid step per interval).
 # Writes in the output folder: transport.csv, transport.png, bed.png, flow.png, summary.txt,
 # the LIGGGHTS logs (log.setup, log.flow) and post/ (clump snapshots, fluid fields).
 set -euo pipefail
@@ -25,7 +24,7 @@ dx=${DX:-0.015}
 settle=${SETTLE:-0.6}
 grading=${GRADING:-$here/grading.txt}
 les=${LES:-smagorinsky}
-if [[ "$les" == none ]]; then every=${EVERY:-40}; else every=${EVERY:-10}; fi
+every=${EVERY:-40}
 [[ -x "$movbed" ]] || { echo "run.sh: no movbed at $movbed (scripts/build.sh first)" >&2; exit 1; }
 if [[ $(id -u) -eq 0 ]]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
 py=/usr/bin/python3

@@ -31,7 +31,9 @@ FixMovbedFluid::FixMovbedFluid(LAMMPS* instance, int narg, char** arg) : Fix(ins
   }
   vector_flag = 1;
   size_vector = 16;
-  global_freq = nevery;
+  global_freq = nevery;  // the output steps stay multiples of every (shortened: divisors)
+  every_max_ = interval_steps_ = nevery;
+  nevery = 1;
   extvector = 0;
   if (!coupled()) return;
   peratom_flag = 1;  // f_ID[1..6] per atom: the fluid force and torque of the interval
@@ -245,6 +247,8 @@ void FixMovbedFluid::setup_pre_force(int vflag) {
 }
 
 void FixMovbedFluid::start() {
+  run_start_ = std::chrono::steady_clock::now();
+  run_first_step_ = update->ntimestep;
   if (wall_start_ != std::chrono::steady_clock::time_point{}) return;  // a later run: continue
   try {
     if (!settings_.read_restart.empty()) {
@@ -260,6 +264,8 @@ void FixMovbedFluid::start() {
   }
   water_volume_0_ = water_volume_ = solver_->water_volume();
   wall_start_ = std::chrono::steady_clock::now();
+  if (last_advance_step_ < 0) last_advance_step_ = update->ntimestep;  // else from the restart
+  if (coupled()) choose_interval();
   const fluid::Grid& g = solver_->geometry().grid;
   if (comm->me == 0) {
     char line[512];
@@ -267,8 +273,8 @@ void FixMovbedFluid::start() {
                   "fix movbed/fluid: %d x %d x %d cells of %g x %g x %g m, %d x %d x %d blocks, "
                   "every %d DEM steps, water %.6g m^3%s; pressure: %s\n",
                   g.cells[0], g.cells[1], g.cells[2], g.spacing[0], g.spacing[1], g.spacing[2],
-                  comm->procgrid[0], comm->procgrid[1], comm->procgrid[2], nevery, water_volume_0_,
-                  settings_.read_restart.empty() ? "" : " (from restart)",
+                  comm->procgrid[0], comm->procgrid[1], comm->procgrid[2], every_max_,
+                  water_volume_0_, settings_.read_restart.empty() ? "" : " (from restart)",
                   solver_->pressure().description());
     if (screen) std::fputs(line, screen);
     if (logfile) std::fputs(line, logfile);
@@ -276,6 +282,7 @@ void FixMovbedFluid::start() {
 }
 
 void FixMovbedFluid::end_of_step() {
+  if (update->ntimestep % interval_steps_ != 0) return;
   advance_interval();
   const bigint step = update->ntimestep;
   if (settings_.output_every > 0 && step % settings_.output_every == 0) write_output();
@@ -292,7 +299,10 @@ void FixMovbedFluid::end_of_step() {
 
 void FixMovbedFluid::advance_interval() {
   fluid::Solver& s = *solver_;
-  const double t_end = s.state().time + nevery * update->dt;
+  // the DEM steps since the last advance: the interval, or fewer where it just changed
+  const double interval = static_cast<double>(update->ntimestep - last_advance_step_) * update->dt;
+  last_advance_step_ = update->ntimestep;
+  const double t_end = s.state().time + interval;
   if (coupled()) map_particles(true);
   auto mark = std::chrono::steady_clock::now();
   int steps = 0;
@@ -316,41 +326,84 @@ void FixMovbedFluid::advance_interval() {
   }
   water_volume_ = s.water_volume();
   if (coupled()) {
-    store_forces(nevery * update->dt, true);
-    if (steps > 1) warn_substeps(steps, last_.dt);
+    store_forces(interval, true);
+    const int used = interval_steps_;
+    const double dt_stable = choose_interval();
+    if (steps > 1) warn_substeps(steps, used, dt_stable);
   }
+}
+
+// One fluid step per coupling interval: the next interval is the largest divisor of every
+// (so that output steps, multiples of every, still end an interval) that the fluid's next
+// stable step spans; it lengthens again only with 10 % to spare, so that a step hovering at a
+// limit does not switch back and forth. Below one DEM step, warn_substeps tells.
+double FixMovbedFluid::choose_interval() {
+  const double dt_fluid = solver_->next_stable_dt();
+  int d = 1;
+  for (int k = every_max_; k >= 1; --k) {
+    if (every_max_ % k != 0) continue;
+    const double span = k * update->dt;
+    if (span <= dt_fluid * (1 + 1e-9) && (k <= interval_steps_ || span <= dt_fluid / 1.1)) {
+      d = k;
+      break;
+    }
+  }
+  if (d < every_max_) ++shortened_;
+  if (d == interval_steps_) return dt_fluid;
+  if (comm->me == 0 && changes_printed_ < 10) {
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "fix movbed/fluid: coupling interval %d DEM steps (%.3g s, every %d at most) "
+                  "from step %lld: the fluid's stable step is %.3g s%s\n",
+                  d, d * update->dt, every_max_, static_cast<long long>(update->ntimestep),
+                  dt_fluid, ++changes_printed_ == 10 ? " (further changes not printed)" : "");
+    if (screen) std::fputs(line, screen);
+    if (logfile) std::fputs(line, logfile);
+  }
+  interval_steps_ = d;
+  return dt_fluid;
 }
 
 // The particles are frozen for the fluid during an interval; with several fluid steps in it the
 // forcing keeps pulling the covered faces towards a velocity the particles no longer have, and
 // light or sub-cell particles oscillate and blow up (docs/theory/coupling.md, "Time stepping").
-void FixMovbedFluid::warn_substeps(int steps, double dt) {
+void FixMovbedFluid::warn_substeps(int steps, int interval, double dt) {
   if (warned_substeps_ || comm->me != 0) return;
   warned_substeps_ = true;
-  const int every_max = std::max(1, static_cast<int>(dt / update->dt));
+  char advice[160];
+  if (interval == 1)
+    std::snprintf(advice, sizeof advice,
+                  "the interval is one DEM step already: lower the timestep to %.3g s or less", dt);
+  else
+    std::snprintf(advice, sizeof advice,
+                  "the interval follows the fluid's stable step, which fell within this one");
   char line[640];
-  std::snprintf(line, sizeof line,
-                "fix movbed/fluid: the fluid needed %d steps of %.3g s for the coupling interval "
-                "of %.3g s (every %d DEM steps): the particles stay frozen over several fluid "
-                "steps, which makes light or sub-cell particles oscillate and blow up (a 30 mm "
-                "gravel rod in cases/channel did at 2 steps per interval); use 'every %d' or "
-                "less, so that one fluid step spans an interval (docs/theory/coupling.md)",
-                steps, dt, nevery * update->dt, nevery, every_max);
+  std::snprintf(
+      line, sizeof line,
+      "fix movbed/fluid: the fluid needed %d steps (stable step %.3g s) for the coupling "
+      "interval of %.3g s (%d DEM steps): the particles stay frozen over several fluid steps, "
+      "which makes light or sub-cell particles oscillate and blow up (a 30 mm gravel "
+      "rod in cases/channel did at 2 steps per interval); %s (docs/theory/coupling.md)",
+      steps, dt, interval * update->dt, interval, advice);
   error->warning(FLERR, line);
 }
 
 void FixMovbedFluid::progress_line(const fluid::StepReport& r) {
   if (comm->me != 0) return;
   const fluid::State& st = solver_->state();
-  const double remaining = (update->laststep - update->ntimestep) * update->dt;
-  const double eta = time_timed_ > 0 ? remaining * wall_in_fluid_ / time_timed_ : 0.0;
+  // the whole loop (DEM, coupling, fluid, output) of this run so far, per simulated second
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start_).count();
+  const double done = static_cast<double>(update->ntimestep - run_first_step_) * update->dt;
+  const double per_s = done > 0 ? wall / done : 0.0;
+  const double eta = per_s * static_cast<double>(update->laststep - update->ntimestep) * update->dt;
   char line[512];
   std::snprintf(line, sizeof line,
                 "fluid step %lld t %.6g s dt %.3g s CFL %.3f p-iter %d res %.1e water %.8g m^3 "
-                "(balance %+.1e) %.3g ms/step ETA %.0f s\n",
+                "(balance %+.1e) %.3g ms/step, run %.0f s per simulated s, ETA %.0f s\n",
                 static_cast<long long>(st.step), st.time, r.dt, r.courant, r.iterations, r.residual,
                 water_volume_, relative_balance(),
-                1e3 * wall_in_fluid_ / std::max<std::int64_t>(steps_timed_, 1), eta);
+                1e3 * wall_in_fluid_ / std::max<std::int64_t>(steps_timed_, 1), per_s, eta);
   if (screen) std::fputs(line, screen);
   if (logfile) std::fputs(line, logfile);
 }
@@ -403,12 +456,13 @@ void FixMovbedFluid::post_run() {
   if (coupled() && intervals_ > 0) {
     const double per = 1e6 / static_cast<double>(intervals_);
     std::snprintf(line, sizeof line,
-                  "fix movbed/fluid: coupling, %lld intervals: solid fraction %.4g ms, covered "
-                  "faces %.4g ms, sphere forces %.4g ms per interval (%.3g us per cell, %zu "
-                  "spheres and %zu covered faces on rank 0)\n",
-                  static_cast<long long>(intervals_), 1e-3 * per * coupling_wall_[0],
-                  1e-3 * per * coupling_wall_[1], 1e-3 * per * coupling_wall_[2],
-                  per * coupling_wall_[0] / cells, spheres_.size(), covered_.size());
+                  "fix movbed/fluid: coupling, %lld intervals (%lld shorter than every %d): solid "
+                  "fraction %.4g ms, covered faces %.4g ms, sphere forces %.4g ms per interval "
+                  "(%.3g us per cell, %zu spheres and %zu covered faces on rank 0)\n",
+                  static_cast<long long>(intervals_), shortened_, every_max_,
+                  1e-3 * per * coupling_wall_[0], 1e-3 * per * coupling_wall_[1],
+                  1e-3 * per * coupling_wall_[2], per * coupling_wall_[0] / cells, spheres_.size(),
+                  covered_.size());
     if (screen) std::fputs(line, screen);
     if (logfile) std::fputs(line, logfile);
   }

@@ -84,8 +84,9 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   void create_solver();
   void fill_water_from_region();
   void fill_initial_flow();
-  void warn_substeps(int steps, double dt);
+  void warn_substeps(int steps, int interval, double dt);
   void advance_interval();
+  double choose_interval();  // returns the fluid's next stable step
   void write_output();
   void progress_line(const fluid::StepReport& report);
   double relative_balance() const;
@@ -113,7 +114,17 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   std::chrono::steady_clock::time_point wall_start_{};
   double wall_in_fluid_ = 0;  // s spent in the fluid since the fix was set up
   std::int64_t steps_timed_ = 0;
-  double time_timed_ = 0;  // fluid time advanced while timed
+  double time_timed_ = 0;                              // fluid time advanced while timed
+  std::chrono::steady_clock::time_point run_start_{};  // this run's set-up (the whole loop's ETA)
+  long long run_first_step_ = 0;
+  // The coupling interval: at most every_max_ DEM steps (keyword every), shortened to a divisor
+  // of it while the fluid's stable step is shorter (coupled runs: one fluid step per interval).
+  // (LIGGGHTS caches a fix's nevery for end_of_step at init, so the fix asks to be called every
+  // step, nevery 1, and keeps its own schedule.)
+  int every_max_ = 1, interval_steps_ = 1;
+  long long last_advance_step_ = -1;  // DEM step the fluid was last advanced to
+  long long shortened_ = 0;           // intervals shorter than every_max_
+  int changes_printed_ = 0;
 
   Integrator integrator_ = Integrator::none;
   LAMMPS_NS::Fix* particles_ = nullptr;  // the coupled integrator fix

@@ -221,7 +221,7 @@ void FixMovbedFluid::check_coupling() {
                   cut, needed, scales.r_max, h_max, needed);
     fail(text);
   }
-  const double interval = nevery * update->dt;
+  const double interval = every_max_ * update->dt;
   if (interval > scales.stokes) {
     std::snprintf(text, sizeof text,
                   "keyword 'couple': the coupling interval every x timestep = %g s exceeds the "
@@ -272,7 +272,7 @@ void FixMovbedFluid::warn_fast_particles() {
   MPI_Allreduce(&local, &speed, 1, MPI_DOUBLE, MPI_MAX, world);
   const fluid::Grid& grid = solver_->geometry().grid;
   const double h = std::min({grid.spacing[0], grid.spacing[1], grid.spacing[2]});
-  const double cells = speed * nevery * update->dt / h;
+  const double cells = speed * interval_steps_ * update->dt / h;
   if (cells <= 0.5) return;
   warned_fast_ = true;
   if (comm->me != 0) return;
@@ -375,18 +375,28 @@ int FixMovbedFluid::maxsize_restart() {
   return kColumns + 1;
 }
 
-// Global record: the per-atom forces are those of the interval that follows.
+// Global record: the per-atom forces are those of the interval that follows, whose length
+// (DEM steps) comes third, and the DEM step of the last fluid advance fourth (the fluid's own
+// restart file is written there; LIGGGHTS' may come later). Version 2 (list[0]); version 1,
+// without them, still reads.
 void FixMovbedFluid::write_restart(FILE* fp) {
   if (!coupled() || comm->me != 0) return;
-  const double list[2] = {1.0, static_cast<double>(update->ntimestep)};
+  const double list[4] = {2.0, static_cast<double>(update->ntimestep),
+                          static_cast<double>(interval_steps_),
+                          static_cast<double>(last_advance_step_)};
   const int size = sizeof list;
   std::fwrite(&size, sizeof(int), 1, fp);
-  std::fwrite(list, sizeof(double), 2, fp);
+  std::fwrite(list, sizeof(double), 4, fp);
 }
 
 void FixMovbedFluid::restart(char* buf) {
   const double* list = reinterpret_cast<const double*>(buf);
   forces_from_restart_ = list[0] > 0.5;
+  if (list[0] > 1.5) {
+    const int steps = static_cast<int>(list[2]);
+    if (steps >= 1 && every_max_ % steps == 0) interval_steps_ = steps;  // else: a new 'every'
+    last_advance_step_ = static_cast<long long>(list[3]);
+  }
 }
 
 // Three columns from comm_first_. NOTE: LIGGGHTS 3.8 expects the number of values per atom

@@ -216,6 +216,11 @@ int Solver::advect_vof(double dt, double& clipped) {
 }
 
 double Solver::stable_dt() {
+  dt_previous_ = next_stable_dt();  // the growth limit applies to stable steps, not shortened ones
+  return dt_previous_;
+}
+
+double Solver::next_stable_dt() {
   // the boundaries' own speeds (lid, inflow) count from the first step on
   double boundary = 0;
   for (int face = 0; face < 6; ++face) {
@@ -244,7 +249,6 @@ double Solver::stable_dt() {
   for (double ga : params_.gravity) g += ga * ga;
   if (g > 0) dt = std::min(dt, params_.cfl * std::sqrt(h_min / std::sqrt(g)));
   if (dt_previous_ > 0) dt = std::min(dt, 1.2 * dt_previous_);
-  dt_previous_ = dt;  // the growth limit applies to stable steps, not to shortened ones
   return dt;
 }
 

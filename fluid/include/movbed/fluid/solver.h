@@ -99,6 +99,9 @@ class Solver {
   // Largest stable step: min(cfl / advective rate, viscous limit, sqrt-gravity limit, dt_max,
   // 1.2 times the previous stable step). Remembers the result for the growth limit.
   double stable_dt();
+  // The step stable_dt() would give now, without remembering it (collective): what the next
+  // step may be, for a caller that chooses its interval (the coupler).
+  double next_stable_dt();
   StepReport step(double dt);
   // Steps until time t_end (the last step shortened to land on it), calling on_step (if set)
   // after every step; returns the last report.
