@@ -36,8 +36,14 @@ The flow: u* = sqrt(g h S) (steady uniform flow of depth h over the bed surface 
 Ferguson (2007) U/u* = a1 a2 (h/D84) / sqrt(a1^2 + a2^2 (h/D84)^(5/3)), a1 = 6.5, a2 = 2.5
 (J. Hydraul. Eng. 133, 1134); Keulegan (1938) U/u* = 6.25 + 5.75 log10(h/ks), ks = 2 D84.
 
+Open flume (--open): clumps that vanish between snapshots must have been last seen within one
+largest size + 0.1 m of the downstream end (else the run lost them: an error), and count as
+left downstream; new ids count as fed. The log's thermo (log.flow: f_clumps[1], the clumps
+deleted; f_fluid[7], f_fluid[8], the cumulative water inflow and outflow) gives the count
+check and the discharge balance over the second half of the run.
+
 Usage: channel_post.py RUN_FOLDER --slope S --dt DEM_STEP [--section XS] [--rho-s 2650] [--rho-w 1000]
-       [--g 9.81] [--from T0] [--title TEXT]
+       [--g 9.81] [--from T0] [--title TEXT] [--open]
 """
 import argparse
 import csv
@@ -166,6 +172,66 @@ def wilcock_crowe(tau, sizes_m, fractions, rho_w, big_r, g):
     return out
 
 
+# in.channel's thermo_style: step time f_fluid[2] [16] [10] [12] [7] [8] f_clumps[1] cpu
+# (LIGGGHTS cuts the header's names to 8 characters, so the columns go by position)
+THERMO = {"Time": 1, "f_fluid[7]": 6, "f_fluid[8]": 7, "f_clumps[1]": 8}
+
+
+def read_thermo(path):
+    """The thermo rows of a LIGGGHTS log (all runs' rows under their header): {name: array}
+    for the THERMO columns."""
+    cols, rows = None, []
+    with open(path) as f:
+        for line in f:
+            words = line.split()
+            if words and words[0] == "Step":
+                cols = words
+            elif cols and len(words) == len(cols):
+                try:
+                    rows.append([float(w) for w in words])
+                except ValueError:
+                    cols = None
+    if not rows:
+        return {}
+    data = np.array(rows)
+    if data.shape[1] <= max(THERMO.values()):
+        return {}
+    return {c: data[:, k] for c, k in THERMO.items()}
+
+
+def open_flume_lines(run, args, classes, removed, fed, n_removed, n_fed, t, n_first, n_last,
+                     width):
+    """The open flume's gravel and water accounts, and the checks on them."""
+    lines = ["open flume: %d clumps at the start, %d fed, %d left downstream, %d now (%s)"
+             % (n_first, n_fed, n_removed, n_last,
+                "every clump accounted for" if n_first + n_fed - n_removed == n_last
+                else "MISMATCH")]
+    thermo = read_thermo(os.path.join(run, "log.flow"))
+    deleted = thermo.get("f_clumps[1]")
+    if deleted is not None and len(deleted):
+        lines.append("fix multisphere/pgs deleted %d clumps (lost delete), the snapshots saw %d "
+                     "leave (the last ones may have left after the last snapshot)"
+                     % (deleted[-1], n_removed))
+    span = max(t[-1] - t[0], 1e-12)
+    lines.append("| size (mm) | left downstream (kg/s/m) | fed (kg/s/m) |")
+    lines.append("|---|---|---|")
+    for c, size in enumerate(classes):
+        lines.append("| %g | %.4g | %.4g |" % (size, removed[c] / span / width,
+                                              fed[c] / span / width))
+    inflow, outflow, time = (thermo.get(k) for k in ("f_fluid[7]", "f_fluid[8]", "Time"))
+    if inflow is not None and outflow is not None and time is not None and len(time) > 2:
+        t0 = args.t0 if args.t0 is not None else time[0] + 0.5 * (time[-1] - time[0])
+        sel = time >= t0
+        if sel.sum() >= 2:
+            dt = time[sel][-1] - time[sel][0]
+            q_in = (inflow[sel][-1] - inflow[sel][0]) / dt
+            q_out = (outflow[sel][-1] - outflow[sel][0]) / dt
+            lines.append("water over t >= %.2f s: inflow %.5g m^3/s, outflow %.5g m^3/s, "
+                         "outflow/inflow %.4f" % (time[sel][0], q_in, q_out,
+                                                  q_out / q_in if q_in > 0 else float("nan")))
+    return lines
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run")
@@ -178,6 +244,8 @@ def main():
     ap.add_argument("--from", dest="t0", type=float, default=None,
                     help="start of the averaging window (s of flow; default half the run)")
     ap.add_argument("--title", default="movbed channel")
+    ap.add_argument("--open", action="store_true",
+                    help="open flume: clumps may leave downstream and be fed upstream")
     args = ap.parse_args()
     run = args.run
     sizes = read_classes(os.path.join(run, "classes.csv"))
@@ -189,14 +257,32 @@ def main():
     classes = sorted(set(sizes.values()))
     t = np.array([(s - steps[0]) * dt for s in steps])
     rates = np.zeros((len(steps) - 1, len(classes)))
+    removed = np.zeros(len(classes))  # kg that left downstream (open), per size
+    fed = np.zeros(len(classes))      # kg fed upstream (open), per size
+    n_removed = n_fed = 0
+    margin = max(classes) / 1000.0 + 0.1  # how far from the outlet a leaving clump was last seen
     for k in range(1, len(steps)):
         a, b = snaps[steps[k - 1]], snaps[steps[k]]
         ia = {int(i): r for r, i in enumerate(a[:, 0])}
+        ib = {int(i) for i in b[:, 0]}
         common = [(ia[int(i)], r) for r, i in enumerate(b[:, 0]) if int(i) in ia]
-        if len(common) != len(a) or len(common) != len(b):
+        if not args.open and (len(common) != len(a) or len(common) != len(b)):
             sys.exit("channel_post.py: clumps differ between steps %d and %d (%d and %d clumps): "
                      "the recirculating channel keeps every clump" % (steps[k - 1], steps[k],
                                                                       len(a), len(b)))
+        for r in range(len(a)):  # gone: must have left over the downstream end
+            if int(a[r, 0]) in ib:
+                continue
+            if a[r, 3] < box[0][1] - margin:
+                sys.exit("channel_post.py: clump %d vanished between steps %d and %d at x = %.3f m, "
+                         "away from the outlet (x = %.3f m): lost, not removed"
+                         % (a[r, 0], steps[k - 1], steps[k], a[r, 3], box[0][1]))
+            removed[classes.index(sizes[int(a[r, 1])])] += a[r, 2]
+            n_removed += 1
+        for r in range(len(b)):  # new: fed
+            if int(b[r, 0]) not in ia:
+                fed[classes.index(sizes[int(b[r, 1])])] += b[r, 2]
+                n_fed += 1
         ra, rb = np.array([c[0] for c in common]), np.array([c[1] for c in common])
         n = crossings(a[ra, 3], b[rb, 3], xs, length)
         span = t[k] - t[k - 1]
@@ -267,6 +353,9 @@ def main():
         lines.append("mixture at the surface D50 = %.0f mm: Meyer-Peter & Mueller %.4g kg/s/m, Wong "
                      "& Parker %.4g kg/s/m; measured %.4g kg/s/m (mean over t >= %.2f s)"
                      % (d50 * 1000, mpm, wp, total, t0))
+    if args.open:
+        lines += [""] + open_flume_lines(run, args, classes, removed, fed, n_removed, n_fed, t,
+                                         len(snaps[steps[0]]), len(snaps[steps[-1]]), width)
     text = "\n".join(lines)
     print(text)
     with open(os.path.join(run, "summary.txt"), "w") as f:

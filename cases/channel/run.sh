@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# The movbed channel (recirculating flume): packs and settles the gravel bed (in.channel.setup),
-# floods it and runs the coupled flow (in.channel), then draws and tabulates the transport
-# (tools/channel_post.py).
+# The movbed channel: packs and settles the gravel bed (in.channel.setup), floods it and runs
+# the coupled flow (in.channel: the recirculating flume, or the open one with inflow, outflow
+# and an optional feed), then draws and tabulates the transport (tools/channel_post.py).
 # Usage: cases/channel/run.sh [output-folder]          (default: build/cases/channel)
 # Environment: MOVBED (executable, default build/bin/movbed), NP (ranks, default 2),
 #   T (s of flow, default 3), S (bed slope, default 0.04), DEPTH (water depth over the bed
 #   surface, m, default 0.11), DX (fluid cell, m, default 0.015), SETTLE (s, default 0.6),
 #   GRADING (the grading file, default cases/channel/grading.txt), LES (smagorinsky or none),
-#   EVERY (DEM steps per coupling interval, default 40: 3 ms, one fluid step per interval).
+#   EVERY (DEM steps per coupling block, default 400: 30 ms, split into intervals of one fluid
+#   step each, about 3 ms here), L (flume length, m, default 0.9), SETUP (recirculating or
+#   open), and for the open flume Q (m^3/s; default: the discharge of the rough log law,
+#   Keulegan, at DEPTH and S) and FEED (kg/s of gravel re-inserted upstream, default 0).
 # Writes in the output folder: transport.csv, transport.png, bed.png, flow.png, summary.txt,
 # the LIGGGHTS logs (log.setup, log.flow) and post/ (clump snapshots, fluid fields).
 set -euo pipefail
@@ -24,12 +27,20 @@ dx=${DX:-0.015}
 settle=${SETTLE:-0.6}
 grading=${GRADING:-$here/grading.txt}
 les=${LES:-smagorinsky}
-every=${EVERY:-40}
+length=${L:-0.9}
+setup=${SETUP:-recirculating}
+feed=${FEED:-0}
+case "$setup" in
+  recirculating) xb=p ends=0 ;;
+  open) xb=f ends=1 ;;
+  *) echo "run.sh: SETUP must be recirculating or open, got '$setup'" >&2; exit 1 ;;
+esac
+every=${EVERY:-400}
 [[ -x "$movbed" ]] || { echo "run.sh: no movbed at $movbed (scripts/build.sh first)" >&2; exit 1; }
 if [[ $(id -u) -eq 0 ]]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
 py=/usr/bin/python3
 mkdir -p "$out/post" "$out/data"
-cp "$here"/in.channel* "$here"/materials.in "$root"/cases/packing/pair_*.in "$out/"
+cp "$here"/in.channel* "$here"/channel_*.in "$here"/materials.in "$root"/cases/packing/pair_*.in "$out/"
 cp "$root"/cases/packing/data/*.multisphere "$out/data/"
 cd "$out"
 rm -f post/clumps.txt post/flow_*.h5 post/flow.xdmf
@@ -37,10 +48,11 @@ $py "$root/tools/channel_templates.py" "$grading" --out . \
   --shapes data/rod.multisphere data/disc.multisphere data/block.multisphere data/irregular.multisphere
 start=$(date +%s)
 echo "channel: packing and settling the bed (${settle} s, 1 rank)"
-"$movbed" -in in.channel.setup -var settle "$settle" -echo none -log log.setup \
+"$movbed" -in in.channel.setup -var settle "$settle" -var L "$length" -var xb "$xb" \
+  -var ends "$ends" -echo none -log log.setup \
   | grep -E --line-buffered "inserted [0-9]+ particle|ERROR|WARNING: fix"
 # the bed surface from the settled clumps: the mean top of the highest clump per 60 mm column
-read -r z_bed level ustar z0 < <($py - "$depth" "$S" <<'PY'
+read -r z_bed level ustar z0 q_log < <($py - "$depth" "$S" <<'PY'
 import csv, math, sys
 import numpy as np
 depth, slope = float(sys.argv[1]), float(sys.argv[2])
@@ -59,19 +71,44 @@ for r in rows:
 z_bed = float(np.mean(list(top.values()))) - 0.25 * d
 ustar = math.sqrt(9.81 * depth * slope)
 d84 = sorted(sizes.values())[-1]
-print("%.4f %.4f %.4f %.5f" % (z_bed, z_bed + depth, ustar, 2 * d84 / 30))
+# the unit discharge of the rough log law (Keulegan 1938, ks = 2 D84): the open flume's default
+q = ustar * depth * (6.25 + 5.75 * math.log10(depth / (2 * d84)))
+print("%.4f %.4f %.4f %.5f %.5f" % (z_bed, z_bed + depth, ustar, 2 * d84 / 30, q))
 PY
 )
 echo "channel: bed surface at z = $z_bed m, water surface at $level m, slope $S, log-law start" \
      "u* $ustar m/s, z0 $z0 m"
+open_vars=()
+if [[ "$setup" == open ]]; then
+  width=$(grep -m1 -oE "^variable +W index [0-9.e+-]+" in.channel.setup | awk '{print $4}')
+  Q=${Q:-$(awk -v q="$q_log" -v w="$width" 'BEGIN {printf "%.5f", q * w}')}
+  # the downstream sill: a plane at x = L from the floor up to the bed surface (two triangles)
+  $py - "$length" "$width" "$z_bed" > sill.stl <<'PY'
+import sys
+x, w, z = (float(v) for v in sys.argv[1:4])
+print("solid sill")
+for tri in (((x, 0, 0), (x, w, 0), (x, w, z)), ((x, 0, 0), (x, w, z), (x, 0, z))):
+    print(" facet normal -1 0 0\n  outer loop")
+    for p in tri:
+        print("   vertex %.6f %.6f %.6f" % p)
+    print("  endloop\n endfacet")
+print("endsolid sill")
+PY
+  open_vars=(-var z_bed "$z_bed" -var feed "$feed"
+             -var fluidbc "boundary xlo inflow discharge $Q depth $level bottom $z_bed boundary xhi outflow")
+  echo "channel: open flume: inflow $Q m^3/s above the bed, outflow over a sill at z = $z_bed m," \
+       "feed $feed kg/s"
+fi
 echo "channel: $T s of coupled flow at $np rank(s), cells of $dx m, LES $les, every $every"
 mpirun -np "$np" "$movbed" -in in.channel -var T "$T" -var S "$S" -var dx "$dx" \
-  -var les "$les" -var every "$every" \
+  -var les "$les" -var every "$every" -var setup "$setup" "${open_vars[@]}" \
   -var level "$level" -var flow "initial_flow log $ustar $z0 $z_bed" -echo none -log log.flow \
   | grep -E --line-buffered "^fluid step|^fix movbed|ERROR|WARNING"
 wall=$(( $(date +%s) - start ))
 dt=$(grep -m1 -oE "^variable +dt index [0-9.e+-]+" materials.in | awk '{print $4}')
-$py "$root/tools/channel_post.py" . --slope "$S" --dt "$dt" \
+post_open=()
+[[ "$setup" == open ]] && post_open=(--open)
+$py "$root/tools/channel_post.py" . --slope "$S" --dt "$dt" "${post_open[@]}" \
   --title "movbed channel: S = $S, cells of $dx m, $np rank(s)"
 echo "channel: $wall s of wall time for $T s of flow and the set-up ($(awk -v w="$wall" -v t="$T" \
   'BEGIN {printf "%.0f", w / t}') s per simulated second); plots in $out"

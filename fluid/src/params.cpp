@@ -67,6 +67,8 @@ void Params::check() const {
     const BoundaryFace& b = boundary[face];
     const std::string key = std::string("boundary ") + face_name(face);
     require(b.depth >= 0, key, "inflow depth must be >= 0 m", b.depth);
+    require(b.bottom >= 0 && (b.bottom < b.depth || b.bottom == 0), key,
+            "inflow bottom must be >= 0 m and below the inflow depth", b.bottom);
     require(b.discharge >= 0, key, "discharge must be >= 0 m^3/s", b.discharge);
     require(std::isfinite(b.inflow_velocity), key, "inflow velocity must be finite",
             b.inflow_velocity);

@@ -430,7 +430,7 @@ movbed_couple_error(interval 1 yes "cells 10 10 10 every 5000 mu_water 1 couple 
   "the coupling interval every x timestep = 0.5 s exceeds the Stokes relaxation time of the smallest particle, 0.0555556 s")
 # the interval follows the fluid's stable step (one fluid step per interval) ...
 movbed_couple_error(interval_follows 1 yes "cells 10 10 10 every 20 dt_max 0.0005 couple s"
-  "fix movbed/fluid: coupling interval 5 DEM steps .0.0005 s, every 20 at most. from step 0: the fluid's stable step is 0.0005 s" 0)
+  "fix movbed/fluid: coupling interval 5 DEM steps .0.0005 s, 4 per 'every 20'. from step 0: the fluid's stable step is 0.0005 s" 0)
 # ... down to one DEM step; below that the run warns
 movbed_couple_error(substeps 1 yes "cells 10 10 10 every 20 dt_max 0.00004 couple s"
   "WARNING: fix movbed/fluid: the fluid needed 3 steps .stable step 4e-05 s. for the coupling interval of 0.0001 s .1 DEM steps.: the particles stay frozen over several fluid steps.*lower the timestep to 4e-05 s or less" 0)

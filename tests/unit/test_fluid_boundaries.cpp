@@ -3,7 +3,8 @@
 //   (single phase): after 20 steps the volume flux through every x-plane equals U times the inlet
 //   area, and |div u| h / U < 1e-9 in every cell, the boundary cells included;
 // - inflow by discharge Q and depth h (two phases, open top): the inlet face carries exactly Q,
-//   the inlet ghost cells hold water below h and air above;
+//   the inlet ghost cells hold water below h and air above; with a bottom b the water enters
+//   between b and h only (zero normal velocity below b, where the ghosts still hold water);
 // - Smagorinsky on u = gamma z: nu_t = (C_s Delta)^2 gamma, and with van Driest damping
 //   nu_t (1 - exp(-y+/A+))^2, y+ = y sqrt(nu gamma) / nu.
 #include <gtest/gtest.h>
@@ -91,6 +92,34 @@ TEST(FluidBoundaries, InflowByDischargeAndDepth) {
   EXPECT_DOUBLE_EQ(s.state().f(-1, 0, 0), 1.0);
   EXPECT_DOUBLE_EQ(s.state().f(-1, 0, 2), 0.5);
   EXPECT_DOUBLE_EQ(s.state().f(-1, 0, 5), 0.0);
+}
+
+TEST(FluidBoundaries, InflowAboveABottom) {
+  const Grid grid = Grid::on_box({0, 0, 0}, {0.4, 0.1, 0.2}, {16, 2, 8});
+  Params p;
+  p.boundary[face_id(0, 0)].kind = BoundaryKind::inflow;
+  p.boundary[face_id(0, 0)].discharge = 0.002;  // m^3/s
+  p.boundary[face_id(0, 0)].depth = 0.1125;     // 4.5 cells of 0.025 m
+  p.boundary[face_id(0, 0)].bottom = 0.0375;    // 1.5 cells: 3 cells of open face
+  p.boundary[face_id(0, 1)].kind = BoundaryKind::outflow;
+  p.boundary[face_id(2, 1)].kind = BoundaryKind::atmosphere;
+  Solver s(MPI_COMM_WORLD, grid, Decomposition::even(grid, {ranks(), 1, 1}), p);
+  s.initialise();
+  s.step(1e-3);
+  const BlockGeometry& g = s.geometry();
+  if (!g.physical[0][0]) return;  // the inlet lies on the first rank
+  double q = 0;
+  const double area = grid.spacing[1] * grid.spacing[2];
+  for (int k = 0; k < g.n[2]; ++k)
+    for (int j = 0; j < g.n[1]; ++j) q += s.state().u[0](0, j, k) * area;
+  EXPECT_NEAR(q, 0.002, 1e-12);
+  const double speed = 0.002 / (0.1 * 0.075);
+  EXPECT_DOUBLE_EQ(s.state().u[0](0, 0, 0), 0.0);            // below the bottom
+  EXPECT_NEAR(s.state().u[0](0, 0, 1), 0.5 * speed, 1e-12);  // half open
+  EXPECT_NEAR(s.state().u[0](0, 1, 2), speed, 1e-12);
+  EXPECT_NEAR(s.state().u[0](0, 0, 4), 0.5 * speed, 1e-12);  // half wet
+  EXPECT_DOUBLE_EQ(s.state().f(-1, 0, 0), 1.0);              // water stands below the bottom
+  EXPECT_DOUBLE_EQ(s.state().f(-1, 0, 4), 0.5);
 }
 
 TEST(FluidSgs, SmagorinskyInSimpleShear) {

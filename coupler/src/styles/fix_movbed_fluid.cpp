@@ -265,7 +265,7 @@ void FixMovbedFluid::start() {
   water_volume_0_ = water_volume_ = solver_->water_volume();
   wall_start_ = std::chrono::steady_clock::now();
   if (last_advance_step_ < 0) last_advance_step_ = update->ntimestep;  // else from the restart
-  if (coupled()) choose_interval();
+  if (next_advance_step_ <= update->ntimestep) choose_interval();
   const fluid::Grid& g = solver_->geometry().grid;
   if (comm->me == 0) {
     char line[512];
@@ -282,7 +282,7 @@ void FixMovbedFluid::start() {
 }
 
 void FixMovbedFluid::end_of_step() {
-  if (update->ntimestep % interval_steps_ != 0) return;
+  if (update->ntimestep < next_advance_step_) return;
   advance_interval();
   const bigint step = update->ntimestep;
   if (settings_.output_every > 0 && step % settings_.output_every == 0) write_output();
@@ -325,42 +325,45 @@ void FixMovbedFluid::advance_interval() {
     fail(e.what() + (coupled() ? covering_particle(e.what()) : std::string()));
   }
   water_volume_ = s.water_volume();
+  const int used = interval_steps_;
+  const double dt_stable = choose_interval();
   if (coupled()) {
     store_forces(interval, true);
-    const int used = interval_steps_;
-    const double dt_stable = choose_interval();
     if (steps > 1) warn_substeps(steps, used, dt_stable);
   }
 }
 
-// One fluid step per coupling interval: the next interval is the largest divisor of every
-// (so that output steps, multiples of every, still end an interval) that the fluid's next
-// stable step spans; it lengthens again only with 10 % to spare, so that a step hovering at a
-// limit does not switch back and forth. Below one DEM step, warn_substeps tells.
+// The next advance: at the next multiple of every (the end of the block); coupled, the rest of
+// the block is split into as few nearly equal intervals as the fluid's next stable step spans,
+// so that one fluid step spans each (the particles are frozen for the fluid within an
+// interval). Below one DEM step, warn_substeps tells.
 double FixMovbedFluid::choose_interval() {
-  const double dt_fluid = solver_->next_stable_dt();
-  int d = 1;
-  for (int k = every_max_; k >= 1; --k) {
-    if (every_max_ % k != 0) continue;
-    const double span = k * update->dt;
-    if (span <= dt_fluid * (1 + 1e-9) && (k <= interval_steps_ || span <= dt_fluid / 1.1)) {
-      d = k;
-      break;
-    }
+  const long long now = update->ntimestep;
+  const long long block_end = (now / every_max_ + 1) * every_max_;
+  const long long rest = block_end - now;
+  if (!coupled()) {
+    next_advance_step_ = block_end;
+    interval_steps_ = static_cast<int>(rest);
+    return 0.0;
   }
-  if (d < every_max_) ++shortened_;
-  if (d == interval_steps_) return dt_fluid;
-  if (comm->me == 0 && changes_printed_ < 10) {
+  const double dt_fluid = solver_->next_stable_dt();
+  const long long fits = std::max(1LL, static_cast<long long>(dt_fluid / update->dt * (1 + 1e-9)));
+  const long long count = (rest + fits - 1) / fits;  // intervals left in this block
+  interval_steps_ = static_cast<int>((rest + count - 1) / count);
+  next_advance_step_ = now + interval_steps_;
+  if (interval_steps_ < every_max_) ++shortened_;
+  if (rest < every_max_) return dt_fluid;  // within a block: report changes at block starts
+  if (count != block_intervals_ && comm->me == 0 && changes_printed_ < 10) {
     char line[320];
     std::snprintf(line, sizeof line,
-                  "fix movbed/fluid: coupling interval %d DEM steps (%.3g s, every %d at most) "
-                  "from step %lld: the fluid's stable step is %.3g s%s\n",
-                  d, d * update->dt, every_max_, static_cast<long long>(update->ntimestep),
-                  dt_fluid, ++changes_printed_ == 10 ? " (further changes not printed)" : "");
+                  "fix movbed/fluid: coupling interval %d DEM steps (%.3g s, %lld per 'every "
+                  "%d') from step %lld: the fluid's stable step is %.3g s%s\n",
+                  interval_steps_, interval_steps_ * update->dt, count, every_max_, now, dt_fluid,
+                  ++changes_printed_ == 10 ? " (further changes not printed)" : "");
     if (screen) std::fputs(line, screen);
     if (logfile) std::fputs(line, logfile);
   }
-  interval_steps_ = d;
+  block_intervals_ = static_cast<int>(count);
   return dt_fluid;
 }
 

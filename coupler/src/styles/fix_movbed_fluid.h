@@ -117,14 +117,15 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   double time_timed_ = 0;                              // fluid time advanced while timed
   std::chrono::steady_clock::time_point run_start_{};  // this run's set-up (the whole loop's ETA)
   long long run_first_step_ = 0;
-  // The coupling interval: at most every_max_ DEM steps (keyword every), shortened to a divisor
-  // of it while the fluid's stable step is shorter (coupled runs: one fluid step per interval).
-  // (LIGGGHTS caches a fix's nevery for end_of_step at init, so the fix asks to be called every
-  // step, nevery 1, and keeps its own schedule.)
-  int every_max_ = 1, interval_steps_ = 1;
-  long long last_advance_step_ = -1;  // DEM step the fluid was last advanced to
-  long long shortened_ = 0;           // intervals shorter than every_max_
-  int changes_printed_ = 0;
+  // The coupling schedule: the fluid advances at every multiple of every_max_ (keyword every);
+  // coupled, each such block is split into as few equal intervals as the fluid's stable step
+  // allows (one fluid step per interval). (LIGGGHTS caches a fix's nevery for end_of_step at
+  // init, so the fix asks to be called every step, nevery 1, and keeps its own schedule.)
+  int every_max_ = 1, interval_steps_ = 1;  // interval_steps_: the current interval
+  long long last_advance_step_ = -1;        // DEM step the fluid was last advanced to
+  long long next_advance_step_ = -1;        // and will be next
+  long long shortened_ = 0;                 // intervals shorter than every_max_
+  int block_intervals_ = 1, changes_printed_ = 0;
 
   Integrator integrator_ = Integrator::none;
   LAMMPS_NS::Fix* particles_ = nullptr;  // the coupled integrator fix

@@ -68,6 +68,14 @@ void parse_boundary(Reader& r, FluidFixSettings& s) {
     if (r.peek("depth")) {
       r.word();
       b.depth = r.number(key + " inflow depth");
+      if (r.peek("bottom")) {
+        r.word();
+        b.bottom = r.number(key + " inflow bottom");
+        if (!(b.bottom >= 0 && b.bottom < b.depth))
+          throw std::invalid_argument("keyword '" + key + " inflow bottom' must be in [0, " +
+                                      std::to_string(b.depth) + ") m (below the depth), got " +
+                                      std::to_string(b.bottom));
+      }
     }
     if (b.discharge > 0 && b.depth <= 0)
       throw std::invalid_argument("keyword '" + key +

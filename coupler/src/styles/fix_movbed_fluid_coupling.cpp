@@ -375,14 +375,14 @@ int FixMovbedFluid::maxsize_restart() {
   return kColumns + 1;
 }
 
-// Global record: the per-atom forces are those of the interval that follows, whose length
-// (DEM steps) comes third, and the DEM step of the last fluid advance fourth (the fluid's own
-// restart file is written there; LIGGGHTS' may come later). Version 2 (list[0]); version 1,
-// without them, still reads.
+// Global record: the per-atom forces are those of the interval that follows, whose end (the
+// DEM step of the next fluid advance) comes third, and the DEM step of the last fluid advance
+// fourth (the fluid's own restart file is written there; LIGGGHTS' may come later). Version 2
+// (list[0]); version 1, without them, still reads.
 void FixMovbedFluid::write_restart(FILE* fp) {
   if (!coupled() || comm->me != 0) return;
   const double list[4] = {2.0, static_cast<double>(update->ntimestep),
-                          static_cast<double>(interval_steps_),
+                          static_cast<double>(next_advance_step_),
                           static_cast<double>(last_advance_step_)};
   const int size = sizeof list;
   std::fwrite(&size, sizeof(int), 1, fp);
@@ -393,9 +393,10 @@ void FixMovbedFluid::restart(char* buf) {
   const double* list = reinterpret_cast<const double*>(buf);
   forces_from_restart_ = list[0] > 0.5;
   if (list[0] > 1.5) {
-    const int steps = static_cast<int>(list[2]);
-    if (steps >= 1 && every_max_ % steps == 0) interval_steps_ = steps;  // else: a new 'every'
+    next_advance_step_ = static_cast<long long>(list[2]);
     last_advance_step_ = static_cast<long long>(list[3]);
+    // a new 'every' starts a new schedule
+    if (next_advance_step_ - last_advance_step_ > every_max_) next_advance_step_ = -1;
   }
 }
 

@@ -36,13 +36,26 @@ double inflow_wet_fraction(const BlockGeometry& g, const Params& p, int face, in
   return std::clamp((g.grid.lower[v] + b.depth - z0) / h, 0.0, 1.0);
 }
 
+double inflow_open_fraction(const BlockGeometry& g, const Params& p, int face, int i, int j,
+                            int k) {
+  const BoundaryFace& b = p.boundary[face];
+  const int v = p.vertical_axis();
+  const double wet = inflow_wet_fraction(g, p, face, i, j, k);
+  if (b.bottom <= 0 || v == face / 2) return wet;
+  const int idx[3] = {i, j, k};
+  const double h = g.grid.spacing[v];
+  const double z0 = g.grid.lower[v] + (g.block.lo[v] + idx[v]) * h;
+  return std::max(0.0, wet - std::clamp((g.grid.lower[v] + b.bottom - z0) / h, 0.0, 1.0));
+}
+
 double inflow_speed(const BlockGeometry& g, const Params& p, int face) {
   const BoundaryFace& b = p.boundary[face];
   if (b.discharge <= 0) return b.inflow_velocity;
   const int a = face / 2, v = p.vertical_axis();
   double area = 1;
   for (int t = 0; t < 3; ++t)
-    if (t != a) area *= (t == v && b.depth > 0) ? b.depth : g.grid.upper(t) - g.grid.lower[t];
+    if (t != a)
+      area *= (t == v && b.depth > 0) ? b.depth - b.bottom : g.grid.upper(t) - g.grid.lower[t];
   return b.discharge / area;
 }
 
@@ -65,7 +78,7 @@ void normal_velocity(const BlockGeometry& g, const Params& p, int a, int s, Fiel
   for_each(un, lo, hi, [&](int i, int j, int k, std::ptrdiff_t c) {
     double v = 0;
     if (b.kind == BoundaryKind::inflow)
-      v = (s == 0 ? speed : -speed) * inflow_wet_fraction(g, p, face, i, j, k);
+      v = (s == 0 ? speed : -speed) * inflow_open_fraction(g, p, face, i, j, k);
     else if (b.kind == BoundaryKind::outflow || b.kind == BoundaryKind::atmosphere)
       v = projected ? un[c] : un[c + (in - bf) * sa];
     un[c] = v;

@@ -18,9 +18,12 @@
 
 namespace movbed::fluid::bc {
 
-// Wetted fraction of the boundary cell (j, k) of face `face` for an inflow with `depth`,
-// and the inflow velocity into the domain (m/s) on the fully wetted part.
+// Wetted fraction of the boundary cell (j, k) of face `face` for an inflow with `depth` (the
+// water below depth, the bed's pores below `bottom` included), the fraction of the cell face
+// the inflow enters through (between bottom and depth), and the inflow velocity into the
+// domain (m/s) there.
 double inflow_wet_fraction(const BlockGeometry& g, const Params& p, int face, int i, int j, int k);
+double inflow_open_fraction(const BlockGeometry& g, const Params& p, int face, int i, int j, int k);
 double inflow_speed(const BlockGeometry& g, const Params& p, int face);
 
 // With `projected` (u just projected), the normal velocity on outflow and atmosphere faces is

@@ -23,6 +23,7 @@ struct BoundaryFace {
   double inflow_velocity = 0;  // m/s into the domain, uniform over the wetted part
   double discharge = 0;        // m^3/s; > 0 selects inflow by discharge Q and depth
   double depth = 0;            // m above the lower box face along gravity's axis; 0: full face
+  double bottom = 0;           // m above the lower box face: the inflow enters above it only
 };
 
 struct Phase {
