@@ -11,6 +11,9 @@
 #   step each, about 3 ms here), L (flume length, m, default 0.9), SETUP (recirculating or
 #   open), and for the open flume Q (m^3/s; default: the discharge of the rough log law,
 #   Keulegan, at DEPTH and S) and FEED (kg/s of gravel re-inserted upstream, default 0).
+#   For tests and studies: SKIP_SETUP=1 (reuse the output folder's bed.restart and
+#   post/settle_clumps.txt), FLOW_VARS (more -var pairs for in.channel, split at blanks),
+#   POST=0 (no post-processing).
 # Writes in the output folder: transport.csv, transport.png, bed.png, flow.png, summary.txt,
 # the LIGGGHTS logs (log.setup, log.flow) and post/ (clump snapshots, fluid fields).
 set -euo pipefail
@@ -47,10 +50,16 @@ rm -f post/clumps.txt post/flow_*.h5 post/flow.xdmf
 $py "$root/tools/channel_templates.py" "$grading" --out . \
   --shapes data/rod.multisphere data/disc.multisphere data/block.multisphere data/irregular.multisphere
 start=$(date +%s)
-echo "channel: packing and settling the bed (${settle} s, 1 rank)"
-"$movbed" -in in.channel.setup -var settle "$settle" -var L "$length" -var xb "$xb" \
-  -var ends "$ends" -echo none -log log.setup \
-  | grep -E --line-buffered "inserted [0-9]+ particle|ERROR|WARNING: fix"
+if [[ "${SKIP_SETUP:-0}" == 1 ]]; then
+  [[ -f bed.restart && -f post/settle_clumps.txt ]] ||
+    { echo "run.sh: SKIP_SETUP=1 needs bed.restart and post/settle_clumps.txt in $out" >&2; exit 1; }
+  echo "channel: the bed of $out/bed.restart"
+else
+  echo "channel: packing and settling the bed (${settle} s, 1 rank)"
+  "$movbed" -in in.channel.setup -var settle "$settle" -var L "$length" -var xb "$xb" \
+    -var ends "$ends" -echo none -log log.setup \
+    | grep -E --line-buffered "inserted [0-9]+ particle|ERROR|WARNING: fix"
+fi
 # the bed surface from the settled clumps: the mean top of the highest clump per 60 mm column
 read -r z_bed level ustar z0 q_log < <($py - "$depth" "$S" <<'PY'
 import csv, math, sys
@@ -101,10 +110,11 @@ PY
 fi
 echo "channel: $T s of coupled flow at $np rank(s), cells of $dx m, LES $les, every $every"
 mpirun -np "$np" "$movbed" -in in.channel -var T "$T" -var S "$S" -var dx "$dx" \
-  -var les "$les" -var every "$every" -var setup "$setup" "${open_vars[@]}" \
+  -var les "$les" -var every "$every" -var setup "$setup" "${open_vars[@]}" ${FLOW_VARS:-} \
   -var level "$level" -var flow "initial_flow log $ustar $z0 $z_bed" -echo none -log log.flow \
   | grep -E --line-buffered "^fluid step|^fix movbed|ERROR|WARNING"
 wall=$(( $(date +%s) - start ))
+[[ "${POST:-1}" == 0 ]] && exit 0
 dt=$(grep -m1 -oE "^variable +dt index [0-9.e+-]+" materials.in | awk '{print $4}')
 post_open=()
 [[ "$setup" == open ]] && post_open=(--open)

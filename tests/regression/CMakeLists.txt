@@ -356,6 +356,10 @@ foreach(kind sphere clump)
   movbed_add_test(NAME coupler.archimedes.${kind} NP 1 2 LABELS quick
     DRIVER ${_coupled} archimedes --kind ${kind} --n 8 --limit 0.01 --umax 1e-6)
 endforeach()
+# The demo's channel (cases/channel/run.sh) at 1 and 2 ranks from the same bed: equal after the
+# first two coupling intervals to the pressure tolerance (issue 12; measured 1.4e-14, 3.3e-15).
+movbed_add_test(NAME channel.ranks NP 2 LABELS quick
+  DRIVER ${_coupled} channel --agree 1e-10)
 movbed_add_test(NAME coupler.resting_bed NP 1 2 LABELS quick TIMEOUT 900
   DRIVER ${_coupled} bed --time 1 --limit 1e-3 --umax 1e-4)
 movbed_add_test(NAME coupler.shear_rotation NP 1 2 LABELS quick

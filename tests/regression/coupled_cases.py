@@ -37,14 +37,24 @@ them (issue 8). Each case prints its numbers; a failed check exits non-zero with
               the run completes, the clump's speed stays below --vmax m/s, the water volume
               keeps its budget to --limit, and with --np 2 the clump's path equals the 1-rank
               run's within --agree (relative).
+  channel     the demo's channel (cases/channel/run.sh: the bed of 1,100 clumps, here settled
+              for only 0.05 s so that it still moves, flooded, Smagorinsky LES, THINC) for its
+              first two coupling intervals (every 40: the bed ends at step 667, the fluid
+              advances at steps 680 and 720, compared there) at 1 rank and, from the same
+              bed, at 2: the clumps' velocities and the fluid's velocity field agree within
+              --agree relative to the largest speed (the pressure tolerance, 1e-10 relative
+              residual, is what the rank counts may differ by).
 """
 import argparse
+import glob
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 
+import h5py
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -282,10 +292,48 @@ def hard(args):
                    % (args.variant, args.np, diff / scale, args.agree, len(steps)))
 
 
+def channel(args):
+    runner = os.path.join(ROOT, "cases", "channel", "run.sh")
+    env = dict(os.environ, MOVBED=args.movbed, SETTLE="0.05", T="0.006", EVERY="40", POST="0",
+               FLOW_VARS="-var dump_every 40 -var field_every 40")
+    folders = {}
+    for np_ in (1, 2):
+        folder = os.path.join(args.work, "channel_np%d" % np_)
+        os.makedirs(os.path.join(folder, "post"), exist_ok=True)
+        if np_ == 2:  # the same bed
+            for name in ("bed.restart", os.path.join("post", "settle_clumps.txt")):
+                shutil.copy(os.path.join(folders[1], name), os.path.join(folder, name))
+        proc = subprocess.run([runner, folder], env=dict(env, NP=str(np_),
+                                                         SKIP_SETUP="1" if np_ == 2 else "0"),
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if proc.returncode != 0:
+            return fail_if(True, "cases/channel/run.sh at %d rank(s) failed:\n%s"
+                           % (np_, proc.stdout[-3000:]))
+        folders[np_] = folder
+    a, b = (last_snapshot(os.path.join(folders[n], "post", "clumps.txt")) for n in (1, 2))
+    if a.shape != b.shape:
+        return fail_if(True, "channel: %d clumps at 1 rank, %d at 2" % (len(a), len(b)))
+    v_a, v_b = a[:, 6:9], b[:, 6:9]
+    dv = np.abs(v_a - v_b).max() / max(np.abs(v_a).max(), 1e-30)
+    fields = [sorted(glob.glob(os.path.join(folders[n], "post", "flow_*.h5")))[-1] for n in (1, 2)]
+    with h5py.File(fields[0], "r") as fa, h5py.File(fields[1], "r") as fb:
+        if fa.attrs["step"] != fb.attrs["step"]:
+            return fail_if(True, "channel: the last fields are of steps %s and %s"
+                           % (fa.attrs["step"], fb.attrs["step"]))
+        u_a = np.stack([fa[c][...] for c in "uvw"])
+        u_b = np.stack([fb[c][...] for c in "uvw"])
+        step = int(np.asarray(fa.attrs["step"]).ravel()[0])
+    du = np.abs(u_a - u_b).max() / np.abs(u_a).max()
+    return fail_if(not (dv <= args.agree and du <= args.agree),
+                   "channel, np1 against np2 after the first two coupling intervals (fluid step "
+                   "%d, %d clumps): clump velocities differ by %.2e, the fluid velocity by %.2e "
+                   "(relative to the largest; limit %g)" % (step, len(a), dv, du, args.agree))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("case", choices=["archimedes", "bed", "settling", "shear", "momentum",
-                                     "restart", "hard"])
+                                     "restart", "hard", "channel"])
     ap.add_argument("--movbed", required=True)
     ap.add_argument("--mpiexec", default="mpiexec")
     ap.add_argument("--np", type=int, default=1)
@@ -305,7 +353,7 @@ def main():
     args = ap.parse_args()
     args.work = os.path.abspath(args.work)
     cases = {"archimedes": archimedes, "bed": bed, "settling": settling, "shear": shear,
-             "momentum": momentum, "restart": restart, "hard": hard}
+             "momentum": momentum, "restart": restart, "hard": hard, "channel": channel}
     sys.exit(1 if cases[args.case](args) else 0)
 
 
