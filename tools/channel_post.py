@@ -16,7 +16,8 @@ post/flow_<step>.h5 (fluid fields, cell centres, arrays [z][y][x]). Writes there
   flow.png        mean velocity profile over the depth with the fitted log law, and the Shields
                   number of each size against the critical range;
   summary.txt     the numbers printed: flow (depth, U, u*, U/u*, Froude), per-size transport
-                  and Shields numbers, bedload formulas.
+                  and Shields numbers, bedload formulas;
+  summary.json    the same numbers for scripts (tests, benchmarks).
 
 Crossings: a clump moving from x0 to x1 between two snapshots (less than half the box length,
 the periodic image taken nearest) crosses the section floor((x1 - xs)/L) - floor((x0 - xs)/L)
@@ -34,7 +35,8 @@ q_b the volumetric transport per unit width):
 J. Hydraul. Eng. 132, 1159-1168; Meyer-Peter, E., Mueller, R. 1948, Proc. 2nd IAHR, 39-64.)
 The flow: u* = sqrt(g h S) (steady uniform flow of depth h over the bed surface on slope S);
 Ferguson (2007) U/u* = a1 a2 (h/D84) / sqrt(a1^2 + a2^2 (h/D84)^(5/3)), a1 = 6.5, a2 = 2.5
-(J. Hydraul. Eng. 133, 1134); Keulegan (1938) U/u* = 6.25 + 5.75 log10(h/ks), ks = 2 D84.
+(J. Hydraul. Eng. 133, 1134); Keulegan (1938) U/u* = 6.25 + 5.75 log10(h/ks), ks = 2 D84; the
+log law u = (u*/kappa) ln((z - z_bed)/z0) fitted to the mean profile (kappa against 0.41).
 
 Open flume (--open): clumps that vanish between snapshots must have been last seen within one
 largest size + 0.1 m of the downstream end (else the run lost them: an error), and count as
@@ -48,6 +50,7 @@ Usage: channel_post.py RUN_FOLDER --slope S --dt DEM_STEP [--section XS] [--rho-
 import argparse
 import csv
 import glob
+import json
 import math
 import os
 import sys
@@ -154,6 +157,20 @@ def flow_profile(path, box, g, slope):
             "bed_x": bed_by_x(alpha, z, bulk)}
 
 
+def log_fit(flow):
+    """The log law u = (u*/kappa) ln((z - z_bed)/z0) fitted to the water layers between the bed
+    surface and the water surface, u* = sqrt(g h S): (kappa, z0), or None with fewer than 3."""
+    water = flow["water"] > 0.5 * (1 - flow["solid"])  # layers mostly water (not air)
+    z, u = flow["z"][water], flow["u"][water]
+    wet = (z > flow["z_bed"]) & (z < flow["z_surface"])
+    if wet.sum() < 3:
+        return None
+    slope, offset = np.polyfit(np.log(z[wet] - flow["z_bed"]), u[wet], 1)
+    if not slope > 0:
+        return None
+    return flow["ustar"] / slope, math.exp(-offset / slope)
+
+
 def bed_by_x(alpha, z, bulk):
     column = alpha.mean(axis=1)  # [z][x]
     return np.array([half_crossing(column[:, i], z, 0.5 * bulk) for i in range(column.shape[1])])
@@ -200,8 +217,10 @@ def read_thermo(path):
 
 
 def open_flume_lines(run, args, classes, removed, fed, n_removed, n_fed, t, n_first, n_last,
-                     width):
-    """The open flume's gravel and water accounts, and the checks on them."""
+                     width, record):
+    """The open flume's gravel and water accounts, and the checks on them (also into record)."""
+    record.update({"clumps_first": n_first, "clumps_fed": n_fed, "clumps_left": n_removed,
+                   "accounted": n_first + n_fed - n_removed == n_last})
     lines = ["open flume: %d clumps at the start, %d fed, %d left downstream, %d now (%s)"
              % (n_first, n_fed, n_removed, n_last,
                 "every clump accounted for" if n_first + n_fed - n_removed == n_last
@@ -212,6 +231,7 @@ def open_flume_lines(run, args, classes, removed, fed, n_removed, n_fed, t, n_fi
         lines.append("fix multisphere/pgs deleted %d clumps (lost delete), the snapshots saw %d "
                      "leave (the last ones may have left after the last snapshot)"
                      % (deleted[-1], n_removed))
+        record["clumps_deleted"] = int(deleted[-1])
     span = max(t[-1] - t[0], 1e-12)
     lines.append("| size (mm) | left downstream (kg/s/m) | fed (kg/s/m) |")
     lines.append("|---|---|---|")
@@ -229,6 +249,7 @@ def open_flume_lines(run, args, classes, removed, fed, n_removed, n_fed, t, n_fi
             lines.append("water over t >= %.2f s: inflow %.5g m^3/s, outflow %.5g m^3/s, "
                          "outflow/inflow %.4f" % (time[sel][0], q_in, q_out,
                                                   q_out / q_in if q_in > 0 else float("nan")))
+            record.update({"inflow_m3_s": q_in, "outflow_m3_s": q_out})
     return lines
 
 
@@ -274,8 +295,8 @@ def main():
             if int(a[r, 0]) in ib:
                 continue
             if a[r, 3] < box[0][1] - margin:
-                sys.exit("channel_post.py: clump %d vanished between steps %d and %d at x = %.3f m, "
-                         "away from the outlet (x = %.3f m): lost, not removed"
+                sys.exit("channel_post.py: clump %d vanished between steps %d and %d at x = "
+                         "%.3f m, away from the outlet (x = %.3f m): lost, not removed"
                          % (a[r, 0], steps[k - 1], steps[k], a[r, 3], box[0][1]))
             removed[classes.index(sizes[int(a[r, 1])])] += a[r, 2]
             n_removed += 1
@@ -322,12 +343,16 @@ def main():
         rel = flow["depth"] / d84
         ferguson = 6.5 * 2.5 * rel / math.sqrt(6.5 ** 2 + 2.5 ** 2 * rel ** (5.0 / 3.0))
         keulegan = 6.25 + 5.75 * math.log10(flow["depth"] / (2 * d84))
+        fit = log_fit(flow)
         lines += ["flow at t = %.2f s: bed surface z = %.4f m, water surface z = %.4f m, depth h = "
                   "%.4f m, q = %.4g m^2/s, U = %.3f m/s, u* = sqrt(g h S) = %.4f m/s, tau_b = %.2f "
                   "Pa, U/u* = %.2f (Ferguson 2007: %.2f, Keulegan ks = 2 D84: %.2f), Froude %.2f"
                   % (flow["time"], flow["z_bed"], flow["z_surface"], flow["depth"], flow["q"],
                      flow["U"], flow["ustar"], tau, flow["U"] / flow["ustar"], ferguson, keulegan,
                      flow["U"] / math.sqrt(args.g * flow["depth"]))]
+        if fit:
+            lines.append("log law fitted to the profile above the bed (u* = sqrt(g h S)): kappa = "
+                         "%.3f (von Karman 0.41), z0 = %.2g m" % fit)
         sizes_m = [s / 1000.0 for s in classes]
         wc = wilcock_crowe(tau, sizes_m, fractions, args.rho_w, big_r, args.g)
         d50 = np.interp(0.5, np.cumsum(fractions), np.array(classes)) / 1000.0
@@ -353,13 +378,27 @@ def main():
         lines.append("mixture at the surface D50 = %.0f mm: Meyer-Peter & Mueller %.4g kg/s/m, Wong "
                      "& Parker %.4g kg/s/m; measured %.4g kg/s/m (mean over t >= %.2f s)"
                      % (d50 * 1000, mpm, wp, total, t0))
+    record = {"sizes_mm": classes, "transport_kg_s_m": [float(v) for v in mean_rate],
+              "transport_total_kg_s_m": float(total), "from_s": float(t0),
+              "clumps": len(snaps[steps[-1]]), "duration_s": float(t[-1])}
+    if flow:
+        record.update({"depth_m": flow["depth"], "U_m_s": flow["U"], "ustar_m_s": flow["ustar"],
+                       "U_over_ustar": flow["U"] / flow["ustar"], "ferguson": ferguson,
+                       "keulegan": keulegan, "tau_b_Pa": tau, "mpm_kg_s_m": mpm,
+                       "wong_parker_kg_s_m": wp, "wilcock_crowe_kg_s_m": [float(v) * args.rho_s
+                                                                          for v in wc],
+                       "surface_fractions": [float(v) for v in fractions],
+                       "kappa_fit": fit[0] if fit else None})
     if args.open:
         lines += [""] + open_flume_lines(run, args, classes, removed, fed, n_removed, n_fed, t,
-                                         len(snaps[steps[0]]), len(snaps[steps[-1]]), width)
+                                         len(snaps[steps[0]]), len(snaps[steps[-1]]), width,
+                                         record)
     text = "\n".join(lines)
     print(text)
     with open(os.path.join(run, "summary.txt"), "w") as f:
         f.write(text + "\n")
+    with open(os.path.join(run, "summary.json"), "w") as f:
+        json.dump(record, f, indent=1)
     plot(run, args, t, t_mid, rates, classes, (h0, g0, h1, g1), box, flow)
 
 
@@ -436,6 +475,11 @@ def plot(run, args, t, t_mid, rates, classes, surface, box, flow):
         zf = np.linspace(max(z0, 1e-4), flow["depth"], 50)
         ax[0].plot(flow["ustar"] / KAPPA * np.log(zf / z0), zf + flow["z_bed"], "r-",
                    label="log law, u* = sqrt(ghS), z0 = %.2g m" % z0)
+        fit = log_fit(flow)
+        if fit:
+            zf = np.linspace(max(fit[1], 1e-4), flow["depth"], 50)
+            ax[0].plot(flow["ustar"] / fit[0] * np.log(zf / fit[1]), zf + flow["z_bed"], "m--",
+                       label="log law fitted: kappa = %.2f, z0 = %.2g m" % fit)
     ax[0].set_xlabel("u (m/s)")
     ax[0].set_ylabel("z (m)")
     ax[0].set_title("velocity profile, t = %.2f s" % flow["time"])

@@ -8,7 +8,8 @@ size D, as cases/packing/data/*.multisphere), the shapes sharing their size's ma
   templates.in   fix particletemplate/multisphere per size and shape (clump type 1, 2, ...), and
                  fix particledistribution/discrete 'pdd' with their mass fractions, for
                  fix insert/pack ... distributiontemplate pdd;
-  classes.csv    type,size_mm,shape,nspheres,r_min_m (what the post-processing reads).
+  classes.csv    type,size_mm,shape,nspheres,r_min_m,r_max_m (what the post-processing and
+                 cases/channel/run.sh read: sizes, and the smallest and largest sphere radius).
 
 Usage: channel_templates.py GRADING --shapes a.multisphere b.multisphere ... --out DIR
        [--density 2650] [--path-prefix data/]
@@ -94,10 +95,11 @@ def main():
     with open(os.path.join(args.out, "templates.in"), "w") as f:
         f.write("\n".join(lines) + "\n")
     with open(os.path.join(args.out, "classes.csv"), "w") as f:
-        f.write("type,size_mm,shape,nspheres,r_min_m\n")
+        f.write("type,size_mm,shape,nspheres,r_min_m,r_max_m\n")
         for k, (size, _, name, spheres) in enumerate(templates, 1):
-            f.write("%d,%g,%s,%d,%.6g\n" % (k, size, name, len(spheres),
-                                           min(s[3] for s in spheres) * size / 1000.0))
+            f.write("%d,%g,%s,%d,%.6g,%.6g\n" % (k, size, name, len(spheres),
+                                                min(s[3] for s in spheres) * size / 1000.0,
+                                                max(s[3] for s in spheres) * size / 1000.0))
     print("channel_templates.py: %d templates (%s mm x %s) in %s"
           % (len(templates), "/".join("%g" % s for s, _ in grading),
              "/".join(n for n, _ in shapes), args.out))

@@ -11,6 +11,10 @@
 #   step each, about 3 ms here), L (flume length, m, default 0.9), SETUP (recirculating or
 #   open), and for the open flume Q (m^3/s; default: the discharge of the rough log law,
 #   Keulegan, at DEPTH and S) and FEED (kg/s of gravel re-inserted upstream, default 0).
+#   Geometry of the bed: W (width, m, 0.36), H (box height, m, 0.24), BED (bed thickness, m,
+#   0.06), POUR (top of the pour region, m, default H - 0.01), SEED (the insertion's prime).
+#   MATERIALS (the contact properties and DEM step, default cases/channel/materials.in).
+#   LAUNCH (the MPI launcher and its rank option, default "mpirun -np NP"; "srun" on Slurm).
 #   For tests and studies: SKIP_SETUP=1 (reuse the output folder's bed.restart and
 #   post/settle_clumps.txt), FLOW_VARS (more -var pairs for in.channel, split at blanks),
 #   POST=0 (no post-processing).
@@ -43,7 +47,8 @@ every=${EVERY:-400}
 if [[ $(id -u) -eq 0 ]]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
 py=/usr/bin/python3
 mkdir -p "$out/post" "$out/data"
-cp "$here"/in.channel* "$here"/channel_*.in "$here"/materials.in "$root"/cases/packing/pair_*.in "$out/"
+cp "$here"/in.channel* "$here"/channel_*.in "$root"/cases/packing/pair_*.in "$out/"
+cp "${MATERIALS:-$here/materials.in}" "$out/materials.in"
 cp "$root"/cases/packing/data/*.multisphere "$out/data/"
 cd "$out"
 rm -f post/clumps.txt post/flow_*.h5 post/flow.xdmf
@@ -56,16 +61,23 @@ if [[ "${SKIP_SETUP:-0}" == 1 ]]; then
   echo "channel: the bed of $out/bed.restart"
 else
   echo "channel: packing and settling the bed (${settle} s, 1 rank)"
-  "$movbed" -in in.channel.setup -var settle "$settle" -var L "$length" -var xb "$xb" \
-    -var ends "$ends" -echo none -log log.setup \
+  setup_vars=(-var settle "$settle" -var L "$length" -var xb "$xb" -var ends "$ends")
+  [[ -n "${W:-}" ]] && setup_vars+=(-var W "$W")
+  [[ -n "${H:-}" ]] && setup_vars+=(-var H "$H")
+  [[ -n "${BED:-}" ]] && setup_vars+=(-var bed "$BED")
+  [[ -n "${POUR:-}" ]] && setup_vars+=(-var pour_top "$POUR")
+  [[ -n "${SEED:-}" ]] && setup_vars+=(-var seed "$SEED")
+  "$movbed" -in in.channel.setup "${setup_vars[@]}" -echo none -log log.setup \
     | grep -E --line-buffered "inserted [0-9]+ particle|ERROR|WARNING: fix"
 fi
 # the bed surface from the settled clumps: the mean top of the highest clump per 60 mm column
-read -r z_bed level ustar z0 q_log < <($py - "$depth" "$S" <<'PY'
+read -r z_bed level ustar z0 q_log r_max < <($py - "$depth" "$S" <<'PY'
 import csv, math, sys
 import numpy as np
 depth, slope = float(sys.argv[1]), float(sys.argv[2])
-sizes = {int(r["type"]): float(r["size_mm"]) / 1000 for r in csv.DictReader(open("classes.csv"))}
+classes = list(csv.DictReader(open("classes.csv")))
+sizes = {int(r["type"]): float(r["size_mm"]) / 1000 for r in classes}
+r_max = max(float(r["r_max_m"]) for r in classes)
 lines = open("post/settle_clumps.txt").read().split("\n")
 n = int(lines[3])
 rows = np.array([l.split() for l in lines[9:9 + n]], dtype=float)
@@ -82,14 +94,14 @@ ustar = math.sqrt(9.81 * depth * slope)
 d84 = sorted(sizes.values())[-1]
 # the unit discharge of the rough log law (Keulegan 1938, ks = 2 D84): the open flume's default
 q = ustar * depth * (6.25 + 5.75 * math.log10(depth / (2 * d84)))
-print("%.4f %.4f %.4f %.5f %.5f" % (z_bed, z_bed + depth, ustar, 2 * d84 / 30, q))
+print("%.4f %.4f %.4f %.5f %.5f %.5f" % (z_bed, z_bed + depth, ustar, 2 * d84 / 30, q, r_max))
 PY
 )
 echo "channel: bed surface at z = $z_bed m, water surface at $level m, slope $S, log-law start" \
      "u* $ustar m/s, z0 $z0 m"
 open_vars=()
 if [[ "$setup" == open ]]; then
-  width=$(grep -m1 -oE "^variable +W index [0-9.e+-]+" in.channel.setup | awk '{print $4}')
+  width=${W:-$(grep -m1 -oE "^variable +W index [0-9.e+-]+" in.channel.setup | awk '{print $4}')}
   Q=${Q:-$(awk -v q="$q_log" -v w="$width" 'BEGIN {printf "%.5f", q * w}')}
   # the downstream sill: a plane at x = L from the floor up to the bed surface (two triangles)
   $py - "$length" "$width" "$z_bed" > sill.stl <<'PY'
@@ -109,8 +121,9 @@ PY
        "feed $feed kg/s"
 fi
 echo "channel: $T s of coupled flow at $np rank(s), cells of $dx m, LES $les, every $every"
-mpirun -np "$np" "$movbed" -in in.channel -var T "$T" -var S "$S" -var dx "$dx" \
-  -var les "$les" -var every "$every" -var setup "$setup" "${open_vars[@]}" ${FLOW_VARS:-} \
+${LAUNCH:-mpirun -np $np} "$movbed" -in in.channel -var T "$T" -var S "$S" -var dx "$dx" \
+  -var les "$les" -var every "$every" -var setup "$setup" -var rmax "$r_max" "${open_vars[@]}" \
+  ${FLOW_VARS:-} \
   -var level "$level" -var flow "initial_flow log $ustar $z0 $z_bed" -echo none -log log.flow \
   | grep -E --line-buffered "^fluid step|^fix movbed|ERROR|WARNING"
 wall=$(( $(date +%s) - start ))

@@ -49,17 +49,23 @@ SHAPE_VOLUME = {"rod": 0.1133, "disc": 0.1799, "block": 0.3058, "irregular": 0.1
 SHAPE_SPHERES = {"rod": 5, "disc": 7, "block": 9, "irregular": 12}
 
 
+def dem_step():
+    """The DEM step of cases/seed_channel/materials.in (s)."""
+    m = re.search(r"^variable\s+dt\s+index\s+([0-9.e+-]+)", open(os.path.join(HERE, "materials.in"))
+                  .read(), re.M)
+    return float(m.group(1))
+
+
 def run_case(args, ranks, folder, skip_setup, bed_from=None):
     os.makedirs(os.path.join(folder, "post"), exist_ok=True)
     if bed_from:
         for name in ("bed.restart", os.path.join("post", "settle_clumps.txt")):
             shutil.copy(os.path.join(bed_from, name), os.path.join(folder, name))
-    dt = 7.5e-5  # cases/channel/materials.in
+    dt = dem_step()
     env = dict(os.environ, MOVBED=args.movbed, NP=str(ranks), SETTLE=str(args.settle),
                EVERY=str(args.every), T="%.6g" % (args.blocks * args.every * dt), POST="0",
                SKIP_SETUP="1" if skip_setup else "0",
-               FLOW_VARS="-var field_every %d -var dump_every %d"
-               % (10 ** 8 * args.every, args.every))
+               FLOW_VARS="-var field_every 0 -var dump_every %d" % args.every)
     print("project_cost.py: %s at %d rank(s) -> %s" % (
         "the flow" if skip_setup else "set-up and flow", ranks, folder), flush=True)
     proc = subprocess.run([os.path.join(HERE, "run.sh"), folder], env=env)
@@ -154,7 +160,7 @@ def main():
         runs[ranks] = run_case(args, ranks, folder, skip, bed_from=first if k > 0 else None)
     base = runs[args.ranks[0]]
     p0 = base["ranks"]
-    dt_dem = 7.5e-5
+    dt_dem = dem_step()
     dt_fluid = base["steps"] * dt_dem / max(base["fluid_steps"], 1)
     cells, spheres = base["cells"], base["spheres"]
     c_f = base["fluid_wall"] * p0 / (base["fluid_steps"] * cells)

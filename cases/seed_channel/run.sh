@@ -15,5 +15,6 @@ out=${1:-$root/build/cases/seed_channel}
 export GRADING=${GRADING:-$here/grading.txt}
 export L=${L:-15.53} W=${W:-1.8} H=${H:-0.87} BED=${BED:-0.062} DX=${DX:-0.01}
 export SETUP=${SETUP:-open} Q=${Q:-0.5} DEPTH=${DEPTH:-0.17} S=${S:-0.06} T=${T:-400}
-export NP=${NP:-2} SETTLE=${SETTLE:-0.5} SEED=${SEED:-314606869}
+export NP=${NP:-2} SETTLE=${SETTLE:-0.5} SEED=${SEED:-314606869} POUR=${POUR:-0.2}
+export MATERIALS=${MATERIALS:-$here/materials.in}
 exec "$root/cases/channel/run.sh" "$out"

@@ -41,6 +41,9 @@ void Params::check() const {
   require(dt_min >= 0 && dt_min < dt_max, "dt_min", "must be >= 0 s and below dt_max", dt_min);
   for (double g : gravity)
     require(std::fabs(g) <= kMaxGravity, "gravity", "each component must be within +-1e6 m/s^2", g);
+  for (double g : pressure_gradient)
+    require(std::fabs(g) <= 1e9, "pressure_gradient", "each component must be within +-1e9 Pa/m",
+            g);
   require(tolerance > 0 && tolerance < 1, "tolerance", "must be in (0, 1)", tolerance);
   require(stage_tolerance > 0 && stage_tolerance < 1, "stage_tolerance", "must be in (0, 1)",
           stage_tolerance);

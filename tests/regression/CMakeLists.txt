@@ -360,6 +360,12 @@ endforeach()
 # first two coupling intervals to the pressure tolerance (issue 12; measured 1.4e-14, 3.3e-15).
 movbed_add_test(NAME channel.ranks NP 2 LABELS quick
   DRIVER ${_coupled} channel --agree 1e-10)
+# The channel's physics against bedload and flow-resistance relations (long: 20 s and 6 s of flow
+# at 2 ranks, about 12 and 5 minutes here; numbers in cases/channel/README.md).
+movbed_add_test(NAME channel.physics_recirculating NP 2 LABELS long TIMEOUT 3600
+  DRIVER ${_coupled} channel_physics --setup recirculating --time 20)
+movbed_add_test(NAME channel.physics_open NP 2 LABELS long TIMEOUT 3600
+  DRIVER ${_coupled} channel_physics --setup open --time 6)
 movbed_add_test(NAME coupler.resting_bed NP 1 2 LABELS quick TIMEOUT 900
   DRIVER ${_coupled} bed --time 1 --limit 1e-3 --umax 1e-4)
 movbed_add_test(NAME coupler.shear_rotation NP 1 2 LABELS quick

@@ -44,6 +44,16 @@ them (issue 8). Each case prints its numbers; a failed check exits non-zero with
               bed, at 2: the clumps' velocities and the fluid's velocity field agree within
               --agree relative to the largest speed (the pressure tolerance, 1e-10 relative
               residual, is what the rank counts may differ by).
+  channel_physics
+              cases/channel/run.sh as a user runs it (--setup recirculating or open, --time s
+              of flow, --np ranks), checked against the published relations the case README
+              quotes (tools/channel_post.py has the formulas and citations): the mean velocity
+              U/u* within 20 % of Ferguson (2007), and the log law fitted to the mean
+              velocity profile with a von Karman constant within 20 % of 0.41; the mixture's bedload within a factor of 2 of Meyer-Peter &
+              Mueller (1948) or Wong & Parker (2006) at the measured bed shear stress; the water
+              volume kept to 1e-10 relative (recirculating) or the outflow within 1 % of the
+              inflow over the second half (open); every clump in the box, left downstream or
+              fed (the post-processing stops on a clump lost elsewhere).
 """
 import argparse
 import glob
@@ -330,10 +340,52 @@ def channel(args):
                    "(relative to the largest; limit %g)" % (step, len(a), dv, du, args.agree))
 
 
+def channel_physics(args):
+    import json
+    folder = os.path.join(args.work, "channel_%s" % args.setup)
+    env = dict(os.environ, MOVBED=args.movbed, NP=str(args.np), T=str(args.time),
+               SETUP=args.setup)
+    proc = subprocess.run([os.path.join(ROOT, "cases", "channel", "run.sh"), folder], env=env)
+    if proc.returncode != 0:
+        return fail_if(True, "cases/channel/run.sh (%s, %g s) failed" % (args.setup, args.time))
+    r = json.load(open(os.path.join(folder, "summary.json")))
+    failed = False
+    ratio = r["U_over_ustar"]
+    failed |= fail_if(not abs(ratio / r["ferguson"] - 1) <= 0.2,
+                      "U/u* = %.2f against Ferguson (2007) %.2f (within 20 %%; the rough log law "
+                      "gives %.2f)" % (ratio, r["ferguson"], r["keulegan"]))
+    kappa = r.get("kappa_fit")
+    failed |= fail_if(not (kappa and abs(kappa / 0.41 - 1) <= 0.2),
+                      "log law fitted to the velocity profile: kappa = %s (0.41 within 20 %%)"
+                      % ("%.3f" % kappa if kappa else "no fit"))
+    total = r["transport_total_kg_s_m"]
+    best = min((abs(math.log(total / r[k])) if total > 0 and r[k] > 0 else float("inf"), k)
+               for k in ("mpm_kg_s_m", "wong_parker_kg_s_m"))
+    failed |= fail_if(not best[0] <= math.log(2), "mixture bedload %.3g kg/s/m over t >= %.1f s: "
+                      "MPM %.3g, Wong & Parker %.3g, Wilcock & Crowe %.3g (within a factor of 2 of "
+                      "MPM or W&P)" % (total, r["from_s"], r["mpm_kg_s_m"],
+                                       r["wong_parker_kg_s_m"], sum(r["wilcock_crowe_kg_s_m"])))
+    if args.setup == "open":
+        q_in, q_out = r.get("inflow_m3_s", 0), r.get("outflow_m3_s", 0)
+        failed |= fail_if(not (q_in > 0 and abs(q_out / q_in - 1) <= 0.01),
+                          "outflow %.5g m^3/s against inflow %.5g m^3/s (within 1 %%)"
+                          % (q_out, q_in))
+        failed |= fail_if(not r["accounted"], "clumps: %d at the start + %d fed - %d left = %d "
+                          "now" % (r["clumps_first"], r["clumps_fed"], r["clumps_left"],
+                                   r["clumps"]))
+    else:
+        text = open(os.path.join(folder, "log.flow")).read()
+        pattern = r"balance error [0-9.e+-]+ m\^3 \(relative ([0-9.e+-]+)\)"
+        rel = float(re.findall(pattern, text)[-1])
+        failed |= fail_if(not abs(rel) <= 1e-10, "water volume kept to %.1e relative (1e-10)"
+                          % rel)
+    return failed
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("case", choices=["archimedes", "bed", "settling", "shear", "momentum",
-                                     "restart", "hard", "channel"])
+                                     "restart", "hard", "channel", "channel_physics"])
     ap.add_argument("--movbed", required=True)
     ap.add_argument("--mpiexec", default="mpiexec")
     ap.add_argument("--np", type=int, default=1)
@@ -350,10 +402,12 @@ def main():
     ap.add_argument("--variant", choices=sorted(HARD), default="drop")
     ap.add_argument("--vmax", type=float, default=3.0)
     ap.add_argument("--agree", type=float, default=1e-6)
+    ap.add_argument("--setup", choices=["recirculating", "open"], default="recirculating")
     args = ap.parse_args()
     args.work = os.path.abspath(args.work)
     cases = {"archimedes": archimedes, "bed": bed, "settling": settling, "shear": shear,
-             "momentum": momentum, "restart": restart, "hard": hard, "channel": channel}
+             "momentum": momentum, "restart": restart, "hard": hard, "channel": channel,
+             "channel_physics": channel_physics}
     sys.exit(1 if cases[args.case](args) else 0)
 
 

@@ -5,6 +5,8 @@
 // - inflow by discharge Q and depth h (two phases, open top): the inlet face carries exactly Q,
 //   the inlet ghost cells hold water below h and air above; with a bottom b the water enters
 //   between b and h only (zero normal velocity below b, where the ghosts still hold water);
+// - a uniform pressure gradient G = rho g_x holds a fluid at rest under a gravity tilted along
+//   a periodic axis (the air of a tilted flume), which without it accelerates at g_x;
 // - Smagorinsky on u = gamma z: nu_t = (C_s Delta)^2 gamma, and with van Driest damping
 //   nu_t (1 - exp(-y+/A+))^2, y+ = y sqrt(nu gamma) / nu.
 #include <gtest/gtest.h>
@@ -120,6 +122,27 @@ TEST(FluidBoundaries, InflowAboveABottom) {
   EXPECT_NEAR(s.state().u[0](0, 0, 4), 0.5 * speed, 1e-12);  // half wet
   EXPECT_DOUBLE_EQ(s.state().f(-1, 0, 0), 1.0);              // water stands below the bottom
   EXPECT_DOUBLE_EQ(s.state().f(-1, 0, 4), 0.5);
+}
+
+double speed_after_tilted_gravity(double pressure_gradient) {
+  const Grid grid = Grid::on_box({0, 0, 0}, {0.2, 0.1, 0.1}, {8, 4, 4});
+  Params p;
+  p.vof = VofScheme::none;  // one fluid, of the air's density
+  p.water = {1.2, 1.8e-5};
+  p.gravity = {0.392, 0, -9.802};
+  p.pressure_gradient = {pressure_gradient, 0, 0};
+  p.boundary[face_id(0, 0)].kind = p.boundary[face_id(0, 1)].kind = BoundaryKind::periodic;
+  p.boundary[face_id(1, 0)].kind = p.boundary[face_id(1, 1)].kind = BoundaryKind::periodic;
+  p.tolerance = 1e-12;
+  Solver s(MPI_COMM_WORLD, grid, Decomposition::even(grid, {ranks(), 1, 1}), p);
+  s.initialise();
+  for (int n = 0; n < 10; ++n) s.step(1e-3);
+  return s.max_velocity();
+}
+
+TEST(FluidBoundaries, PressureGradientHoldsTheAirOfATiltedBox) {
+  EXPECT_NEAR(speed_after_tilted_gravity(0.0), 0.392 * 1e-2, 1e-9);  // g_x t, free
+  EXPECT_LT(speed_after_tilted_gravity(1.2 * 0.392), 1e-12);         // held by G = rho g_x
 }
 
 TEST(FluidSgs, SmagorinskyInSimpleShear) {

@@ -31,7 +31,7 @@ FixMovbedFluid::FixMovbedFluid(LAMMPS* instance, int narg, char** arg) : Fix(ins
   }
   vector_flag = 1;
   size_vector = 16;
-  global_freq = nevery;  // the output steps stay multiples of every (shortened: divisors)
+  global_freq = nevery;  // the output steps stay multiples of every (blocks end there)
   every_max_ = interval_steps_ = nevery;
   nevery = 1;
   extvector = 0;

@@ -116,6 +116,8 @@ bool parse_grid_and_physics(const std::string& key, Reader& r, FluidFixSettings&
     p.air.mu = r.number(key);
   else if (key == "gravity")
     for (double& g : p.gravity) g = r.number(key);
+  else if (key == "pressure_gradient")
+    for (double& g : p.pressure_gradient) g = r.number(key);
   else if (key == "boundary")
     parse_boundary(r, s);
   else
@@ -191,9 +193,9 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
       throw std::invalid_argument(
           "unknown keyword '" + key +
           "' (allowed: every, cells, dx, water, initial_flow, rho_water, mu_water, rho_air, "
-          "mu_air, gravity, boundary, vof, thinc_beta, les, cs, van_driest, momentum, cfl, "
-          "dt_max, dt_min, tolerance, stage_tolerance, max_iterations, preconditioner, output, "
-          "restart, read_restart, progress, couple)");
+          "mu_air, gravity, pressure_gradient, boundary, vof, thinc_beta, les, cs, van_driest, "
+          "momentum, cfl, dt_max, dt_min, tolerance, stage_tolerance, max_iterations, "
+          "preconditioner, output, restart, read_restart, progress, couple)");
   }
   for (const auto& [key, n] : {std::pair<const char*, int>{"output", s.output_every},
                                std::pair<const char*, int>{"restart", s.restart_every}})

@@ -38,8 +38,10 @@ void edge_viscosity(const BlockGeometry& g, const Field& mu_eff, Vec& edge);
 void add_viscous(const BlockGeometry& g, const Vec& u, const Field& mu_eff, const Vec& edge,
                  const Vec& beta, Vec& rhs);
 
-// rhs_a += g_a + accel_a (gravity and the coupler's external acceleration).
-void add_body_force(const BlockGeometry& g, const Real3& gravity, const Vec& accel, Vec& rhs);
+// rhs_a += g_a - beta_a G_a + accel_a (gravity, the uniform pressure gradient G over the face
+// density, and the coupler's external acceleration).
+void add_body_force(const BlockGeometry& g, const Real3& gravity, const Real3& pressure_gradient,
+                    const Vec& beta, const Vec& accel, Vec& rhs);
 
 // nu_t = (C_s Delta D)^2 |S|, |S| = sqrt(2 S:S), Delta = cube root of the cell volume over the
 // active axes, D = 1 - exp(-y+/A+) with van Driest damping (y+ from the local strain, NOTE in

@@ -97,11 +97,14 @@ void add_viscous(const BlockGeometry& g, const Vec& u, const Field& mu, const Ve
   }
 }
 
-void add_body_force(const BlockGeometry& g, const Real3& gravity, const Vec& accel, Vec& rhs) {
+void add_body_force(const BlockGeometry& g, const Real3& gravity, const Real3& pressure_gradient,
+                    const Vec& beta, const Vec& accel, Vec& rhs) {
   for (int a = 0; a < 3; ++a) {
     if (!g.active[a]) continue;
-    for_each(rhs[a], g.face_lo(a), g.face_hi(a),
-             [&](int, int, int, std::ptrdiff_t c) { rhs[a][c] += gravity[a] + accel[a][c]; });
+    const double ga = gravity[a], pa = pressure_gradient[a];
+    for_each(rhs[a], g.face_lo(a), g.face_hi(a), [&](int, int, int, std::ptrdiff_t c) {
+      rhs[a][c] += ga - beta[a][c] * pa + accel[a][c];
+    });
   }
 }
 

@@ -180,7 +180,8 @@ void Solver::momentum_rhs(std::array<Field, 3>& u, std::array<Field, 3>& rhs) {
     if (geometry_.active[a]) rhs[a].fill(0.0);
   kernels::add_advection(geometry_, params_.momentum, u, rhs);
   kernels::add_viscous(geometry_, u, work_->mu_eff, work_->mu_edge, work_->beta, rhs);
-  kernels::add_body_force(geometry_, params_.gravity, state_.accel, rhs);
+  kernels::add_body_force(geometry_, params_.gravity, params_.pressure_gradient, work_->beta,
+                          state_.accel, rhs);
 }
 
 int Solver::advect_vof(double dt, double& clipped) {

@@ -41,6 +41,10 @@ struct Params {
   Phase water{1000.0, 1.0e-3};
   Phase air{1.2, 1.8e-5};
   Real3 gravity{0.0, 0.0, -9.81};
+  // Pa/m, a uniform pressure gradient on top of the solved pressure's (the mean gradient a
+  // periodic axis cannot carry): e.g. rho_air g_x, the air's hydrostatic pressure along a
+  // tilted flume, so that the air above the water is not driven by its own weight
+  Real3 pressure_gradient{0.0, 0.0, 0.0};
   std::array<BoundaryFace, 6> boundary{};
 
   VofScheme vof = VofScheme::thinc;
