@@ -29,9 +29,9 @@ Also projected: the seed's stated lack, a mixture with fines (grains down to 10 
 D_min/4 = 2.5 mm): cells x 64, fluid steps x 4 (the Courant limit), DEM steps x 4 (the
 Rayleigh step scales with the smallest radius), the spheres counted from the grading.
 
-Usage: project_cost.py [--movbed build/bin/movbed] [--work DIR] [--ranks 1 2] [--blocks 2]
-       [--every 40] [--settle 0.3] [--skip-setup] [--cores 64 1024] [--bandwidth 5e9]
-       [--latency 5e-6] [--report FILE]
+Usage: project_cost.py [--movbed build/bin/movbed] [--work DIR] [--ranks 1 2] [--blocks 1]
+       [--every 400] [--settle 0.3] [--skip-setup] [--cores 64 1024] [--bandwidth 5e9]
+       [--latency 5e-6] [--report FILE (default docs/benchmarks/seed_channel.md)]
 """
 import argparse
 import math
@@ -142,14 +142,17 @@ def main():
     ap.add_argument("--movbed", default=os.path.join(ROOT, "build", "bin", "movbed"))
     ap.add_argument("--work", default=os.path.join(ROOT, "build", "cases", "seed_channel"))
     ap.add_argument("--ranks", type=int, nargs="+", default=[1, 2])
-    ap.add_argument("--blocks", type=int, default=2, help="blocks of 'every' DEM steps to run")
-    ap.add_argument("--every", type=int, default=40)
+    ap.add_argument("--blocks", type=int, default=1, help="blocks of 'every' DEM steps to run")
+    ap.add_argument("--every", type=int, default=400,
+                    help="DEM steps per block (split into intervals of one fluid step each)")
     ap.add_argument("--settle", type=float, default=0.3, help="s of settling for the bed")
     ap.add_argument("--skip-setup", action="store_true", help="reuse WORK/np1's bed")
     ap.add_argument("--cores", type=int, nargs="+", default=[64, 1024])
     ap.add_argument("--bandwidth", type=float, default=5e9, help="B/s per rank")
     ap.add_argument("--latency", type=float, default=5e-6, help="s per message")
-    ap.add_argument("--report", default=None, help="also write the tables to this Markdown file")
+    ap.add_argument("--report", default=os.path.join(ROOT, "docs", "benchmarks",
+                                                      "seed_channel.md"),
+                    help="also write the tables to this Markdown file")
     args = ap.parse_args()
     args.movbed = os.path.abspath(args.movbed)
     runs = {}

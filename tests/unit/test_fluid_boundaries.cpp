@@ -73,12 +73,17 @@ TEST(FluidBoundaries, InflowThroughAnOpenFace) {
   through_flow(BoundaryKind::atmosphere);
 }
 
-TEST(FluidBoundaries, InflowByDischargeAndDepth) {
+// A two-phase box with an open top and an inflow of 0.002 m^3/s by discharge below `depth`
+// (above `bottom`), after one step: on the rank that holds the inlet, the inlet face carries
+// exactly the discharge, and check(state) looks at the face and its ghosts.
+template <class Check>
+void inflow_by_discharge(double depth, double bottom, Check&& check) {
   const Grid grid = Grid::on_box({0, 0, 0}, {0.4, 0.1, 0.2}, {16, 2, 8});
   Params p;
   p.boundary[face_id(0, 0)].kind = BoundaryKind::inflow;
   p.boundary[face_id(0, 0)].discharge = 0.002;  // m^3/s
-  p.boundary[face_id(0, 0)].depth = 0.0625;     // 2.5 cells of 0.025 m
+  p.boundary[face_id(0, 0)].depth = depth;
+  p.boundary[face_id(0, 0)].bottom = bottom;
   p.boundary[face_id(0, 1)].kind = BoundaryKind::outflow;
   p.boundary[face_id(2, 1)].kind = BoundaryKind::atmosphere;
   Solver s(MPI_COMM_WORLD, grid, Decomposition::even(grid, {ranks(), 1, 1}), p);
@@ -91,37 +96,28 @@ TEST(FluidBoundaries, InflowByDischargeAndDepth) {
   for (int k = 0; k < g.n[2]; ++k)
     for (int j = 0; j < g.n[1]; ++j) q += s.state().u[0](0, j, k) * area;
   EXPECT_NEAR(q, 0.002, 1e-12);
-  EXPECT_DOUBLE_EQ(s.state().f(-1, 0, 0), 1.0);
-  EXPECT_DOUBLE_EQ(s.state().f(-1, 0, 2), 0.5);
-  EXPECT_DOUBLE_EQ(s.state().f(-1, 0, 5), 0.0);
+  check(s.state());
+}
+
+TEST(FluidBoundaries, InflowByDischargeAndDepth) {
+  inflow_by_discharge(0.0625, 0.0, [](const State& st) {  // 2.5 cells of 0.025 m
+    EXPECT_DOUBLE_EQ(st.f(-1, 0, 0), 1.0);
+    EXPECT_DOUBLE_EQ(st.f(-1, 0, 2), 0.5);
+    EXPECT_DOUBLE_EQ(st.f(-1, 0, 5), 0.0);
+  });
 }
 
 TEST(FluidBoundaries, InflowAboveABottom) {
-  const Grid grid = Grid::on_box({0, 0, 0}, {0.4, 0.1, 0.2}, {16, 2, 8});
-  Params p;
-  p.boundary[face_id(0, 0)].kind = BoundaryKind::inflow;
-  p.boundary[face_id(0, 0)].discharge = 0.002;  // m^3/s
-  p.boundary[face_id(0, 0)].depth = 0.1125;     // 4.5 cells of 0.025 m
-  p.boundary[face_id(0, 0)].bottom = 0.0375;    // 1.5 cells: 3 cells of open face
-  p.boundary[face_id(0, 1)].kind = BoundaryKind::outflow;
-  p.boundary[face_id(2, 1)].kind = BoundaryKind::atmosphere;
-  Solver s(MPI_COMM_WORLD, grid, Decomposition::even(grid, {ranks(), 1, 1}), p);
-  s.initialise();
-  s.step(1e-3);
-  const BlockGeometry& g = s.geometry();
-  if (!g.physical[0][0]) return;  // the inlet lies on the first rank
-  double q = 0;
-  const double area = grid.spacing[1] * grid.spacing[2];
-  for (int k = 0; k < g.n[2]; ++k)
-    for (int j = 0; j < g.n[1]; ++j) q += s.state().u[0](0, j, k) * area;
-  EXPECT_NEAR(q, 0.002, 1e-12);
-  const double speed = 0.002 / (0.1 * 0.075);
-  EXPECT_DOUBLE_EQ(s.state().u[0](0, 0, 0), 0.0);            // below the bottom
-  EXPECT_NEAR(s.state().u[0](0, 0, 1), 0.5 * speed, 1e-12);  // half open
-  EXPECT_NEAR(s.state().u[0](0, 1, 2), speed, 1e-12);
-  EXPECT_NEAR(s.state().u[0](0, 0, 4), 0.5 * speed, 1e-12);  // half wet
-  EXPECT_DOUBLE_EQ(s.state().f(-1, 0, 0), 1.0);              // water stands below the bottom
-  EXPECT_DOUBLE_EQ(s.state().f(-1, 0, 4), 0.5);
+  // 4.5 cells of water, the lowest 1.5 closed: 3 cells of open face
+  inflow_by_discharge(0.1125, 0.0375, [](const State& st) {
+    const double speed = 0.002 / (0.1 * 0.075);
+    EXPECT_DOUBLE_EQ(st.u[0](0, 0, 0), 0.0);            // below the bottom
+    EXPECT_NEAR(st.u[0](0, 0, 1), 0.5 * speed, 1e-12);  // half open
+    EXPECT_NEAR(st.u[0](0, 1, 2), speed, 1e-12);
+    EXPECT_NEAR(st.u[0](0, 0, 4), 0.5 * speed, 1e-12);  // half wet
+    EXPECT_DOUBLE_EQ(st.f(-1, 0, 0), 1.0);              // water stands below the bottom
+    EXPECT_DOUBLE_EQ(st.f(-1, 0, 4), 0.5);
+  });
 }
 
 double speed_after_tilted_gravity(double pressure_gradient) {
