@@ -57,6 +57,7 @@ them (issue 8). Each case prints its numbers; a failed check exits non-zero with
 """
 import argparse
 import glob
+import json
 import math
 import os
 import re
@@ -341,7 +342,6 @@ def channel(args):
 
 
 def channel_physics(args):
-    import json
     folder = os.path.join(args.work, "channel_%s" % args.setup)
     env = dict(os.environ, MOVBED=args.movbed, NP=str(args.np), T=str(args.time),
                SETUP=args.setup)

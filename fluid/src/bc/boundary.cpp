@@ -24,16 +24,21 @@ void fill_ghost_layers(Field& q, int a, int s, Value value) {
   }
 }
 
+// The fraction of boundary cell (i, j, k) below `height` above the box floor along axis v.
+double fraction_below(const BlockGeometry& g, int v, int i, int j, int k, double height) {
+  const int idx[3] = {i, j, k};
+  const double h = g.grid.spacing[v];
+  const double z0 = g.grid.lower[v] + (g.block.lo[v] + idx[v]) * h;
+  return std::clamp((g.grid.lower[v] + height - z0) / h, 0.0, 1.0);
+}
+
 }  // namespace
 
 double inflow_wet_fraction(const BlockGeometry& g, const Params& p, int face, int i, int j, int k) {
   const BoundaryFace& b = p.boundary[face];
   const int v = p.vertical_axis();
   if (b.depth <= 0 || v == face / 2) return 1.0;
-  const int idx[3] = {i, j, k};
-  const double h = g.grid.spacing[v];
-  const double z0 = g.grid.lower[v] + (g.block.lo[v] + idx[v]) * h;
-  return std::clamp((g.grid.lower[v] + b.depth - z0) / h, 0.0, 1.0);
+  return fraction_below(g, v, i, j, k, b.depth);
 }
 
 double inflow_open_fraction(const BlockGeometry& g, const Params& p, int face, int i, int j,
@@ -42,10 +47,7 @@ double inflow_open_fraction(const BlockGeometry& g, const Params& p, int face, i
   const int v = p.vertical_axis();
   const double wet = inflow_wet_fraction(g, p, face, i, j, k);
   if (b.bottom <= 0 || v == face / 2) return wet;
-  const int idx[3] = {i, j, k};
-  const double h = g.grid.spacing[v];
-  const double z0 = g.grid.lower[v] + (g.block.lo[v] + idx[v]) * h;
-  return std::max(0.0, wet - std::clamp((g.grid.lower[v] + b.bottom - z0) / h, 0.0, 1.0));
+  return std::max(0.0, wet - fraction_below(g, v, i, j, k, b.bottom));
 }
 
 double inflow_speed(const BlockGeometry& g, const Params& p, int face) {
