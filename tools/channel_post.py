@@ -119,12 +119,25 @@ def surface_layer(snap, box, sizes, pixel):
 
 
 def half_crossing(profile, z, level):
-    """Height where `profile` (solid fraction against z, from the floor up) first falls below
-    `level`, linearly interpolated between cell centres."""
-    k = int(np.argmax(profile < level))
-    if k == 0:
+    """Height where `profile` (solid fraction against z, from the floor up) falls below `level`
+    for the last time going up (the bed's top, not a thin layer at the floor), linearly
+    interpolated between cell centres."""
+    above = np.nonzero(profile >= level)[0]
+    if len(above) == 0:
         return z[0]
-    return z[k - 1] + (level - profile[k - 1]) / (profile[k] - profile[k - 1]) * (z[k] - z[k - 1])
+    k = int(above[-1])
+    if k == len(z) - 1:
+        return z[k]
+    return z[k] + (profile[k] - level) / (profile[k] - profile[k + 1]) * (z[k + 1] - z[k])
+
+
+def bulk_fraction(solid, z, floor):
+    """The bed's bulk solid fraction: the mean over the layers between 20 % and 70 % of the
+    bed's top above the box floor (as tools/plot_bed.py), away from the floor's and the
+    surface's layering (a grid that starts inside the bed, zrange, sees the same layers)."""
+    top = z[solid > 0.05 * solid.max()].max()
+    core = (z > floor + 0.2 * (top - floor)) & (z < floor + 0.7 * (top - floor))
+    return solid[core].mean() if np.any(core) else solid.max()
 
 
 def flow_profile(path, box, g, slope):
@@ -135,15 +148,18 @@ def flow_profile(path, box, g, slope):
         frac = f["f"][:]
         alpha = f["alpha_s"][:]
         time = float(f.attrs["time"])
+        # the grid's floor and cell height (fix movbed/fluid zrange: it may cover only part of
+        # the box); files without them cover the box
+        z_lo = float(f.attrs.get("lower_z", box[2][0]))
+        dz = float(f.attrs.get("spacing_z", (box[2][1] - box[2][0]) / u.shape[0]))
     nz = u.shape[0]
-    dz = (box[2][1] - box[2][0]) / nz
-    z = box[2][0] + (np.arange(nz) + 0.5) * dz
+    z = z_lo + (np.arange(nz) + 0.5) * dz
     solid = alpha.mean(axis=(1, 2))
     water = (frac * (1 - alpha)).mean(axis=(1, 2))
-    bulk = solid[: max(1, np.argmax(solid < 0.05 * solid.max()))].max()
+    bulk = bulk_fraction(solid, z, box[2][0])
     # bed surface: where the mean solid fraction falls through half of its bulk value
     z_bed = half_crossing(solid, z, 0.5 * bulk)
-    z_surface = box[2][0] + (frac.mean(axis=(1, 2)) * dz).sum()  # water column height
+    z_surface = z_lo + (frac.mean(axis=(1, 2)) * dz).sum()  # water column height (water below)
     depth = z_surface - z_bed
     weight = frac * (1 - alpha)
     mean_u = (u * weight).sum(axis=(1, 2)) / np.maximum(weight.sum(axis=(1, 2)), 1e-12)
@@ -153,7 +169,7 @@ def flow_profile(path, box, g, slope):
     return {"time": time, "z": z, "u": mean_u, "solid": solid, "water": water, "z_bed": z_bed,
             "z_surface": z_surface, "depth": depth, "q": q, "U": q_above / depth,
             "ustar": math.sqrt(g * depth * slope),
-            "surface_x": box[2][0] + (frac.mean(axis=1) * dz).sum(axis=0),
+            "surface_x": z_lo + (frac.mean(axis=1) * dz).sum(axis=0),
             "bed_x": bed_by_x(alpha, z, bulk)}
 
 

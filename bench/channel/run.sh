@@ -5,7 +5,8 @@
 # NP ranks; prints and writes docs/benchmarks/channel.md: per resolution the cells, the wall
 # time per simulated second, U/u*, and the per-size transport.
 # Environment: MOVBED, NP (2), T (s of flow per resolution, default 1), DXS (the cells, m,
-# default "0.015 0.0075 0.005"), WORK (default build/bench/channel).
+# default "0.015 0.0075 0.005"), WORK (default build/bench/channel), TABLE_ONLY=1 (the table
+# from the runs already in WORK, post-processed again).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -18,7 +19,8 @@ T=${T:-1}
 dxs=${DXS:-0.015 0.0075 0.005}
 mkdir -p "$work"
 first=""
-for dx in $dxs; do
+[[ "${TABLE_ONLY:-0}" == 1 ]] && run_dxs="" || run_dxs=$dxs
+for dx in $run_dxs; do
   folder="$work/dx_$dx"
   mkdir -p "$folder/post"
   if [[ -n "$first" ]]; then
@@ -31,6 +33,13 @@ for dx in $dxs; do
     { tail -20 "$folder/run.log"; exit 1; }
   [[ -z "$first" ]] && first=$folder
 done
+if [[ "${TABLE_ONLY:-0}" == 1 ]]; then
+  for dx in $dxs; do
+    (cd "$work/dx_$dx" && /usr/bin/python3 "$root/tools/channel_post.py" . --slope 0.04 --dt \
+      "$(grep -m1 -oE "^variable +dt index [0-9.e+-]+" materials.in | awk '{print $4}')" \
+      --title "cells of $dx m" > post.log)
+  done
+fi
 /usr/bin/python3 - "$work" "$np" "$T" "$root/docs/benchmarks/channel.md" $dxs <<'PY'
 import json, os, re, sys
 work, np_, T, out = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4]

@@ -14,6 +14,10 @@
 #   Geometry of the bed: W (width, m, 0.36), H (box height, m, 0.24), BED (bed thickness, m,
 #   0.06), POUR (top of the pour region, m, default H - 0.01), SEED (the insertion's prime).
 #   MATERIALS (the contact properties and DEM step, default cases/channel/materials.in).
+#   ZRANGE (the fluid's z range, "z_lo z_hi" in m, or auto: half the largest grain below the
+#   bed surface to half the depth above the water surface; default the whole box height).
+#   FIXED=1: the bed held at rest through the flow (fix_modify clumps freeze yes): the flow
+#   resistance of the fixed bed, no transport.
 #   LAUNCH (the MPI launcher and its rank option, default "mpirun -np NP"; "srun" on Slurm).
 #   For tests and studies: SKIP_SETUP=1 (reuse the output folder's bed.restart and
 #   post/settle_clumps.txt), FLOW_VARS (more -var pairs for in.channel, split at blanks),
@@ -71,7 +75,7 @@ else
     | grep -E --line-buffered "inserted [0-9]+ particle|ERROR|WARNING: fix"
 fi
 # the bed surface from the settled clumps: the mean top of the highest clump per 60 mm column
-read -r z_bed level ustar z0 q_log r_max < <($py - "$depth" "$S" <<'PY'
+read -r z_bed level ustar z0 q_log r_max d_max < <($py - "$depth" "$S" <<'PY'
 import csv, math, sys
 import numpy as np
 depth, slope = float(sys.argv[1]), float(sys.argv[2])
@@ -94,7 +98,8 @@ ustar = math.sqrt(9.81 * depth * slope)
 d84 = sorted(sizes.values())[-1]
 # the unit discharge of the rough log law (Keulegan 1938, ks = 2 D84): the open flume's default
 q = ustar * depth * (6.25 + 5.75 * math.log10(depth / (2 * d84)))
-print("%.4f %.4f %.4f %.5f %.5f %.5f" % (z_bed, z_bed + depth, ustar, 2 * d84 / 30, q, r_max))
+print("%.4f %.4f %.4f %.5f %.5f %.5f %.4f" % (z_bed, z_bed + depth, ustar, 2 * d84 / 30, q, r_max,
+                                              d))
 PY
 )
 echo "channel: bed surface at z = $z_bed m, water surface at $level m, slope $S, log-law start" \
@@ -120,12 +125,28 @@ PY
   echo "channel: open flume: inflow $Q m^3/s above the bed, outflow over a sill at z = $z_bed m," \
        "feed $feed kg/s"
 fi
+# the fluid only where the water moves (fix movbed/fluid zrange): ZRANGE=auto from half the
+# largest grain below the bed surface to half the depth above the water surface, on cell faces
+zrange=${ZRANGE:-}
+if [[ "$zrange" == auto ]]; then
+  height=${H:-$(grep -m1 -oE "^variable +H index [0-9.e+-]+" in.channel.setup | awk '{print $4}')}
+  zrange=$(awk -v b="$z_bed" -v l="$level" -v d="$d_max" -v h="$depth" -v dx="$dx" -v top="$height" \
+    'BEGIN {lo = int((b - d / 2) / dx) * dx; if (lo < 0) lo = 0
+            hi = int((l + h / 2) / dx + 1 - 1e-9) * dx; if (hi > top) hi = top
+            printf "%.6g %.6g", lo, hi}')
+fi
+zrange_var=()
+if [[ -n "$zrange" ]]; then
+  zrange_var=(-var zrange "zrange $zrange")
+  echo "channel: the fluid spans z = ${zrange/ / .. } m of the box (zrange)"
+fi
 echo "channel: $T s of coupled flow at $np rank(s), cells of $dx m, LES $les, every $every"
 ${LAUNCH:-mpirun -np $np} "$movbed" -in in.channel -var T "$T" -var S "$S" -var dx "$dx" \
   -var les "$les" -var every "$every" -var setup "$setup" -var rmax "$r_max" "${open_vars[@]}" \
+  -var fixed "${FIXED:-0}" "${zrange_var[@]}" \
   ${FLOW_VARS:-} \
   -var level "$level" -var flow "initial_flow log $ustar $z0 $z_bed" -echo none -log log.flow \
-  | grep -E --line-buffered "^fluid step|^fix movbed|ERROR|WARNING"
+  | grep -E --line-buffered "^fluid step|^fix movbed|^fix multisphere/pgs: [0-9]+ clumps|ERROR|WARNING"
 wall=$(( $(date +%s) - start ))
 [[ "${POST:-1}" == 0 ]] && exit 0
 dt=$(grep -m1 -oE "^variable +dt index [0-9.e+-]+" materials.in | awk '{print $4}')

@@ -98,6 +98,45 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
   }
 }
 
+// fix_modify ID freeze yes|no: hold every clump present now at rest (its force and torque
+// still computed and summed, its velocity, angular momentum and pose left unchanged: stock's
+// per-body fflag/tflag off, with the motion zeroed) or release them all again. A fixed bed for
+// flow-resistance runs (cases/channel FIXED=1); clumps inserted later move. Stock
+// `fflag`/`tflag` keywords pass through to fix multisphere.
+int FixMultispherePgs::modify_param(int narg, char** arg) {
+  if (narg < 1 || std::strcmp(arg[0], "freeze") != 0)
+    return FixMultisphere::modify_param(narg, arg);
+  bool freeze = false;
+  try {
+    if (narg < 2) throw std::invalid_argument("keyword 'freeze' needs a value (allowed: yes, no)");
+    KeywordReader r(2, arg, 1);
+    freeze = r.yes_no("freeze");
+  } catch (const std::invalid_argument& e) {
+    error->all(
+        FLERR,
+        (std::string("Illegal fix_modify command for fix multisphere/pgs: ") + e.what()).c_str());
+  }
+  bool flags[3] = {!freeze, !freeze, !freeze};
+  double zero[3] = {0.0, 0.0, 0.0};
+  for (int b = 0; b < multisphere_.n_body(); ++b) {
+    multisphere_.set_fflag(b, flags);
+    multisphere_.set_tflag(b, flags);
+    if (freeze) {
+      multisphere_.set_v_body(b, zero);
+      multisphere_.set_angmom_body(b, zero);
+      multisphere_.set_omega_body(b, zero);
+    }
+  }
+  int mine = multisphere_.n_body(), all = 0;
+  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_SUM, world);
+  if (comm->me == 0) {
+    const char* what = freeze ? "frozen (held at rest)" : "released";
+    if (screen) fprintf(screen, "fix multisphere/pgs: %d clumps %s\n", all, what);
+    if (logfile) fprintf(logfile, "fix multisphere/pgs: %d clumps %s\n", all, what);
+  }
+  return 2;
+}
+
 int FixMultispherePgs::setmask() {
   return FixMultisphere::setmask() | LAMMPS_NS::FixConst::PRE_EXCHANGE |
          LAMMPS_NS::FixConst::PRE_NEIGHBOR | LAMMPS_NS::FixConst::PRE_FORCE;

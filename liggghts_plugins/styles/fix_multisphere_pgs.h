@@ -35,6 +35,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void pre_force(int vflag) override;
   void calc_force(bool setupflag) override;
   double compute_vector(int i) override;
+  int modify_param(int narg, char** arg) override;
   double memory_usage() override;
 
   // Per-atom contact history travels with the atoms (fix_multisphere_pgs_comm.cpp).

@@ -139,7 +139,11 @@ def bed(args):
     work = os.path.join(args.work, "bed_np%d" % args.np)
     run(args, os.path.join(INPUTS, "in.bed_flooded.setup"), 1, {}, work, copy=INPUTS)
     watch = args.time or 1.0
-    out = run(args, os.path.join(INPUTS, "in.bed_flooded"), args.np, {"T": watch}, work)
+    variables = {"T": watch}
+    if args.zrange:  # the watching fluid only between these heights (fix movbed/fluid zrange)
+        variables["zrange"] = "zrange " + args.zrange
+        variables["procs"] = "* * 1"
+    out = run(args, os.path.join(INPUTS, "in.bed_flooded"), args.np, variables, work)
     start = last_snapshot(os.path.join(work, "bed_start.txt"))  # id xcm(3) vcm(3) mass
     end = last_snapshot(os.path.join(work, "bed_end.txt"))
     moved = np.linalg.norm(end[:, 1:4] - start[:, 1:4], axis=1)
@@ -342,22 +346,31 @@ def channel(args):
 
 
 def channel_physics(args):
-    folder = os.path.join(args.work, "channel_%s" % args.setup)
+    """The channel's physics checks (issue 12). --fixed: the flow over the bed held at rest
+    (FIXED=1): its resistance, U/u* against Ferguson (2007) and the log law's kappa. Otherwise
+    the mobile bed: bedload against MPM / Wong & Parker, the water budget (recirculating) or
+    the outflow and the clump accounting (open); its U/u* is printed, not checked."""
+    folder = os.path.join(args.work, "channel_%s%s" % (args.setup, "_fixed" if args.fixed else ""))
     env = dict(os.environ, MOVBED=args.movbed, NP=str(args.np), T=str(args.time),
-               SETUP=args.setup)
+               SETUP=args.setup, FIXED="1" if args.fixed else "0")
+    if args.dx > 0:
+        env["DX"] = "%g" % args.dx
     proc = subprocess.run([os.path.join(ROOT, "cases", "channel", "run.sh"), folder], env=env)
     if proc.returncode != 0:
         return fail_if(True, "cases/channel/run.sh (%s, %g s) failed" % (args.setup, args.time))
     r = json.load(open(os.path.join(folder, "summary.json")))
     failed = False
     ratio = r["U_over_ustar"]
-    failed |= fail_if(not abs(ratio / r["ferguson"] - 1) <= 0.2,
-                      "U/u* = %.2f against Ferguson (2007) %.2f (within 20 %%; the rough log law "
-                      "gives %.2f)" % (ratio, r["ferguson"], r["keulegan"]))
+    resistance = ("U/u* = %.2f against Ferguson (2007) %.2f (within 20 %%; the rough log law "
+                  "gives %.2f)" % (ratio, r["ferguson"], r["keulegan"]))
     kappa = r.get("kappa_fit")
-    failed |= fail_if(not (kappa and abs(kappa / 0.41 - 1) <= 0.2),
-                      "log law fitted to the velocity profile: kappa = %s (0.41 within 20 %%)"
-                      % ("%.3f" % kappa if kappa else "no fit"))
+    fit = ("log law fitted to the velocity profile: kappa = %s (0.41 within 20 %%)"
+           % ("%.3f" % kappa if kappa else "no fit"))
+    if args.fixed:
+        failed |= fail_if(not abs(ratio / r["ferguson"] - 1) <= 0.2, "fixed bed: " + resistance)
+        failed |= fail_if(not (kappa and abs(kappa / 0.41 - 1) <= 0.2), "fixed bed: " + fit)
+        return failed
+    print("INFO: mobile bed (not checked): %s; %s" % (resistance, fit))
     total = r["transport_total_kg_s_m"]
     best = min((abs(math.log(total / r[k])) if total > 0 and r[k] > 0 else float("inf"), k)
                for k in ("mpm_kg_s_m", "wong_parker_kg_s_m"))
@@ -403,6 +416,9 @@ def main():
     ap.add_argument("--vmax", type=float, default=3.0)
     ap.add_argument("--agree", type=float, default=1e-6)
     ap.add_argument("--setup", choices=["recirculating", "open"], default="recirculating")
+    ap.add_argument("--zrange", default="", help="bed: 'z_lo z_hi' of the watching fluid")
+    ap.add_argument("--fixed", action="store_true", help="channel_physics: the bed held at rest")
+    ap.add_argument("--dx", type=float, default=0, help="channel_physics: fluid cells (m)")
     args = ap.parse_args()
     args.work = os.path.abspath(args.work)
     cases = {"archimedes": archimedes, "bed": bed, "settling": settling, "shear": shear,

@@ -119,6 +119,17 @@ TEST(SolidFraction, PeriodicImagesAreSeparateClumpsAndOwnersAreDeepest) {
   EXPECT_EQ(sf.owner[static_cast<std::size_t>(sf.alpha.index(12, 8, 8))], -1);
 }
 
+TEST(SolidFraction, VolumeBelowAPlaneIsTheSphericalCap) {
+  const double r = 0.01, ball = 4.0 / 3.0 * M_PI * r * r * r;
+  EXPECT_EQ(volume_below(0.5, r, 0.2), 0.0);                         // wholly above
+  EXPECT_DOUBLE_EQ(volume_below(0.1, r, 0.2), ball);                 // wholly below
+  EXPECT_NEAR(volume_below(0.2, r, 0.2), 0.5 * ball, 1e-15 * ball);  // halved
+  // a cap of height r/2 below; moved down by r, the part above is that cap: the two make a ball
+  const double cap = volume_below(0.2 + 0.5 * r, r, 0.2);
+  EXPECT_NEAR(cap, M_PI * 0.25 * r * r * (3 * r - 0.5 * r) / 3, 1e-15 * ball);
+  EXPECT_NEAR(cap + volume_below(0.2 - 0.5 * r, r, 0.2), ball, 1e-15 * ball);
+}
+
 TEST(CoveredFaces, FaceFractionsSumToCellFractionsAndTargetsAreRigid) {
   const fluid::BlockGeometry g = cube(24, 1.2);
   Spheres s;

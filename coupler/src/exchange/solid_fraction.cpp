@@ -107,6 +107,11 @@ void clump_cells(const fluid::BlockGeometry& g, const Spheres& s, const int* mem
 
 }  // namespace
 
+double volume_below(double z, double r, double plane) {
+  const double h = std::clamp(plane - (z - r), 0.0, 2 * r);  // cap height
+  return M_PI * h * h * (3 * r - h) / 3;
+}
+
 int columns_per_axis(double r_min, double dx) {
   return std::clamp(static_cast<int>(std::ceil(14.0 * dx / r_min)), 1, 8);
 }

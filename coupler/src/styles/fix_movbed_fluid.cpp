@@ -111,8 +111,9 @@ void FixMovbedFluid::create_solver() {
              "must agree");
     }
   fluid::Grid grid;
-  const fluid::Real3 lo{domain->boxlo[0], domain->boxlo[1], domain->boxlo[2]};
-  const fluid::Real3 hi{domain->boxhi[0], domain->boxhi[1], domain->boxhi[2]};
+  fluid::Real3 lo{domain->boxlo[0], domain->boxlo[1], domain->boxlo[2]};
+  fluid::Real3 hi{domain->boxhi[0], domain->boxhi[1], domain->boxhi[2]};
+  if (settings_.zrange) apply_zrange(lo, hi);
   try {
     grid = settings_.dx > 0 ? fluid::Grid::with_spacing(lo, hi, settings_.dx)
                             : fluid::Grid::on_box(lo, hi, settings_.cells);
@@ -123,8 +124,9 @@ void FixMovbedFluid::create_solver() {
   for (int face = 0; face < 6; ++face) {
     const double depth = p.boundary[face].depth, height = hi[vertical] - lo[vertical];
     if (p.boundary[face].kind == fluid::BoundaryKind::inflow && depth > height)
-      fail(std::string("keyword 'boundary ") + fluid::face_name(face) + " inflow depth': " +
-           std::to_string(depth) + " m exceeds the box height " + std::to_string(height) + " m");
+      fail(std::string("keyword 'boundary ") + fluid::face_name(face) +
+           " inflow depth': " + std::to_string(depth) + " m exceeds the " +
+           (settings_.zrange ? "zrange" : "box") + " height " + std::to_string(height) + " m");
   }
   // the fluid blocks follow LIGGGHTS' subdomains, cut at the nearest cell faces
   std::array<std::vector<double>, 3> planes;
@@ -153,6 +155,45 @@ void FixMovbedFluid::create_solver() {
       error->one(FLERR,
                  "fix movbed/fluid: LIGGGHTS' processor map is not the Cartesian one; "
                  "use 'processors * * * map cart'");
+}
+
+// keyword 'zrange z_lo z_hi': the grid covers only z_lo <= z <= z_hi of the box (a level
+// inside the bed's resting layers to a lid above the highest water surface; below, the water is
+// taken at rest: add_buoyancy_below_grid). An inflow's depth and bottom stay heights above the
+// LIGGGHTS box floor; they are shifted to the grid's floor here.
+void FixMovbedFluid::apply_zrange(fluid::Real3& lo, fluid::Real3& hi) {
+  char text[400];
+  const double z_lo = settings_.z_lo, z_hi = settings_.z_hi;
+  const double tol = 1e-9 * (domain->boxhi[2] - domain->boxlo[2]);
+  if (z_lo < domain->boxlo[2] - tol || z_hi > domain->boxhi[2] + tol) {
+    std::snprintf(text, sizeof text,
+                  "keyword 'zrange': %g .. %g m leaves the box; allowed %g <= z_lo < z_hi <= %g m",
+                  z_lo, z_hi, domain->boxlo[2], domain->boxhi[2]);
+    fail(text);
+  }
+  if (domain->zperiodic) fail("keyword 'zrange': z is periodic; a z range needs a bounded z");
+  if (comm->procgrid[2] != 1)
+    fail(
+        "keyword 'zrange' needs one rank along z (the fluid blocks follow LIGGGHTS' "
+        "subdomains): use 'processors * * 1'");
+  if (settings_.params.vertical_axis() != 2)
+    fail("keyword 'zrange' cuts the vertical axis, z: gravity must point mostly along z");
+  lo[2] = std::max(z_lo, domain->boxlo[2]);
+  hi[2] = std::min(z_hi, domain->boxhi[2]);
+  const double shift = lo[2] - domain->boxlo[2];
+  for (int face = 0; face < 6; ++face) {
+    fluid::BoundaryFace& b = settings_.params.boundary[face];
+    if (b.kind != fluid::BoundaryKind::inflow || b.depth <= 0) continue;
+    if (b.depth - shift <= 0) {
+      std::snprintf(text, sizeof text,
+                    "keyword 'boundary %s inflow depth': the inflow (below z = %g m) lies under "
+                    "the zrange's floor z_lo = %g m",
+                    fluid::face_name(face), domain->boxlo[2] + b.depth, lo[2]);
+      fail(text);
+    }
+    b.depth -= shift;
+    b.bottom = std::max(0.0, b.bottom - shift);
+  }
 }
 
 void FixMovbedFluid::fail_memory(const fluid::Grid& grid) {
@@ -196,6 +237,20 @@ void FixMovbedFluid::fill_water_from_region() {
     error->warning(FLERR, ("fix movbed/fluid: keyword 'water': region '" + settings_.water_region +
                            "' holds no cell of the box: the fluid starts without water")
                               .c_str());
+  if (!settings_.zrange) return;
+  // water up to the grid's top: with zrange that top is a lid inside the box
+  double top = 0;
+  fluid::for_each(f, {0, 0, g.n[2] - 1}, g.n,
+                  [&](int, int, int, std::ptrdiff_t c) { top = std::max(top, f[c]); });
+  if (solver_->comm().max(top) > 0.01 && comm->me == 0) {
+    char text[300];
+    std::snprintf(text, sizeof text,
+                  "fix movbed/fluid: keyword 'zrange': the initial water reaches the grid's top "
+                  "layer (z_hi = %g m); water there leaves through the top: raise z_hi above the "
+                  "highest water surface",
+                  g.grid.upper(2));
+    error->warning(FLERR, text);
+  }
 }
 
 // keyword 'initial_flow log ustar z0 zbed': u_x = (ustar/kappa) ln(1 + (z - zbed)/z0) above

@@ -25,7 +25,9 @@ namespace movbed::styles {
 struct FluidFixSettings {
   fluid::Params params;
   fluid::Index3 cells{0, 0, 0};
-  double dx = 0;  // cubic cells of edge dx instead of `cells`
+  double dx = 0;        // cubic cells of edge dx instead of `cells`
+  bool zrange = false;  // keyword zrange: the grid spans z_lo..z_hi of the box, not all of it
+  double z_lo = 0, z_hi = 0;
   std::array<bool, 6> boundary_set{};
   std::string water_region;  // initial water: cells (fractions) inside this region
   // initial flow 'initial_flow log ustar z0 zbed': a rough-wall log law along x above zbed
@@ -80,6 +82,8 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
  private:
   void start();  // set-up of the first run: initial fields
   void check_folders();
+  void apply_zrange(fluid::Real3& lo, fluid::Real3& hi);
+  void add_buoyancy_below_grid();
   [[noreturn]] void fail_memory(const fluid::Grid& grid);
   void create_solver();
   void fill_water_from_region();

@@ -99,6 +99,13 @@ bool parse_grid_and_physics(const std::string& key, Reader& r, FluidFixSettings&
   else if (key == "dx") {
     s.dx = r.number(key);
     if (!(s.dx > 0)) throw std::invalid_argument("keyword 'dx' must be > 0 m");
+  } else if (key == "zrange") {
+    s.zrange = true;
+    s.z_lo = r.number(key + " z_lo");
+    s.z_hi = r.number(key + " z_hi");
+    if (!(s.z_hi > s.z_lo))
+      throw std::invalid_argument("keyword 'zrange' needs z_lo < z_hi, got " +
+                                  std::to_string(s.z_lo) + " and " + std::to_string(s.z_hi));
   } else if (key == "water")
     s.water_region = r.value(key);
   else if (key == "initial_flow") {
@@ -192,7 +199,8 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
     if (!parse_grid_and_physics(key, r, s, every) && !parse_numerics_and_output(key, r, s))
       throw std::invalid_argument(
           "unknown keyword '" + key +
-          "' (allowed: every, cells, dx, water, initial_flow, rho_water, mu_water, rho_air, "
+          "' (allowed: every, cells, dx, zrange, water, initial_flow, rho_water, mu_water, "
+          "rho_air, "
           "mu_air, gravity, pressure_gradient, boundary, vof, thinc_beta, les, cs, van_driest, "
           "momentum, cfl, dt_max, dt_min, tolerance, stage_tolerance, max_iterations, "
           "preconditioner, output, restart, read_restart, progress, couple)");

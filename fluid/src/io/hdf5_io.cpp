@@ -169,6 +169,14 @@ void write_fields(const std::string& path, Solver& solver) {
   double time = s.time, step = static_cast<double>(s.step);
   attribute(file, "time", &time, true);
   attribute(file, "step", &step, true);
+  // where the grid lies (it may cover only part of the particle box: fix movbed/fluid zrange)
+  static const char* const kLower[3] = {"lower_x", "lower_y", "lower_z"};
+  static const char* const kSpacing[3] = {"spacing_x", "spacing_y", "spacing_z"};
+  for (int a = 0; a < 3; ++a) {
+    double lower = g.grid.lower[a], spacing = g.grid.spacing[a];
+    attribute(file, kLower[a], &lower, true);
+    attribute(file, kSpacing[a], &spacing, true);
+  }
   file.close();
 }
 

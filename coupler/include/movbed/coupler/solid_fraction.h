@@ -47,4 +47,9 @@ MappingStats map_solid_fraction(const fluid::BlockGeometry& g, const Spheres& sp
 // The columns per axis used for a clump whose smallest sphere has radius r on cells of edge dx.
 int columns_per_axis(double r_min, double dx);
 
+// Volume of the ball of radius r centred at height z below the plane at height `plane` (the
+// spherical cap, 0 ... 4/3 pi r^3): the part of a sphere under a fluid grid's floor (fix
+// movbed/fluid zrange), where the water is taken at rest.
+double volume_below(double z, double r, double plane);
+
 }  // namespace movbed::coupler
