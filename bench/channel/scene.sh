@@ -7,7 +7,7 @@
 # Prints and writes docs/benchmarks/channel_scene.md: per variant the cells, the wall time per
 # simulated second (each repeat), the speed-up against the full box (its spread over the
 # repeats), and the error the switch costs: U/u*, depth and per-size transport against the full
-# box's run, and whether the repeats of one variant agree bit for bit.
+# box's run, and whether the repeats of one variant write identical clump snapshots.
 # Environment: MOVBED, NP (2), T (s of flow, default 4), REPEAT (2), WORK (build/bench/channel),
 # TABLE_ONLY=1 (the table from the runs already in WORK, post-processed again).
 set -euo pipefail

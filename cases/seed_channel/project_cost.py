@@ -31,7 +31,8 @@ Rayleigh step scales with the smallest radius), the spheres counted from the gra
 
 Usage: project_cost.py [--movbed build/bin/movbed] [--work DIR] [--ranks 1 2] [--blocks 1]
        [--every 400] [--settle 0.3] [--skip-setup] [--cores 64 1024] [--bandwidth 5e9]
-       [--latency 5e-6] [--report FILE (default docs/benchmarks/seed_channel.md)]
+       [--latency 5e-6] [--zrange auto|'z_lo z_hi'] [--report FILE (default
+       docs/benchmarks/seed_channel.md)]
 """
 import argparse
 import math
@@ -63,6 +64,7 @@ def run_case(args, ranks, folder, skip_setup, bed_from=None):
             shutil.copy(os.path.join(bed_from, name), os.path.join(folder, name))
     dt = dem_step()
     env = dict(os.environ, MOVBED=args.movbed, NP=str(ranks), SETTLE=str(args.settle),
+               ZRANGE=args.zrange,
                EVERY=str(args.every), T="%.6g" % (args.blocks * args.every * dt), POST="0",
                SKIP_SETUP="1" if skip_setup else "0",
                FLOW_VARS="-var field_every 0 -var dump_every %d" % args.every)
@@ -147,6 +149,8 @@ def main():
                     help="DEM steps per block (split into intervals of one fluid step each)")
     ap.add_argument("--settle", type=float, default=0.3, help="s of settling for the bed")
     ap.add_argument("--skip-setup", action="store_true", help="reuse WORK/np1's bed")
+    ap.add_argument("--zrange", default="", help="the fluid's z range (cases/channel ZRANGE: "
+                    "auto or 'z_lo z_hi'; default the whole box)")
     ap.add_argument("--cores", type=int, nargs="+", default=[64, 1024])
     ap.add_argument("--bandwidth", type=float, default=5e9, help="B/s per rank")
     ap.add_argument("--latency", type=float, default=5e-6, help="s per message")
@@ -172,8 +176,10 @@ def main():
     lines = ["# Seed channel: measured cost and projection",
              "",
              "Written by `cases/seed_channel/project_cost.py` (%d blocks of %d DEM steps per rank "
-             "count). Grid %d x %d x %d = %d cells of 0.01 m, %d spheres." % (
-                 args.blocks, args.every, *base["grid"], cells, spheres),
+             "count). Grid %d x %d x %d = %d cells of 0.01 m, %d spheres.%s" % (
+                 args.blocks, args.every, *base["grid"], cells, spheres,
+                 " The fluid only where the water moves: fix movbed/fluid zrange (%s), the "
+                 "layers of the 0.87 m box it keeps." % args.zrange if args.zrange else ""),
              "",
              "| ranks | loop (s) | fluid (s) | coupling (s) | DEM (s) | fluid steps | "
              "halo MB per fluid step |",

@@ -130,6 +130,33 @@ TEST(SolidFraction, VolumeBelowAPlaneIsTheSphericalCap) {
   EXPECT_NEAR(cap + volume_below(0.2 - 0.5 * r, r, 0.2), ball, 1e-15 * ball);
 }
 
+TEST(SolidFraction, OwnSharesBelowAPlaneAddUpToTheUnion) {
+  const double r = 0.01, d = 0.012;  // two spheres of one clump, centres d apart along x
+  Spheres s;
+  s.add({0, 0, 0}, r, {0, 0, 0}, {0, 0, 0}, 7);
+  s.add({d, 0, 0}, r, {0, 0, 0}, {0, 0, 0}, 7);
+  s.add({0.5, 0, 0}, r, {0, 0, 0}, {0, 0, 0}, 7);  // far away: no overlap, its own share is 1
+  const std::vector<int> clump{0, 1, 2};
+  EXPECT_EQ(own_fraction_below(s, clump, 2, 1.0, 8), 1.0);
+  // wholly below: the two shares add up to the union, 2 V - lens (exact)
+  const double ball = 4.0 / 3.0 * M_PI * r * r * r;
+  const double lens = M_PI * (4 * r + d) * (2 * r - d) * (2 * r - d) / 12;
+  double sum = 0;
+  for (int k : {0, 1})
+    sum += volume_below(s.z[k], r, 1.0) * own_fraction_below(s, clump, k, 1.0, 8);
+  EXPECT_NEAR(sum / (2 * ball - lens), 1.0, 0.01);
+  // cut through the centres: half of that, by symmetry
+  sum = 0;
+  for (int k : {0, 1})
+    sum += volume_below(s.z[k], r, 0.0) * own_fraction_below(s, clump, k, 0.0, 8);
+  EXPECT_NEAR(sum / (0.5 * (2 * ball - lens)), 1.0, 0.01);
+  // a sphere wholly covered by an equal one at the same place: half each
+  Spheres twin;
+  twin.add({0, 0, 0}, r, {0, 0, 0}, {0, 0, 0}, 1);
+  twin.add({0, 0, 0}, r, {0, 0, 0}, {0, 0, 0}, 1);
+  EXPECT_DOUBLE_EQ(own_fraction_below(twin, {0, 1}, 0, 0.0, 8), 0.5);
+}
+
 TEST(CoveredFaces, FaceFractionsSumToCellFractionsAndTargetsAreRigid) {
   const fluid::BlockGeometry g = cube(24, 1.2);
   Spheres s;

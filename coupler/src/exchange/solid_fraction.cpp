@@ -112,6 +112,38 @@ double volume_below(double z, double r, double plane) {
   return M_PI * h * h * (3 * r - h) / 3;
 }
 
+double own_fraction_below(const Spheres& s, const std::vector<int>& clump, int self, double plane,
+                          int n) {
+  const double r = s.r[self], z_lo = s.z[self] - r, z_hi = std::min(s.z[self] + r, plane);
+  if (z_hi <= z_lo) return 1.0;
+  std::vector<int> near;  // the clump's other spheres that overlap self below the plane
+  for (int k : clump) {
+    const double dx = s.x[k] - s.x[self], dy = s.y[k] - s.y[self], dz = s.z[k] - s.z[self];
+    const double reach = s.r[k] + r;
+    if (k != self && s.z[k] - s.r[k] < plane && dx * dx + dy * dy + dz * dz < reach * reach)
+      near.push_back(k);
+  }
+  if (near.empty()) return 1.0;
+  const double hx = 2 * r / n, hz = (z_hi - z_lo) / n;
+  double own = 0, all = 0;
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b)
+      for (int c = 0; c < n; ++c) {
+        const double p[3] = {s.x[self] - r + (a + 0.5) * hx, s.y[self] - r + (b + 0.5) * hx,
+                             z_lo + (c + 0.5) * hz};
+        auto inside = [&](int k) {
+          const double dx = p[0] - s.x[k], dy = p[1] - s.y[k], dz = p[2] - s.z[k];
+          return dx * dx + dy * dy + dz * dz < s.r[k] * s.r[k];
+        };
+        if (!inside(self)) continue;
+        int covering = 1;
+        for (int k : near) covering += inside(k);
+        own += 1.0 / covering;
+        all += 1.0;
+      }
+  return all > 0 ? own / all : 1.0;
+}
+
 int columns_per_axis(double r_min, double dx) {
   return std::clamp(static_cast<int>(std::ceil(14.0 * dx / r_min)), 1, 8);
 }

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "atom.h"
 #include "comm.h"
@@ -18,7 +20,6 @@
 #include "error.h"
 #include "fix_movbed_fluid.h"
 #include "fix_multisphere.h"
-#include "fix_property_atom.h"
 #include "memory.h"
 #include "modify.h"
 #include "update.h"
@@ -158,27 +159,27 @@ void FixMovbedFluid::store_forces(double duration, bool remap_term) {
 
 // keyword zrange: below the grid's floor the water is taken at rest, so the part of a sphere
 // there gets its hydrostatic buoyancy, -rho_w g V_below, at the sphere's centre. V_below is the
-// sphere's cap under the floor times the sphere's share of its clump's volume (LIGGGHTS'
-// volumeweight_ms, the union's volume split among overlapping spheres), so a clump wholly
-// below gets exactly rho_w g V of its union.
+// sphere's cap under the floor times its own share of it (coupler::own_fraction_below: where
+// spheres of one clump overlap, each point counts once for the clump), so a clump's spheres
+// together get rho_w g times the union's volume below the floor.
 void FixMovbedFluid::add_buoyancy_below_grid() {
   const double floor = solver_->geometry().grid.lower[2];
   if (!settings_.zrange || floor <= domain->boxlo[2]) return;
-  auto* weight = static_cast<FixPropertyAtom*>(
-      modify->find_fix_property("volumeweight_ms", "property/atom", "scalar", 0, 0, style, false));
+  // the seen spheres (owned and ghost) that reach below the floor, by clump
+  std::unordered_map<std::int64_t, std::vector<int>> below;
+  for (std::size_t k = 0; k < spheres_.size(); ++k)
+    if (spheres_.z[k] - spheres_.r[k] < floor)
+      below[spheres_.body[k]].push_back(static_cast<int>(k));
+  constexpr int kPoints = 8;  // quadrature points per axis for the overlaps
   const fluid::Params& p = settings_.params;
-  for (int i = 0; i < atom->nlocal; ++i) {
-    if (!(atom->mask[i] & particle_groupbit_)) continue;
-    const double r = atom->radius[i], ball = 4.0 / 3.0 * M_PI * r * r * r;
-    const double below = coupler::volume_below(atom->x[i][2], r, floor);
-    if (below == 0) continue;
-    // the sphere's share of its clump's volume (rmass / density: LIGGGHTS gives every sphere
-    // of a clump the clump's mass and density); a lone sphere is its own volume
-    const double share = weight && atom->density[i] > 0
-                             ? weight->vector_atom[i] * atom->rmass[i] / atom->density[i] / ball
-                             : 1.0;
-    for (int a = 0; a < 3; ++a) fluid_force_[i][a] -= p.water.rho * p.gravity[a] * below * share;
-  }
+  for (const auto& [key, members] : below)
+    for (int k : members) {
+      const int i = slot_atom_[k];
+      if (i >= atom->nlocal) continue;  // a ghost: its owner adds it
+      const double volume = coupler::volume_below(spheres_.z[k], spheres_.r[k], floor) *
+                            coupler::own_fraction_below(spheres_, members, k, floor, kPoints);
+      for (int a = 0; a < 3; ++a) fluid_force_[i][a] -= p.water.rho * p.gravity[a] * volume;
+    }
 }
 
 void FixMovbedFluid::post_force(int /*vflag*/) {

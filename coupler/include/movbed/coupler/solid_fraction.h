@@ -52,4 +52,14 @@ int columns_per_axis(double r_min, double dx);
 // movbed/fluid zrange), where the water is taken at rest.
 double volume_below(double z, double r, double plane);
 
+// The fraction of sphere `self`'s part below `plane` that is its own share of its clump's
+// union: each point of the union shared equally among the clump's spheres that cover it (as
+// LIGGGHTS' volumeweight shares the whole union), by the midpoint rule on n x n x n points
+// over self's bounding box below the plane (1 where no other sphere of the clump overlaps it
+// there). `clump` lists the clump's sphere indices (self may be among them). Times
+// volume_below: self's share of the union's volume below the plane; summed over the clump's
+// spheres, the union's volume below it (to the quadrature's error on the overlaps).
+double own_fraction_below(const Spheres& s, const std::vector<int>& clump, int self, double plane,
+                          int n);
+
 }  // namespace movbed::coupler
