@@ -369,6 +369,12 @@ def main():
         if fit:
             lines.append("log law fitted to the profile above the bed (u* = sqrt(g h S)): kappa = "
                          "%.3f (von Karman 0.41), z0 = %.2g m" % fit)
+        # U/u* of every field file: whether the flow has reached its equilibrium
+        history = []
+        for path in fields:
+            f_k = flow if path == fields[-1] else flow_profile(path, box, args.g, args.slope)
+            history.append((f_k["time"], f_k["U"] / f_k["ustar"]))
+        lines.append("U/u* over time (s: U/u*): " + ", ".join("%.2f: %.2f" % h for h in history))
         sizes_m = [s / 1000.0 for s in classes]
         wc = wilcock_crowe(tau, sizes_m, fractions, args.rho_w, big_r, args.g)
         d50 = np.interp(0.5, np.cumsum(fractions), np.array(classes)) / 1000.0
@@ -404,7 +410,8 @@ def main():
                        "wong_parker_kg_s_m": wp, "wilcock_crowe_kg_s_m": [float(v) * args.rho_s
                                                                           for v in wc],
                        "surface_fractions": [float(v) for v in fractions],
-                       "kappa_fit": fit[0] if fit else None})
+                       "kappa_fit": fit[0] if fit else None,
+                       "U_over_ustar_history": [[float(a), float(b)] for a, b in history]})
     if args.open:
         lines += [""] + open_flume_lines(run, args, classes, removed, fed, n_removed, n_fed, t,
                                          len(snaps[steps[0]]), len(snaps[steps[-1]]), width,
