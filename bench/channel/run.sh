@@ -10,6 +10,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
+source "$here/common.sh"
 movbed=${MOVBED:-$root/build/bin/movbed}
 [[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed
 [[ -x "$movbed" ]] || { echo "run.sh: no movbed at $movbed (scripts/build.sh first)" >&2; exit 1; }
@@ -34,11 +35,7 @@ for dx in $run_dxs; do
   [[ -z "$first" ]] && first=$folder
 done
 if [[ "${TABLE_ONLY:-0}" == 1 ]]; then
-  for dx in $dxs; do
-    (cd "$work/dx_$dx" && /usr/bin/python3 "$root/tools/channel_post.py" . --slope 0.04 --dt \
-      "$(grep -m1 -oE "^variable +dt index [0-9.e+-]+" materials.in | awk '{print $4}')" \
-      --title "cells of $dx m" > post.log)
-  done
+  for dx in $dxs; do repost "$work/dx_$dx" "cells of $dx m"; done
 fi
 /usr/bin/python3 - "$work" "$np" "$T" "$root/docs/benchmarks/channel.md" $dxs <<'PY'
 import json, os, re, sys

@@ -13,6 +13,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
+source "$here/common.sh"
 movbed=${MOVBED:-$root/build/bin/movbed}
 [[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed
 [[ -x "$movbed" ]] || { echo "scene.sh: no movbed at $movbed (scripts/build.sh first)" >&2; exit 1; }
@@ -41,11 +42,7 @@ for r in $(seq 1 "$repeat_runs"); do
   done
 done
 if [[ "${TABLE_ONLY:-0}" == 1 ]]; then
-  for folder in "$work"/*_[0-9]*; do
-    (cd "$folder" && /usr/bin/python3 "$root/tools/channel_post.py" . --slope 0.04 --dt \
-      "$(grep -m1 -oE "^variable +dt index [0-9.e+-]+" materials.in | awk '{print $4}')" \
-      --title "$(basename "$folder")" > post.log)
-  done
+  for folder in "$work"/*_[0-9]*; do repost "$folder" "$(basename "$folder")"; done
 fi
 /usr/bin/python3 - "$work" "$np" "$T" "$repeat" "$root/docs/benchmarks/channel_scene.md" <<'PY'
 import json, os, re, statistics, sys
@@ -72,7 +69,7 @@ lines = ["# Channel: model only what the scene needs", "",
          "this shared 2-core machine, %d repeats alternating full and zrange). `zrange`: fix "
          "movbed/fluid `zrange` from half the largest grain below the bed surface to half the "
          "depth above the water surface (cases/channel `ZRANGE=auto`); below it the bed's "
-         "resting layers feel no water. Wall time: LIGGGHTS' loop time per simulated second, "
+         "resting layers get the still water's buoyancy and no drag. Wall time: LIGGGHTS' loop time per simulated second, "
          "each repeat. Errors: against the full box's first run (U/u*, depth h of the last "
          "field; transport: the mean over the second half of the run, kg/s/m)."
          % (full["s"]["clumps"], T, np_, repeat), "",
