@@ -3,7 +3,8 @@
 before and after, the flow over it, and bedload formulas at the measured bed shear stress.
 
 Reads the run folder: post/clumps.txt (LIGGGHTS dump local of compute clump/local id type mass
-xcm vcm, one snapshot per output interval), classes.csv (type -> size, tools/channel_templates.py),
+xcm vcm, one snapshot per output interval), classes.csv (type -> nominal size and axes,
+tools/channel_templates.py),
 post/flow_<step>.h5 (fluid fields, cell centres, arrays [z][y][x]). Writes there
 
   transport.csv   t_s,size_mm,rate_kg_s_m: per size class and output interval, the mass of
@@ -22,6 +23,12 @@ post/flow_<step>.h5 (fluid fields, cell centres, arrays [z][y][x]). Writes there
 Crossings: a clump moving from x0 to x1 between two snapshots (less than half the box length,
 the periodic image taken nearest) crosses the section floor((x1 - xs)/L) - floor((x0 - xs)/L)
 times (signed), L the box length along x; its mass counts for each.
+
+Grain sizes: a class is named by its nominal size (the templates' scale, about the long axis);
+the formulas below take its sieve size D, the intermediate axis b of classes.csv averaged over the
+class's shapes (which share its mass equally): b is what the sieves and pebble counts behind the
+formulas measure (Wolman 1954; Bunte & Abt 2001, USDA RMRS-GTR-74). D50, D84 and D_sm are those of
+the surface's sieve sizes.
 
 Bedload formulas (R = rho_s/rho_w - 1, theta = tau_b/(rho_w R g D), q* = q_b/sqrt(R g D^3),
 q_b the volumetric transport per unit width):
@@ -61,11 +68,21 @@ KAPPA = 0.41
 
 
 def read_classes(path):
+    """{type: nominal size (mm)} and {nominal size: sieve size (mm), the mean b axis of its
+    shapes}."""
     with open(path) as f:
         rows = list(csv.DictReader(f))
     if not rows:
         sys.exit("channel_post.py: %s lists no clump types" % path)
-    return {int(r["type"]): float(r["size_mm"]) for r in rows}
+    if "b_mm" not in rows[0]:
+        sys.exit("channel_post.py: %s has no b_mm column (written by an older "
+                 "tools/channel_templates.py: run it again)" % path)
+    sizes = {int(r["type"]): float(r["size_mm"]) for r in rows}
+    sieve = {}
+    for size in set(sizes.values()):
+        sieve[size] = float(np.mean([float(r["b_mm"]) for r in rows
+                                     if float(r["size_mm"]) == size]))
+    return sizes, sieve
 
 
 def read_snapshots(path):
@@ -285,13 +302,14 @@ def main():
                     help="open flume: clumps may leave downstream and be fed upstream")
     args = ap.parse_args()
     run = args.run
-    sizes = read_classes(os.path.join(run, "classes.csv"))
+    sizes, sieve_of = read_classes(os.path.join(run, "classes.csv"))
     snaps, box = read_snapshots(os.path.join(run, "post", "clumps.txt"))
     dt = args.dt
     steps = sorted(snaps)
     length, width = box[0][1] - box[0][0], box[1][1] - box[1][0]
     xs = args.section if args.section is not None else box[0][0] + 0.5 * length
     classes = sorted(set(sizes.values()))
+    sieve = [sieve_of[c] for c in classes]  # sieve size of each class, mm
     t = np.array([(s - steps[0]) * dt for s in steps])
     rates = np.zeros((len(steps) - 1, len(classes)))
     removed = np.zeros(len(classes))  # kg that left downstream (open), per size
@@ -355,17 +373,18 @@ def main():
              % (args.title, len(snaps[steps[-1]]), len(steps), t[-1], xs)]
     if flow:
         tau = args.rho_w * flow["ustar"] ** 2
-        d84 = np.interp(0.84, np.cumsum(fractions), np.array(classes)) / 1000.0
+        d84 = np.interp(0.84, np.cumsum(fractions), np.array(sieve)) / 1000.0
         rel = flow["depth"] / d84
         ferguson = 6.5 * 2.5 * rel / math.sqrt(6.5 ** 2 + 2.5 ** 2 * rel ** (5.0 / 3.0))
         keulegan = 6.25 + 5.75 * math.log10(flow["depth"] / (2 * d84))
         fit = log_fit(flow)
         lines += ["flow at t = %.2f s: bed surface z = %.4f m, water surface z = %.4f m, depth h = "
                   "%.4f m, q = %.4g m^2/s, U = %.3f m/s, u* = sqrt(g h S) = %.4f m/s, tau_b = %.2f "
-                  "Pa, U/u* = %.2f (Ferguson 2007: %.2f, Keulegan ks = 2 D84: %.2f), Froude %.2f"
+                  "Pa, U/u* = %.2f (Ferguson 2007: %.2f, Keulegan ks = 2 D84: %.2f; surface "
+                  "D84 = %.1f mm, sieve size), Froude %.2f"
                   % (flow["time"], flow["z_bed"], flow["z_surface"], flow["depth"], flow["q"],
                      flow["U"], flow["ustar"], tau, flow["U"] / flow["ustar"], ferguson, keulegan,
-                     flow["U"] / math.sqrt(args.g * flow["depth"]))]
+                     d84 * 1000, flow["U"] / math.sqrt(args.g * flow["depth"]))]
         if fit:
             lines.append("log law fitted to the profile above the bed (u* = sqrt(g h S)): kappa = "
                          "%.3f (von Karman 0.41), z0 = %.2g m" % fit)
@@ -375,38 +394,41 @@ def main():
             f_k = flow if path == fields[-1] else flow_profile(path, box, args.g, args.slope)
             history.append((f_k["time"], f_k["U"] / f_k["ustar"]))
         lines.append("U/u* over time (s: U/u*): " + ", ".join("%.2f: %.2f" % h for h in history))
-        sizes_m = [s / 1000.0 for s in classes]
+        sizes_m = [s / 1000.0 for s in sieve]
         wc = wilcock_crowe(tau, sizes_m, fractions, args.rho_w, big_r, args.g)
-        d50 = np.interp(0.5, np.cumsum(fractions), np.array(classes)) / 1000.0
+        d50 = np.interp(0.5, np.cumsum(fractions), np.array(sieve)) / 1000.0
         theta50 = tau / (args.rho_w * big_r * args.g * d50)
         scale = math.sqrt(big_r * args.g * d50 ** 3) * args.rho_s  # q* -> kg/s/m
         mpm = 8 * max(theta50 - 0.047, 0) ** 1.5 * scale
         wp = 3.97 * max(theta50 - 0.0495, 0) ** 1.5 * scale
     lines.append("")
-    lines.append("| size (mm) | surface fraction | Shields number | transport (kg/s/m) | "
-                 "Wilcock-Crowe (kg/s/m) |")
-    lines.append("|---|---|---|---|---|")
+    lines.append("| size (mm) | sieve size (mm) | surface fraction | Shields number | "
+                 "transport (kg/s/m) | Wilcock-Crowe (kg/s/m) |")
+    lines.append("|---|---|---|---|---|---|")
     for c, size in enumerate(classes):
-        theta = tau / (args.rho_w * big_r * args.g * size / 1000.0) if flow else float("nan")
-        lines.append("| %g | %.3f | %.4f | %.4g | %s |" % (
-            size, fractions[c], theta, mean_rate[c],
+        theta = tau / (args.rho_w * big_r * args.g * sieve[c] / 1000.0) if flow else float("nan")
+        lines.append("| %g | %.1f | %.3f | %.4f | %.4g | %s |" % (
+            size, sieve[c], fractions[c], theta, mean_rate[c],
             "%.4g" % (wc[c] * args.rho_s) if flow else "-"))
     total = mean_rate.sum()
-    lines.append("| all | 1 | %s | %.4g | %s |" % (
+    lines.append("| all | | 1 | %s | %.4g | %s |" % (
         "%.4f (D50)" % theta50 if flow else "-", total,
         "%.4g" % (sum(wc) * args.rho_s) if flow else "-"))
     if flow:
         lines.append("")
-        lines.append("mixture at the surface D50 = %.0f mm: Meyer-Peter & Mueller %.4g kg/s/m, Wong "
-                     "& Parker %.4g kg/s/m; measured %.4g kg/s/m (mean over t >= %.2f s)"
+        lines.append("mixture at the surface D50 = %.1f mm (sieve size): Meyer-Peter & Mueller "
+                     "%.4g kg/s/m, Wong & Parker %.4g kg/s/m; measured %.4g kg/s/m (mean over "
+                     "t >= %.2f s)"
                      % (d50 * 1000, mpm, wp, total, t0))
-    record = {"sizes_mm": classes, "transport_kg_s_m": [float(v) for v in mean_rate],
+    record = {"sizes_mm": classes, "sieve_mm": sieve,
+              "transport_kg_s_m": [float(v) for v in mean_rate],
               "transport_total_kg_s_m": float(total), "from_s": float(t0),
               "clumps": len(snaps[steps[-1]]), "duration_s": float(t[-1])}
     if flow:
         record.update({"depth_m": flow["depth"], "U_m_s": flow["U"], "ustar_m_s": flow["ustar"],
                        "U_over_ustar": flow["U"] / flow["ustar"], "ferguson": ferguson,
-                       "keulegan": keulegan, "tau_b_Pa": tau, "mpm_kg_s_m": mpm,
+                       "keulegan": keulegan, "d84_m": float(d84), "d50_m": float(d50),
+                       "tau_b_Pa": tau, "mpm_kg_s_m": mpm,
                        "wong_parker_kg_s_m": wp, "wilcock_crowe_kg_s_m": [float(v) * args.rho_s
                                                                           for v in wc],
                        "surface_fractions": [float(v) for v in fractions],
@@ -422,10 +444,10 @@ def main():
         f.write(text + "\n")
     with open(os.path.join(run, "summary.json"), "w") as f:
         json.dump(record, f, indent=1)
-    plot(run, args, t, t_mid, rates, classes, (h0, g0, h1, g1), box, flow)
+    plot(run, args, t, t_mid, rates, classes, sieve, (h0, g0, h1, g1), box, flow)
 
 
-def plot(run, args, t, t_mid, rates, classes, surface, box, flow):
+def plot(run, args, t, t_mid, rates, classes, sieve, surface, box, flow):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -509,10 +531,10 @@ def plot(run, args, t, t_mid, rates, classes, surface, box, flow):
     ax[0].legend(fontsize=8)
     big_r = args.rho_s / args.rho_w - 1
     tau = args.rho_w * flow["ustar"] ** 2
-    theta = [tau / (args.rho_w * big_r * args.g * s / 1000.0) for s in classes]
-    ax[1].bar([str(int(s)) for s in classes], theta, color=colours)
+    theta = [tau / (args.rho_w * big_r * args.g * s / 1000.0) for s in sieve]
+    ax[1].bar(["%g (%.0f)" % (c, s) for c, s in zip(classes, sieve)], theta, color=colours)
     ax[1].axhspan(0.03, 0.06, color="grey", alpha=0.3, label="critical range 0.03-0.06")
-    ax[1].set_xlabel("size (mm)")
+    ax[1].set_xlabel("size (mm; its sieve size D in brackets)")
     ax[1].set_ylabel("Shields number tau_b / (rho R g D)")
     ax[1].legend()
     fig.suptitle(args.title)

@@ -8,8 +8,15 @@ size D, as cases/packing/data/*.multisphere), the shapes sharing their size's ma
   templates.in   fix particletemplate/multisphere per size and shape (clump type 1, 2, ...), and
                  fix particledistribution/discrete 'pdd' with their mass fractions, for
                  fix insert/pack ... distributiontemplate pdd;
-  classes.csv    type,size_mm,shape,nspheres,r_min_m,r_max_m (what the post-processing and
-                 cases/channel/run.sh read: sizes, and the smallest and largest sphere radius).
+  classes.csv    type,size_mm,shape,nspheres,r_min_m,r_max_m,a_mm,b_mm,c_mm (what the
+                 post-processing and cases/channel/run.sh read: sizes, the smallest and largest
+                 sphere radius, and the clump's long, intermediate and short axes).
+
+The nominal size D scales the shape file; the shapes of cases/packing/data span 0.94-0.98 D along
+their long axis. The axes a >= b >= c are the clump's extents (max(x.n + r) - min(x.n - r) over its
+spheres) along its principal axes (those of its sphere centres weighted by volume). b, the
+intermediate axis, is what a sieve or a pebble count measures: the grain size of the bedload and
+flow-resistance formulas (Wolman 1954, Trans. AGU 35, 951; Bunte & Abt 2001, USDA RMRS-GTR-74).
 
 Usage: channel_templates.py GRADING --shapes a.multisphere b.multisphere ... --out DIR
        [--density 2650] [--path-prefix data/]
@@ -18,6 +25,8 @@ Grading file: '#' comments, then lines 'size_mm mass_fraction' (fractions sum to
 import argparse
 import os
 import sys
+
+import numpy as np
 
 # distinct primes above 10^4 for the LIGGGHTS random seeds of the templates and the distribution
 PRIMES = [15485863, 15485867, 32452843, 32452867, 49979687, 49979693, 67867967, 67867979,
@@ -64,6 +73,19 @@ def read_shape(path):
     return spheres
 
 
+def axes(spheres):
+    """The axes (a, b, c), a >= b >= c, of a clump of spheres [x, y, z, r] in its own units: its
+    extents along the principal axes of its spheres' centres weighted by their volumes."""
+    centre = np.array([s[:3] for s in spheres])
+    radius = np.array([s[3] for s in spheres])
+    weight = radius ** 3 / (radius ** 3).sum()
+    offset = centre - weight @ centre
+    _, vectors = np.linalg.eigh((offset * weight[:, None]).T @ offset)
+    proj = centre @ vectors
+    length = (proj + radius[:, None]).max(axis=0) - (proj - radius[:, None]).min(axis=0)
+    return tuple(sorted((float(v) for v in length), reverse=True))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("grading")
@@ -95,11 +117,13 @@ def main():
     with open(os.path.join(args.out, "templates.in"), "w") as f:
         f.write("\n".join(lines) + "\n")
     with open(os.path.join(args.out, "classes.csv"), "w") as f:
-        f.write("type,size_mm,shape,nspheres,r_min_m,r_max_m\n")
+        f.write("type,size_mm,shape,nspheres,r_min_m,r_max_m,a_mm,b_mm,c_mm\n")
+        calipers = {name: axes(spheres) for name, spheres in shapes}
         for k, (size, _, name, spheres) in enumerate(templates, 1):
-            f.write("%d,%g,%s,%d,%.6g,%.6g\n" % (k, size, name, len(spheres),
-                                                min(s[3] for s in spheres) * size / 1000.0,
-                                                max(s[3] for s in spheres) * size / 1000.0))
+            f.write("%d,%g,%s,%d,%.6g,%.6g,%.4g,%.4g,%.4g\n"
+                    % (k, size, name, len(spheres), min(s[3] for s in spheres) * size / 1000.0,
+                       max(s[3] for s in spheres) * size / 1000.0,
+                       *(v * size for v in calipers[name])))
     print("channel_templates.py: %d templates (%s mm x %s) in %s"
           % (len(templates), "/".join("%g" % s for s, _ in grading),
              "/".join(n for n, _ in shapes), args.out))

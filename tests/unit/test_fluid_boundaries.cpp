@@ -3,8 +3,9 @@
 //   (single phase): after 20 steps the volume flux through every x-plane equals U times the inlet
 //   area, and |div u| h / U < 1e-9 in every cell, the boundary cells included;
 // - inflow by discharge Q and depth h (two phases, open top): the inlet face carries exactly Q,
-//   the inlet ghost cells hold water below h and air above; with a bottom b the water enters
-//   between b and h only (zero normal velocity below b, where the ghosts still hold water);
+//   and so does the VOF flux (the water entering); the inlet ghost cells hold water where the
+//   face lets water in (the partly wet top cell too) and air above; with a bottom b the water
+//   enters between b and h only (zero normal velocity below b, where the ghosts still hold water);
 // - a uniform pressure gradient G = rho g_x holds a fluid at rest under a gravity tilted along
 //   a periodic axis (the air of a tilted flume), which without it accelerates at g_x;
 // - Smagorinsky on u = gamma z: nu_t = (C_s Delta)^2 gamma, and with van Driest damping
@@ -96,14 +97,16 @@ void inflow_by_discharge(double depth, double bottom, Check&& check) {
   for (int k = 0; k < g.n[2]; ++k)
     for (int j = 0; j < g.n[1]; ++j) q += s.state().u[0](0, j, k) * area;
   EXPECT_NEAR(q, 0.002, 1e-12);
+  // the water that entered (the VOF fluxes through the inlet) is the discharge too
+  EXPECT_NEAR(s.water_budget().inflow, 0.002 * 1e-3, 1e-12 * 0.002 * 1e-3);
   check(s.state());
 }
 
 TEST(FluidBoundaries, InflowByDischargeAndDepth) {
   inflow_by_discharge(0.0625, 0.0, [](const State& st) {  // 2.5 cells of 0.025 m
     EXPECT_DOUBLE_EQ(st.f(-1, 0, 0), 1.0);
-    EXPECT_DOUBLE_EQ(st.f(-1, 0, 2), 0.5);
-    EXPECT_DOUBLE_EQ(st.f(-1, 0, 5), 0.0);
+    EXPECT_DOUBLE_EQ(st.f(-1, 0, 2), 1.0);  // half wet, but what enters there is water
+    EXPECT_DOUBLE_EQ(st.f(-1, 0, 3), 0.0);
   });
 }
 
@@ -116,7 +119,8 @@ TEST(FluidBoundaries, InflowAboveABottom) {
     EXPECT_NEAR(st.u[0](0, 1, 2), speed, 1e-12);
     EXPECT_NEAR(st.u[0](0, 0, 4), 0.5 * speed, 1e-12);  // half wet
     EXPECT_DOUBLE_EQ(st.f(-1, 0, 0), 1.0);              // water stands below the bottom
-    EXPECT_DOUBLE_EQ(st.f(-1, 0, 4), 0.5);
+    EXPECT_DOUBLE_EQ(st.f(-1, 0, 4), 1.0);              // half wet: water enters
+    EXPECT_DOUBLE_EQ(st.f(-1, 0, 5), 0.0);              // above the depth: air
   });
 }
 

@@ -50,6 +50,12 @@ double inflow_open_fraction(const BlockGeometry& g, const Params& p, int face, i
   return std::max(0.0, wet - fraction_below(g, v, i, j, k, b.bottom));
 }
 
+double inflow_water_fraction(const BlockGeometry& g, const Params& p, int face, int i, int j,
+                             int k) {
+  return inflow_open_fraction(g, p, face, i, j, k) > 0 ? 1.0
+                                                       : inflow_wet_fraction(g, p, face, i, j, k);
+}
+
 double inflow_speed(const BlockGeometry& g, const Params& p, int face) {
   const BoundaryFace& b = p.boundary[face];
   if (b.discharge <= 0) return b.inflow_velocity;
@@ -126,7 +132,7 @@ void apply_scalar(const BlockGeometry& g, const Params& p, Field& q, ScalarGhost
       const bool inflow = kind != ScalarGhosts::mirror && b == BoundaryKind::inflow;
       const bool air = kind == ScalarGhosts::transport && b == BoundaryKind::atmosphere;
       fill_ghost_layers(q, a, s, [&](double v, int i, int j, int k) {
-        return inflow ? inflow_wet_fraction(g, p, face, i, j, k) : air ? 0.0 : v;
+        return inflow ? inflow_water_fraction(g, p, face, i, j, k) : air ? 0.0 : v;
       });
     }
 }

@@ -24,6 +24,12 @@ namespace movbed::fluid::bc {
 // domain (m/s) there.
 double inflow_wet_fraction(const BlockGeometry& g, const Params& p, int face, int i, int j, int k);
 double inflow_open_fraction(const BlockGeometry& g, const Params& p, int face, int i, int j, int k);
+// The water fraction of an inflow ghost cell: 1 where its face lets water in (the band between
+// bottom and depth carries water only, also in its partly wet top cell, so that the water flux is
+// the discharge), else its wet fraction (water below the depth: the closed pores below the
+// bottom; air above).
+double inflow_water_fraction(const BlockGeometry& g, const Params& p, int face, int i, int j,
+                             int k);
 double inflow_speed(const BlockGeometry& g, const Params& p, int face);
 
 // With `projected` (u just projected), the normal velocity on outflow and atmosphere faces is
@@ -33,7 +39,7 @@ void apply_velocity(const BlockGeometry& g, const Params& p, std::array<Field, 3
 // Which ghost values a cell field gets on the physical faces.
 enum class ScalarGhosts {
   mirror,    // zero gradient on every face (nu_t, alpha_s)
-  water,     // f for the mixture: inflow faces the inflow's wetted fraction, else mirror
+  water,     // f for the mixture: inflow faces inflow_water_fraction, else mirror
   transport  // f for the VOF fluxes: as `water`, but air (0) beyond atmosphere faces
 };
 void apply_scalar(const BlockGeometry& g, const Params& p, Field& q,
