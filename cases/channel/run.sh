@@ -18,6 +18,9 @@
 #   bed surface to half the depth above the water surface; default the whole box height).
 #   FIXED=1: the bed held at rest through the flow (fix_modify clumps freeze yes): the flow
 #   resistance of the fixed bed, no transport.
+#   FROM=folder: instead of a poured bed, the bed that an earlier run in that folder left (its
+#   flow.restart), settled again for SETTLE s (in.channel.resettle): a water-worked bed, for
+#   example for FIXED=1 (same grading and SETUP as that run).
 #   LAUNCH (the MPI launcher and its rank option, default "mpirun -np NP"; "srun" on Slurm).
 #   For tests and studies: SKIP_SETUP=1 (reuse the output folder's bed.restart and
 #   post/settle_clumps.txt), FLOW_VARS (more -var pairs for in.channel, split at blanks),
@@ -54,6 +57,11 @@ mkdir -p "$out/post" "$out/data"
 cp "$here"/in.channel* "$here"/channel_*.in "$root"/cases/packing/pair_*.in "$out/"
 cp "${MATERIALS:-$here/materials.in}" "$out/materials.in"
 cp "$root"/cases/packing/data/*.multisphere "$out/data/"
+from=""
+if [[ -n "${FROM:-}" ]]; then
+  [[ -d "$FROM" ]] || { echo "run.sh: FROM=$FROM is not a folder (an earlier run's)" >&2; exit 1; }
+  from=$(cd "$FROM" && pwd)
+fi
 cd "$out"
 rm -f post/clumps.txt post/flow_*.h5 post/flow.xdmf
 $py "$root/tools/channel_templates.py" "$grading" --out . \
@@ -63,6 +71,19 @@ if [[ "${SKIP_SETUP:-0}" == 1 ]]; then
   [[ -f bed.restart && -f post/settle_clumps.txt ]] ||
     { echo "run.sh: SKIP_SETUP=1 needs bed.restart and post/settle_clumps.txt in $out" >&2; exit 1; }
   echo "channel: the bed of $out/bed.restart"
+elif [[ -n "$from" ]]; then
+  [[ -f "$from/flow.restart" && -f "$from/classes.csv" ]] || {
+    echo "run.sh: FROM=$from needs the flow.restart and classes.csv of a finished run" >&2
+    exit 1; }
+  cmp -s "$from/classes.csv" classes.csv || {
+    echo "run.sh: FROM=$from was run with other clump templates (its classes.csv differs)" >&2
+    exit 1; }
+  cp "$from/flow.restart" from.restart
+  rm -f bed.restart
+  echo "channel: the bed that the run in $from left, settled again (${settle} s, 1 rank)"
+  "$movbed" -in in.channel.resettle -var settle "$settle" -var ends "$ends" -echo none \
+    -log log.setup | grep -E --line-buffered "ERROR|WARNING: fix" || true
+  [[ -f bed.restart ]] || { echo "run.sh: in.channel.resettle failed (log.setup)" >&2; exit 1; }
 else
   echo "channel: packing and settling the bed (${settle} s, 1 rank)"
   setup_vars=(-var settle "$settle" -var L "$length" -var xb "$xb" -var ends "$ends")
@@ -127,14 +148,13 @@ PY
 fi
 # the fluid only where the water moves (fix movbed/fluid zrange): ZRANGE=auto from half the
 # largest grain below the bed surface to half the depth above the water surface, on cell faces
+height=${H:-$(grep -m1 -oE "^variable +H index [0-9.e+-]+" in.channel.setup | awk '{print $4}')}
+auto_zrange=$(awk -v b="$z_bed" -v l="$level" -v d="$d_max" -v h="$depth" -v dx="$dx" \
+  -v top="$height" 'BEGIN {lo = int((b - d / 2) / dx) * dx; if (lo < 0) lo = 0
+          hi = int((l + h / 2) / dx + 1 - 1e-9) * dx; if (hi > top) hi = top
+          printf "%.6g %.6g", lo, hi}')
 zrange=${ZRANGE:-}
-if [[ "$zrange" == auto ]]; then
-  height=${H:-$(grep -m1 -oE "^variable +H index [0-9.e+-]+" in.channel.setup | awk '{print $4}')}
-  zrange=$(awk -v b="$z_bed" -v l="$level" -v d="$d_max" -v h="$depth" -v dx="$dx" -v top="$height" \
-    'BEGIN {lo = int((b - d / 2) / dx) * dx; if (lo < 0) lo = 0
-            hi = int((l + h / 2) / dx + 1 - 1e-9) * dx; if (hi > top) hi = top
-            printf "%.6g %.6g", lo, hi}')
-fi
+[[ "$zrange" == auto ]] && zrange=$auto_zrange
 zrange_var=()
 if [[ -n "$zrange" ]]; then
   zrange_var=(-var zrange "zrange $zrange")
@@ -156,3 +176,21 @@ $py "$root/tools/channel_post.py" . --slope "$S" --dt "$dt" "${post_open[@]}" \
   --title "movbed channel: S = $S, cells of $dx m, $np rank(s)"
 echo "channel: $wall s of wall time for $T s of flow and the set-up ($(awk -v w="$wall" -v t="$T" \
   'BEGIN {printf "%.0f", w / t}') s per simulated second); plots in $out"
+# what the scene switch (the fluid's z range) saves here, and what bench/channel/scene.sh measured
+# it to save and cost at the demo's settings (docs/benchmarks/channel_scene.md)
+width=${W:-$(grep -m1 -oE "^variable +W index [0-9.e+-]+" in.channel.setup | awk '{print $4}')}
+read -r lo hi < <(echo "$auto_zrange")
+awk -v L="$length" -v w="$width" -v top="$height" -v dx="$dx" -v lo="$lo" -v hi="$hi" \
+    -v used="${zrange:-whole}" 'BEGIN {
+  n = int(L / dx + 0.5) * int(w / dx + 0.5); full = n * int(top / dx + 0.5)
+  cut = n * int((hi - lo) / dx + 0.5)
+  printf "channel: scene switch zrange (%s here): the whole box %d cells, " \
+         "ZRANGE=auto (z = %s .. %s m) %d cells, %.0f %% fewer\n", \
+    used == "whole" ? "off" : "on", full, lo, hi, cut, 100 * (1 - cut / full) }'
+bench_table=$root/docs/benchmarks/channel_scene.md
+if [[ -f "$bench_table" ]]; then
+  grep -m1 "^| zrange auto" "$bench_table" | awk -F'|' '{for (i = 1; i <= NF; i++) gsub(/^ +| +$/, "", $i)
+    printf "channel: measured by bench/channel/scene.sh (the demo at 15 mm, " \
+           "docs/benchmarks/channel_scene.md): speed-up %s, U/u* %s, depth %s, " \
+           "transport of the mixture %s kg/s/m\n", $5, $6, $7, $11}'
+fi

@@ -361,14 +361,17 @@ endforeach()
 movbed_add_test(NAME channel.ranks NP 2 LABELS quick
   DRIVER ${_coupled} channel --agree 1e-10)
 # The channel's physics against bedload and flow-resistance relations (long: 20 s and 6 s of flow
-# at 2 ranks, about 12 and 5 minutes here; numbers in cases/channel/README.md).
+# at 2 ranks, about 16 and 3 minutes here; numbers in cases/channel/README.md).
 movbed_add_test(NAME channel.physics_recirculating NP 2 LABELS long TIMEOUT 3600
   DRIVER ${_coupled} channel_physics --setup recirculating --time 20)
 movbed_add_test(NAME channel.physics_open NP 2 LABELS long TIMEOUT 3600
   DRIVER ${_coupled} channel_physics --setup open --time 6)
-# the flow resistance of the fixed bed (FIXED=1) at the seed's resolution, D_min/4
+# the flow resistance of the fixed bed (FIXED=1) at the seed's resolution, D_min/4, over a
+# water-worked bed: 6 s of the demo's moving bed (15 mm cells), settled again, then held at rest
+# (about 4 + 25 minutes here)
 movbed_add_test(NAME channel.physics_fixed NP 2 LABELS long TIMEOUT 3600
-  DRIVER ${_coupled} channel_physics --setup recirculating --fixed --time 6 --dx 0.0075)
+  DRIVER ${_coupled} channel_physics --setup recirculating --fixed --time 6 --dx 0.0075
+  --worked 6)
 movbed_add_test(NAME coupler.resting_bed NP 1 2 LABELS quick TIMEOUT 900
   DRIVER ${_coupled} bed --time 1 --limit 1e-3 --umax 1e-4)
 # the same bed settled and watched in a fluid grid that leaves out its lowest layer and the

@@ -49,7 +49,9 @@ them (issue 8). Each case prints its numbers; a failed check exits non-zero with
               of flow, --np ranks), checked against the published relations the case README
               quotes (tools/channel_post.py has the formulas and citations): the mean velocity
               U/u* within 20 % of Ferguson (2007), and the log law fitted to the mean
-              velocity profile with a von Karman constant within 20 % of 0.41; the mixture's bedload within a factor of 2 of Meyer-Peter &
+              velocity profile with a von Karman constant within 20 % of 0.41 (--fixed: the
+              bed held at rest; --worked T: worked by T s of the moving bed's flow first);
+              the recirculating flume's bedload within a factor of 2 of Meyer-Peter &
               Mueller (1948) or Wong & Parker (2006) at the measured bed shear stress; the water
               volume kept to 1e-10 relative (recirculating) or the outflow within 1 % of the
               inflow over the second half (open); every clump in the box, left downstream or
@@ -347,15 +349,26 @@ def channel(args):
 
 def channel_physics(args):
     """The channel's physics checks (issue 12). --fixed: the flow over the bed held at rest
-    (FIXED=1): its resistance, U/u* against Ferguson (2007) and the log law's kappa. Otherwise
-    the mobile bed: bedload against MPM / Wong & Parker, the water budget (recirculating) or
-    the outflow and the clump accounting (open); its U/u* is printed, not checked."""
+    (FIXED=1): its resistance, U/u* against Ferguson (2007) and the log law's kappa; with
+    --worked T the bed is water-worked first (T s of the moving-bed run at the case's default
+    cells, then settled again: FROM=). Otherwise the mobile bed: the water budget and, for the
+    recirculating flume (equilibrium transport), the bedload against MPM / Wong & Parker; for
+    the open flume the outflow and the clump accounting. The mobile bed's U/u* (and the open
+    flume's bedload: a flume without a feed degrades, no equilibrium) are printed, not checked."""
+    run_sh = os.path.join(ROOT, "cases", "channel", "run.sh")
     folder = os.path.join(args.work, "channel_%s%s" % (args.setup, "_fixed" if args.fixed else ""))
     env = dict(os.environ, MOVBED=args.movbed, NP=str(args.np), T=str(args.time),
                SETUP=args.setup, FIXED="1" if args.fixed else "0")
+    if args.worked > 0:
+        worked = os.path.join(args.work, "channel_%s_worked" % args.setup)
+        proc = subprocess.run([run_sh, worked], env=dict(env, T=str(args.worked), FIXED="0"))
+        if proc.returncode != 0:
+            return fail_if(True, "cases/channel/run.sh (%s, %g s, the moving bed that works the "
+                           "fixed bed) failed" % (args.setup, args.worked))
+        env["FROM"] = worked
     if args.dx > 0:
         env["DX"] = "%g" % args.dx
-    proc = subprocess.run([os.path.join(ROOT, "cases", "channel", "run.sh"), folder], env=env)
+    proc = subprocess.run([run_sh, folder], env=env)
     if proc.returncode != 0:
         return fail_if(True, "cases/channel/run.sh (%s, %g s) failed" % (args.setup, args.time))
     r = json.load(open(os.path.join(folder, "summary.json")))
@@ -374,10 +387,14 @@ def channel_physics(args):
     total = r["transport_total_kg_s_m"]
     best = min((abs(math.log(total / r[k])) if total > 0 and r[k] > 0 else float("inf"), k)
                for k in ("mpm_kg_s_m", "wong_parker_kg_s_m"))
-    failed |= fail_if(not best[0] <= math.log(2), "mixture bedload %.3g kg/s/m over t >= %.1f s: "
-                      "MPM %.3g, Wong & Parker %.3g, Wilcock & Crowe %.3g (within a factor of 2 of "
-                      "MPM or W&P)" % (total, r["from_s"], r["mpm_kg_s_m"],
-                                       r["wong_parker_kg_s_m"], sum(r["wilcock_crowe_kg_s_m"])))
+    bedload = ("mixture bedload %.3g kg/s/m over t >= %.1f s: MPM %.3g, Wong & Parker %.3g, "
+               "Wilcock & Crowe %.3g (within a factor of 2 of MPM or W&P)"
+               % (total, r["from_s"], r["mpm_kg_s_m"], r["wong_parker_kg_s_m"],
+                  sum(r["wilcock_crowe_kg_s_m"])))
+    if args.setup == "recirculating":
+        failed |= fail_if(not best[0] <= math.log(2), bedload)
+    else:  # the open flume without a feed is not at equilibrium: its bed degrades
+        print("INFO: open flume, no feed (not checked): " + bedload)
     if args.setup == "open":
         q_in, q_out = r.get("inflow_m3_s", 0), r.get("outflow_m3_s", 0)
         failed |= fail_if(not (q_in > 0 and abs(q_out / q_in - 1) <= 0.01),
@@ -418,6 +435,8 @@ def main():
     ap.add_argument("--setup", choices=["recirculating", "open"], default="recirculating")
     ap.add_argument("--zrange", default="", help="bed: 'z_lo z_hi' of the watching fluid")
     ap.add_argument("--fixed", action="store_true", help="channel_physics: the bed held at rest")
+    ap.add_argument("--worked", type=float, default=0,
+                    help="channel_physics --fixed: s of moving-bed flow that work the bed first")
     ap.add_argument("--dx", type=float, default=0, help="channel_physics: fluid cells (m)")
     args = ap.parse_args()
     args.work = os.path.abspath(args.work)
