@@ -12,7 +12,7 @@ size D, as cases/packing/data/*.multisphere), the shapes sharing their size's ma
                  post-processing and cases/channel/run.sh read: sizes, the smallest and largest
                  sphere radius, and the clump's long, intermediate and short axes).
 
-The nominal size D scales the shape file; the shapes of cases/packing/data span 0.94-0.98 D along
+The nominal size D scales the shape file; the shapes of cases/packing/data span 0.93-0.98 D along
 their long axis. The axes a >= b >= c are the clump's extents (max(x.n + r) - min(x.n - r) over its
 spheres) along its principal axes (those of its sphere centres weighted by volume). b, the
 intermediate axis, is what a sieve or a pebble count measures: the grain size of the bedload and
@@ -118,12 +118,12 @@ def main():
         f.write("\n".join(lines) + "\n")
     with open(os.path.join(args.out, "classes.csv"), "w") as f:
         f.write("type,size_mm,shape,nspheres,r_min_m,r_max_m,a_mm,b_mm,c_mm\n")
-        calipers = {name: axes(spheres) for name, spheres in shapes}
+        extents = {name: axes(spheres) for name, spheres in shapes}
         for k, (size, _, name, spheres) in enumerate(templates, 1):
             f.write("%d,%g,%s,%d,%.6g,%.6g,%.4g,%.4g,%.4g\n"
                     % (k, size, name, len(spheres), min(s[3] for s in spheres) * size / 1000.0,
                        max(s[3] for s in spheres) * size / 1000.0,
-                       *(v * size for v in calipers[name])))
+                       *(v * size for v in extents[name])))
     print("channel_templates.py: %d templates (%s mm x %s) in %s"
           % (len(templates), "/".join("%g" % s for s, _ in grading),
              "/".join(n for n, _ in shapes), args.out))
