@@ -360,6 +360,10 @@ endforeach()
 # first two coupling intervals to the pressure tolerance (issue 12; measured 1.4e-14, 3.3e-15).
 movbed_add_test(NAME channel.ranks NP 2 LABELS quick
   DRIVER ${_coupled} channel --agree 1e-10)
+# The channel's grain sizes: the templates' axes (tools/channel_templates.py) and the sieve size
+# the post-processing's formulas take (tools/channel_post.py)
+movbed_add_test(NAME channel.grain_sizes NP 1 LABELS quick
+  DRIVER ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/channel_tools.py --work .)
 # The channel's physics against bedload and flow-resistance relations (long: 20 s and 6 s of flow
 # at 2 ranks, about 16 and 3 minutes here; numbers in cases/channel/README.md).
 movbed_add_test(NAME channel.physics_recirculating NP 2 LABELS long TIMEOUT 3600
