@@ -7,7 +7,7 @@ sieve size as the mean b over its shapes.
   the disc 0.96 : 0.80 : 0.45, the block 0.94 : 0.80 : 0.64 of the nominal size D, their spheres'
   extents along the box axes, which are their principal axes) come out so to the 4 digits that
   classes.csv keeps (5e-4 relative), at every size of the grading.
-- The irregular shape (no symmetry): a >= b >= c, each within the extents of its spheres.
+- The irregular shape (no symmetry, no stated axes): a >= b >= c > 0 and a <= D.
 - channel_post.read_classes: the sieve size of a size is the mean of its shapes' b; a classes.csv
   without the axes (an older channel_templates.py) stops with a message naming b_mm.
 Usage: channel_tools.py --work DIR
