@@ -376,15 +376,20 @@ movbed_add_test(NAME channel.physics_open NP 2 LABELS long TIMEOUT 3600
 movbed_add_test(NAME channel.physics_fixed NP 2 LABELS long TIMEOUT 3600
   DRIVER ${_coupled} channel_physics --setup recirculating --fixed --time 6 --dx 0.0075
   --worked 6)
+# --buoyancy 0.005: the solid fraction's volume accuracy from four cells per diameter
+# (coupler.solid_fraction); the bed's clumps are 40 and 70 mm in cells of 10 mm. The faces next to
+# the floor hold the floor cells' solid as well as their own (up to 1.5 face volumes): when
+# they were capped at one, this bed's buoyancy came to 0.988 (0.973 with zrange)
 movbed_add_test(NAME coupler.resting_bed NP 1 2 LABELS quick TIMEOUT 900
-  DRIVER ${_coupled} bed --time 1 --limit 1e-3 --umax 1e-4)
+  DRIVER ${_coupled} bed --time 1 --limit 1e-3 --umax 1e-4 --buoyancy 0.005)
 # the same bed settled and watched in a fluid grid that leaves out its lowest layer and the
 # air below the box top (fix movbed/fluid zrange 0.01 0.34: the floor through the clumps lying
 # on the box floor, below their centres; the lid above the water at 0.3 m). With the floor at
 # 0.02 m, above most of those clumps, one of them moves 1.3 mm in the 1 s (likely the spin on
 # one floor contact that dry settling leaves, which no water below the grid stops)
 movbed_add_test(NAME coupler.resting_bed_zrange NP 1 2 LABELS quick TIMEOUT 900
-  DRIVER ${_coupled} bed --time 1 --limit 1e-3 --umax 1e-4 --zrange "0.01 0.34")
+  DRIVER ${_coupled} bed --time 1 --limit 1e-3 --umax 1e-4 --buoyancy 0.005
+  --zrange "0.01 0.34")
 movbed_add_test(NAME coupler.shear_rotation NP 1 2 LABELS quick
   DRIVER ${_coupled} shear --n 6 --time 4 --limit 0.05)
 movbed_add_test(NAME coupler.momentum NP 1 2 LABELS quick

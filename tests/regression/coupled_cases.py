@@ -159,6 +159,9 @@ def bed(args):
              watched[-1, 2], watched[-1, 2] / buoyancy))
     bad = fail_if(not moved.max() <= args.limit * d_min, "no clump moves more than %g D (%.1e m)"
                   % (args.limit, args.limit * d_min))
+    if args.buoyancy > 0:  # Archimedes: the still water lifts the bed by its weight of water
+        bad |= fail_if(not abs(watched[-1, 2] / buoyancy - 1.0) <= args.buoyancy,
+                       "vertical fluid force within %g of rho_w g V" % args.buoyancy)
     umax = watched[:, 3].max()
     bad |= fail_if(not umax <= args.umax, "largest fluid velocity (water and air) %.2e m/s "
                    "(limit %.0e)" % (umax, args.umax))
@@ -428,6 +431,8 @@ def main():
     ap.add_argument("--limit", type=float, default=0.01)
     ap.add_argument("--roundoff", type=float, default=1e-12)
     ap.add_argument("--umax", type=float, default=1e-6)
+    ap.add_argument("--buoyancy", type=float, default=0,
+                    help="bed: largest relative error of the fluid force against rho_w g V")
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--variant", choices=sorted(HARD), default="drop")
     ap.add_argument("--vmax", type=float, default=3.0)

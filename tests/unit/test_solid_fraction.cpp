@@ -176,6 +176,31 @@ TEST(CoveredFaces, FaceFractionsSumToCellFractionsAndTargetsAreRigid) {
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(faces[a] / cells, 1.0, 1e-12) << "axis " << a;
 }
 
+// A sphere resting on the floor in a corner, three cells across: the cells along the walls are
+// nearly full and so are those inside them, so the face holding a wall cell's solid carries more
+// than one face volume of it. Its faces must still hold all of the mapped solid (the clump's
+// buoyancy in still water is the sum of the faces' solid, docs/theory/coupling.md), and the
+// forcing must not overshoot (the weight driving a face to the rigid velocity stays at most 1).
+TEST(CoveredFaces, FacesHoldAllTheSolidOfASphereOnTheFloorInACorner) {
+  const fluid::BlockGeometry g = cube(16, 1.0);  // cells of 1/16 m
+  const double r = 1.5 / 16;
+  Spheres s;
+  s.add({r, r, r}, r, {}, {}, 1);  // touching the floor and the walls x = 0, y = 0
+  SolidFraction sf;
+  map_solid_fraction(g, s, sf);
+  CoveredFaces cf;
+  build_covered_faces(g, sf, s, cf);
+  const double cells = mapped_volume(g, sf);
+  double faces[3] = {0, 0, 0}, largest = 0;
+  for (std::size_t q = 0; q < cf.size(); ++q) {
+    faces[cf.faces.axis[q]] += cf.faces.alpha[q] * g.cell_volume();
+    largest = std::max(largest, cf.faces.alpha[q]);
+  }
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(faces[a] / cells, 1.0, 1e-12) << "axis " << a;
+  EXPECT_GT(largest, 1.0);  // the case this test is for: a face holding more than its volume
+  EXPECT_LE(largest, 1.5);
+}
+
 TEST(CoveredFaces, ForceAndTorqueAboutEachSphereCentre) {
   Spheres s;
   s.add({1, 2, 3}, 0.5, {}, {}, 1);

@@ -16,7 +16,8 @@ void build_covered_faces(const fluid::BlockGeometry& g, const SolidFraction& sf,
       const int ia = a == 0 ? i : a == 1 ? j : k;
       // NOTE: the half of a boundary cell next to a physical boundary face (whose velocity the
       // wall or inlet sets) joins the cell's interior face, so that the faces still hold all the
-      // solid volume: a clump resting on the floor keeps its buoyancy.
+      // solid volume: a clump resting on the floor keeps its buoyancy. Such a face can hold up
+      // to 1.5 face volumes of solid; it is kept whole (the forcing caps its weight at 1).
       const double lo = g.physical[a][0] && ia == 1 ? 1.0 : 0.5;
       const double hi = g.physical[a][1] && ia == g.n[a] - 1 ? 1.0 : 0.5;
       const double alpha_q = lo * alpha[c - sa] + hi * alpha[c];
@@ -26,7 +27,7 @@ void build_covered_faces(const fluid::BlockGeometry& g, const SolidFraction& sf,
       if (owner < 0) return;  // unreachable: a cell with solid has an owner
       fluid::Real3 x = g.centre(i, j, k);
       x[a] -= 0.5 * g.grid.spacing[a];  // the lower a-face of cell (i, j, k)
-      out.faces.add(a, c, std::min(alpha_q, 1.0), spheres.rigid_velocity(owner, x)[a]);
+      out.faces.add(a, c, alpha_q, spheres.rigid_velocity(owner, x)[a]);
       out.owner.push_back(owner);
       out.position.insert(out.position.end(), x.begin(), x.end());
     });

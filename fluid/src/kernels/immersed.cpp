@@ -1,5 +1,7 @@
 // Immersed-solid kernels: the direct forcing of covered faces and the momentum they exchange
 // (see immersed.h and kernels.h; docs/theory/coupling.md).
+#include <algorithm>
+
 #include "kernels.h"
 
 namespace movbed::fluid::kernels {
@@ -29,7 +31,9 @@ void apply_direct_forcing(const BlockGeometry& g, const Field& p, const Vec& bet
     const std::ptrdiff_t c = s.index[q], sa = p.stride(a);
     const double b = beta[a][c];
     const double predicted = u[a][c] - b * stage_dt * (p[c] - p[c - sa]) / g.grid.spacing[a];
-    const double delta = s.alpha[q] * (s.target[q] - predicted);
+    // the weight of the drive stays at most 1: a face holding a wall cell's solid as well as its
+    // own (alpha up to 1.5) is driven to the target, not past it
+    const double delta = std::min(s.alpha[q], 1.0) * (s.target[q] - predicted);
     u[a][c] += delta;
     s.momentum[q] -= weight * delta / b * dV;
   }

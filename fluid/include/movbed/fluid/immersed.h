@@ -2,7 +2,7 @@
 // Volume-fraction direct forcing (Kajishima et al. 2001, once per step on the last RK stage; the
 // forcing on the predicted velocity with the pressure of the last solve, Uhlmann 2005) drives
 // each covered MAC face towards the rigid velocity of the particle covering it,
-//   u*_q += delta_q,  delta_q = alpha_q (u_s,q - (u*_q - beta_q d(phi_est)/dx_a)),
+//   u*_q += delta_q,  delta_q = min(alpha_q, 1) (u_s,q - (u*_q - beta_q d(phi_est)/dx_a)),
 // and every face records the momentum that its solid part took from the fluid,
 //   M_q = sum over steps of [ rho alpha (u^{n+1} - u^n) - dt rho alpha (g + a) ] dV
 //         - sum over steps of rho delta dV   (the last stage's delta enters u^{n+1} whole)
@@ -22,9 +22,11 @@ namespace movbed::fluid {
 struct SolidFaces {
   std::vector<std::int8_t> axis;      // velocity component a of the face
   std::vector<std::ptrdiff_t> index;  // linear index in the block's fields (Field::index)
-  std::vector<double> alpha;          // solid fraction of the face's control volume, (0, 1]
-  std::vector<double> target;         // u_s,a: the covering particle's rigid velocity, m/s
-  std::vector<double> momentum;       // M_q, N s, accumulated since reset_momentum()
+  // solid volume the face holds per dV: (0, 1], up to 1.5 at a face next to a wall (it holds the
+  // boundary cell's solid too); the forcing's weight is min(alpha, 1)
+  std::vector<double> alpha;
+  std::vector<double> target;    // u_s,a: the covering particle's rigid velocity, m/s
+  std::vector<double> momentum;  // M_q, N s, accumulated since reset_momentum()
 
   std::size_t size() const { return index.size(); }
   void clear() { axis.clear(), index.clear(), alpha.clear(), target.clear(), momentum.clear(); }
