@@ -360,10 +360,11 @@ def main():
     pixel = min(classes) / 1000.0 / 6
     h0, g0 = surface_layer(snaps[steps[0]], box, sizes, pixel)
     h1, g1 = surface_layer(snaps[steps[-1]], box, sizes, pixel)
-    fractions = []
-    for size in classes:  # surface fractions by area (bins covered by each size, last snapshot)
-        fractions.append(float(np.mean(g1[np.isfinite(g1)] == size)))
-    fractions = np.array(fractions) / max(sum(fractions), 1e-12)
+    def by_area(grain):  # surface fractions by area: the bins covered by each size
+        shares = np.array([float(np.mean(grain[np.isfinite(grain)] == size)) for size in classes])
+        return shares / max(shares.sum(), 1e-12)
+
+    fractions, fractions_start = by_area(g1), by_area(g0)
 
     # the flow, from the last field file
     fields = sorted(glob.glob(os.path.join(run, "post", "flow_*.h5")))
@@ -414,6 +415,10 @@ def main():
     lines.append("| all | | 1 | %s | %.4g | %s |" % (
         "%.4f (D50)" % theta50 if flow else "-", total,
         "%.4g" % (sum(wc) * args.rho_s) if flow else "-"))
+    lines.append("")
+    lines.append("surface fractions by area, first -> last snapshot (sorting): " + ", ".join(
+        "%g mm %.3f -> %.3f" % (size, fractions_start[c], fractions[c])
+        for c, size in enumerate(classes)))
     if flow:
         lines.append("")
         lines.append("mixture at the surface D50 = %.1f mm (sieve size): Meyer-Peter & Mueller "
@@ -423,7 +428,8 @@ def main():
     record = {"sizes_mm": classes, "sieve_mm": sieve,
               "transport_kg_s_m": [float(v) for v in mean_rate],
               "transport_total_kg_s_m": float(total), "from_s": float(t0),
-              "clumps": len(snaps[steps[-1]]), "duration_s": float(t[-1])}
+              "clumps": len(snaps[steps[-1]]), "duration_s": float(t[-1]),
+              "surface_fractions_start": [float(v) for v in fractions_start]}
     if flow:
         record.update({"depth_m": flow["depth"], "U_m_s": flow["U"], "ustar_m_s": flow["ustar"],
                        "U_over_ustar": flow["U"] / flow["ustar"], "ferguson": ferguson,
