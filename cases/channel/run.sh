@@ -20,7 +20,7 @@
 #   resistance of the fixed bed, no transport.
 #   FROM=folder: instead of a poured bed, the bed that an earlier run in that folder left (its
 #   flow.restart), settled again for SETTLE s (in.channel.resettle): a water-worked bed, for
-#   example for FIXED=1 (same grading and SETUP as that run).
+#   example for FIXED=1 (same grading and SETUP as that run; not with SKIP_SETUP=1).
 #   LAUNCH (the MPI launcher and its rank option, default "mpirun -np NP"; "srun" on Slurm).
 #   For tests and studies: SKIP_SETUP=1 (reuse the output folder's bed.restart and
 #   post/settle_clumps.txt), FLOW_VARS (more -var pairs for in.channel, split at blanks),
@@ -59,6 +59,10 @@ cp "${MATERIALS:-$here/materials.in}" "$out/materials.in"
 cp "$root"/cases/packing/data/*.multisphere "$out/data/"
 from=""
 if [[ -n "${FROM:-}" ]]; then
+  [[ "${SKIP_SETUP:-0}" == 1 ]] && {
+    echo "run.sh: FROM= and SKIP_SETUP=1 exclude each other (a bed from an earlier run, or this" \
+      "folder's bed.restart): give one" >&2
+    exit 1; }
   [[ -d "$FROM" ]] || { echo "run.sh: FROM=$FROM is not a folder (an earlier run's)" >&2; exit 1; }
   from=$(cd "$FROM" && pwd)
 fi

@@ -10,6 +10,8 @@ sieve size as the mean b over its shapes.
 - The irregular shape (no symmetry, no stated axes): a >= b >= c > 0 and a <= D.
 - channel_post.read_classes: the sieve size of a size is the mean of its shapes' b; a classes.csv
   without the axes (an older channel_templates.py) stops with a message naming b_mm.
+- cases/channel/run.sh stops with its own message, before it runs anything, on a FROM= that is
+  not a folder and on FROM= together with SKIP_SETUP=1 (two different beds asked for).
 Usage: channel_tools.py --work DIR
 """
 import argparse
@@ -69,6 +71,16 @@ def main():
     print("%s: a classes.csv without the axes stops: %s" % ("ok" if ok else "FAIL",
                                                            proc.stdout.strip()))
     failed |= not ok
+    run_sh = os.path.join(ROOT, "cases", "channel", "run.sh")
+    for env, expected in (({"FROM": os.path.join(work, "no_such_run")}, "is not a folder"),
+                          ({"FROM": work, "SKIP_SETUP": "1"}, "exclude each other")):
+        proc = subprocess.run([run_sh, os.path.join(work, "run_sh_errors")],
+                              env=dict(os.environ, **env), stdout=subprocess.PIPE,
+                              stderr=subprocess.STDOUT, text=True)
+        ok = proc.returncode != 0 and expected in proc.stdout
+        print("%s: run.sh with %s stops: %s" % ("ok" if ok else "FAIL", " ".join(
+            "%s=%s" % kv for kv in env.items()), proc.stdout.strip()))
+        failed |= not ok
     sys.exit(1 if failed else 0)
 
 
