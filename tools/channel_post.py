@@ -135,6 +135,13 @@ def surface_layer(snap, box, sizes, pixel):
     return height, grain
 
 
+def surface_fractions(grain, classes):
+    """Surface fractions by area of a top view (surface_layer's sizes): the share of the covered
+    bins that each size covers."""
+    shares = np.array([float(np.mean(grain[np.isfinite(grain)] == size)) for size in classes])
+    return shares / max(shares.sum(), 1e-12)
+
+
 def half_crossing(profile, z, level):
     """Height where `profile` (solid fraction against z, from the floor up) falls below `level`
     for the last time going up (the bed's top, not a thin layer at the floor), linearly
@@ -360,11 +367,7 @@ def main():
     pixel = min(classes) / 1000.0 / 6
     h0, g0 = surface_layer(snaps[steps[0]], box, sizes, pixel)
     h1, g1 = surface_layer(snaps[steps[-1]], box, sizes, pixel)
-    def by_area(grain):  # surface fractions by area: the bins covered by each size
-        shares = np.array([float(np.mean(grain[np.isfinite(grain)] == size)) for size in classes])
-        return shares / max(shares.sum(), 1e-12)
-
-    fractions, fractions_start = by_area(g1), by_area(g0)
+    fractions, fractions_start = surface_fractions(g1, classes), surface_fractions(g0, classes)
 
     # the flow, from the last field file
     fields = sorted(glob.glob(os.path.join(run, "post", "flow_*.h5")))
