@@ -129,9 +129,11 @@ PY
 )
 echo "channel: bed surface at z = $z_bed m, water surface at $level m, slope $S, log-law start" \
      "u* $ustar m/s, z0 $z0 m"
+# the box (in.channel.setup's defaults unless W, H are given)
+width=${W:-$(grep -m1 -oE "^variable +W index [0-9.e+-]+" in.channel.setup | awk '{print $4}')}
+height=${H:-$(grep -m1 -oE "^variable +H index [0-9.e+-]+" in.channel.setup | awk '{print $4}')}
 open_vars=()
 if [[ "$setup" == open ]]; then
-  width=${W:-$(grep -m1 -oE "^variable +W index [0-9.e+-]+" in.channel.setup | awk '{print $4}')}
   Q=${Q:-$(awk -v q="$q_log" -v w="$width" 'BEGIN {printf "%.5f", q * w}')}
   # the downstream sill: a plane at x = L from the floor up to the bed surface (two triangles)
   $py - "$length" "$width" "$z_bed" > sill.stl <<'PY'
@@ -152,7 +154,6 @@ PY
 fi
 # the fluid only where the water moves (fix movbed/fluid zrange): ZRANGE=auto from half the
 # largest grain below the bed surface to half the depth above the water surface, on cell faces
-height=${H:-$(grep -m1 -oE "^variable +H index [0-9.e+-]+" in.channel.setup | awk '{print $4}')}
 auto_zrange=$(awk -v b="$z_bed" -v l="$level" -v d="$d_max" -v h="$depth" -v dx="$dx" \
   -v top="$height" 'BEGIN {lo = int((b - d / 2) / dx) * dx; if (lo < 0) lo = 0
           hi = int((l + h / 2) / dx + 1 - 1e-9) * dx; if (hi > top) hi = top
@@ -182,7 +183,6 @@ echo "channel: $wall s of wall time for $T s of flow and the set-up ($(awk -v w=
   'BEGIN {printf "%.0f", w / t}') s per simulated second); plots in $out"
 # what the scene switch (the fluid's z range) saves here, and what bench/channel/scene.sh measured
 # it to save and cost at the demo's settings (docs/benchmarks/channel_scene.md)
-width=${W:-$(grep -m1 -oE "^variable +W index [0-9.e+-]+" in.channel.setup | awk '{print $4}')}
 read -r lo hi < <(echo "$auto_zrange")
 awk -v L="$length" -v w="$width" -v top="$height" -v dx="$dx" -v lo="$lo" -v hi="$hi" \
     -v used="${zrange:-whole}" 'BEGIN {
