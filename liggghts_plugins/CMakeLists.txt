@@ -7,17 +7,22 @@ add_library(movbed_clump STATIC
   clump/src/sorted_grid.cpp
   clump/src/contact_history.cpp
   clump/src/pair_table.cpp
+  clump/src/rigid_body.cpp
   clump/src/sorted_spheres.cpp)
 add_library(movbed::clump ALIAS movbed_clump)
 target_include_directories(movbed_clump PUBLIC clump/include PRIVATE clump/src)
 target_link_libraries(movbed_clump PRIVATE Eigen3::Eigen PUBLIC OpenMP::OpenMP_CXX)
 movbed_target_warnings(movbed_clump)
+# NOTE: no fused multiply-add (MOVBED_NATIVE): the integrator (rigid_body.cpp) reproduces stock
+# LIGGGHTS' arithmetic to the bit, and the Debian library is built without FMA.
+target_compile_options(movbed_clump PRIVATE -ffp-contract=off)
 
 add_library(movbed_styles STATIC
   styles/compute_clump_local.cpp
   styles/fix_check_timestep_pgs.cpp
   styles/fix_multisphere_pgs.cpp
   styles/fix_multisphere_pgs_comm.cpp
+  styles/fix_multisphere_pgs_integrate.cpp
   styles/fix_multisphere_pgs_templates.cpp
   styles/liggghts_access.cpp)
 add_library(movbed::styles ALIAS movbed_styles)

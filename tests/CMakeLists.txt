@@ -40,6 +40,9 @@ movbed_add_serial_gtest(clump.mass_properties SOURCES unit/test_mass_properties.
   LIBS movbed::clump)
 movbed_add_serial_gtest(clump.sorted_grid SOURCES unit/test_sorted_grid.cpp LIBS movbed::clump)
 movbed_add_serial_gtest(clump.pair_table SOURCES unit/test_pair_table.cpp LIBS movbed::clump)
+# the clump integrator against the Debian library's own MathExtra (linked as the oracle)
+movbed_add_serial_gtest(clump.rigid_body SOURCES unit/test_rigid_body.cpp
+  LIBS movbed::clump LIGGGHTS::LIGGGHTS)
 movbed_add_serial_gtest(coupler.solid_fraction SOURCES unit/test_solid_fraction.cpp
   LIBS movbed::exchange movbed::clump)
 movbed_add_serial_gtest(fluid.decomposition SOURCES unit/test_decomposition.cpp

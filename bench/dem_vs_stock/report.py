@@ -21,7 +21,10 @@ RUNS = [("stock", "stock fix multisphere + pair gran", "1 x 1"),
         ("pgs", "multisphere/pgs, history liggghts", "1 x 1"),
         ("pgs_np2", "multisphere/pgs, history liggghts", "2 x 1"),
         ("pgs_threads2", "multisphere/pgs, history liggghts", "1 x 2"),
-        ("pgs_reset", "multisphere/pgs, history reset", "1 x 1")]
+        ("pgs_reset", "multisphere/pgs, history reset", "1 x 1"),
+        ("pgs_stockint", "multisphere/pgs, history liggghts, integrator stock", "1 x 1"),
+        ("pgs_stockint_threads2", "multisphere/pgs, history liggghts, integrator stock",
+         "1 x 2")]
 
 
 def loop_time(path):
@@ -105,9 +108,12 @@ def main():
     bound = ""
     if share is not None and share < 1.0:
         bound = ("Stock spends %.1f %% of its serial loop in pair gran and neighbour lists (the "
-                 "part multisphere/pgs replaces); the rest (clump integration, walls, gravity, "
-                 "communication) is stock code in both runs, so replacing contacts alone can give "
-                 "at most %.2fx serially (Amdahl)." % (100 * share, 1.0 / (1.0 - share)))
+                 "part multisphere/pgs replaces; its `integrator movbed`, the default, also "
+                 "replaces the clump integration, which LIGGGHTS times under Modify with walls "
+                 "and gravity); replacing contacts alone can give at most %.2fx serially "
+                 "(Amdahl). The pgs_stockint rows run stock's integrator with movbed's "
+                 "contacts: their ratio to pgs and pgs_threads2 is what the integrator gains."
+                 % (100 * share, 1.0 / (1.0 - share)))
     print(setup)
     print(table)
     if bound:

@@ -5,7 +5,8 @@
 #      with LIGGGHTS insertion, serially with stock contacts, settle it, write bed.restart
 #      (kept and reused while in.pack is unchanged);
 #   2. time the same NSTEPS steps from bed.restart with stock (1 and 2 MPI ranks) and with
-#      multisphere/pgs (1 and 2 ranks, 2 OpenMP threads, both history modes);
+#      multisphere/pgs (1 and 2 ranks, 2 OpenMP threads, both history modes, and with stock's
+#      clump integrator at 1 and 2 threads: what movbed's integrator gains);
 #   3. print the table (speed and bulk results side by side), write docs/benchmarks/dem.md.
 # Usage: bench/dem_vs_stock/run.sh [work-folder]   (default build/bench/dem_vs_stock)
 # Environment: NSTEPS (default 2000), SETTLE_TIME (default 1.0 s), MOVBED, PROFILE=1 (adds a
@@ -41,6 +42,8 @@ runs=(
   "pgs_np2        2 multisphere/pgs none history_liggghts"
   "pgs_threads2   1 multisphere/pgs none history_liggghts_threads_2"
   "pgs_reset      1 multisphere/pgs none -"
+  "pgs_stockint   1 multisphere/pgs none history_liggghts_integrator_stock"
+  "pgs_stockint_threads2 1 multisphere/pgs none history_liggghts_threads_2_integrator_stock"
 )
 for run in "${runs[@]}"; do
   read -r name np fix pair options <<< "$run"

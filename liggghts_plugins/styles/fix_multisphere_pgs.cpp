@@ -83,6 +83,9 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
         exact_mass_properties_ = r.choice<bool>(key, {{"exact", true}, {"template", false}});
       else if (key == "threads")
         threads_ = r.integer(key, 1, 1024);
+      else if (key == "integrator")
+        integrator_ = r.choice<Integrator>(
+            key, {{"movbed", Integrator::movbed}, {"stock", Integrator::stock}});
       else if (key == "allow_group_and_set")
         allow_group_and_set_ = r.yes_no(key);
       else if (key == "allow_heatsource")
@@ -90,8 +93,8 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
       else
         throw std::invalid_argument("unknown keyword '" + key +
                                     "' (allowed: history, lost, lost_limit, max_overlap, "
-                                    "mass_properties, threads, allow_group_and_set, "
-                                    "allow_heatsource)");
+                                    "mass_properties, threads, integrator, "
+                                    "allow_group_and_set, allow_heatsource)");
     }
   } catch (const std::invalid_argument& e) {
     error->all(FLERR, (std::string("Illegal fix multisphere/pgs command: ") + e.what()).c_str());
@@ -402,6 +405,7 @@ void FixMultispherePgs::index_bodies() {
   std::vector<int> fill(body_start_.begin(), body_start_.end() - 1);
   for (int i = 0; i < nall; ++i)
     if (member_body[i] >= 0) body_members_[fill[member_body[i]]++] = i;
+  index_placement();
 }
 
 void FixMultispherePgs::pre_force(int vflag) {

@@ -13,6 +13,7 @@
 #include "fix_multisphere.h"
 #include "movbed/clump/contact_history.h"
 #include "movbed/clump/pair_table.h"
+#include "movbed/clump/rigid_body.h"
 #include "movbed/clump/sorted_grid.h"
 #include "movbed/clump/sorted_spheres.h"
 
@@ -21,6 +22,7 @@ namespace movbed::styles {
 class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
  public:
   enum class LostPolicy { error, remove };
+  enum class Integrator { movbed, stock };
 
   FixMultispherePgs(LAMMPS_NS::LAMMPS* instance, int narg, char** arg);
   ~FixMultispherePgs() override;
@@ -33,6 +35,9 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void pre_exchange() override;
   void pre_neighbor() override;
   void pre_force(int vflag) override;
+  // The clump integrator (fix_multisphere_pgs_integrate.cpp): movbed's, or stock's hooks.
+  void initial_integrate(int vflag) override;
+  void final_integrate() override;
   void calc_force(bool setupflag) override;
   double compute_vector(int i) override;
   int modify_param(int narg, char** arg) override;
@@ -72,10 +77,17 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void check_lost_bodies(int nbody_all_before, const std::vector<int>& tags,
                          const std::vector<double>& xcm, const std::vector<double>& speed);
   int lost_in_window(int lost);
+  struct StockBodies;  // fix_multisphere_pgs_integrate.cpp
+  clump::StepConstants step_constants() const;
+  void load_bodies(const StockBodies& s);
+  void store_bodies(StockBodies& s, bool pose);
+  void index_placement();
+  clump::Members placement();
 
   clump::HistoryMode history_mode_ = clump::HistoryMode::reset;
   LostPolicy lost_policy_ = LostPolicy::error;
-  bool exact_mass_properties_ = true;  // keyword mass_properties exact|template
+  Integrator integrator_ = Integrator::movbed;  // keyword integrator movbed|stock
+  bool exact_mass_properties_ = true;           // keyword mass_properties exact|template
   int threads_ = 1;
   int max_contacts_ = 64;           // per sphere, sizes the exchange and restart buffers
   double max_overlap_limit_ = 0.5;  // keyword max_overlap: larger overlaps stop the run
@@ -96,6 +108,10 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   std::vector<int> candidates_, pair_scratch_, rank_;
   std::vector<int> body_start_, body_members_;  // local body -> its owned/first-ghost spheres
   bool table_valid_ = false;                    // the pair table matches the current atom indices
+  clump::BodySet bodies_;                       // the integrator's working copy of the bodies
+  std::vector<int> place_start_, place_atom_, place_scratch_;  // body -> all sphere images
+  std::vector<int> place_image_;  // per atom: periodic image box counts (3)
+  int place_nall_ = -1;           // atoms (owned + ghost) when the placement was indexed
   std::vector<std::string> corrected_templates_;
 
   // Totals for thermo output (f_ID[1..6]).

@@ -102,8 +102,13 @@ movbed_clump_test(bed LABELS quick ARGS
   --case "stock:1:${_stock}" --case "pgs:1:${_pgs_l}" --case "pgs_np2:2:${_pgs_l}"
   --case "pgs_threads2:1:${_pgs_l} threads 2" --case "reset:1:clumpfix=multisphere/pgs"
   --case "reset_np2:2:clumpfix=multisphere/pgs"
+  --case "pgs_stockint:1:${_pgs_l} integrator stock"
+  --case "pgs_stockint_np2:2:${_pgs_l} integrator stock"
+  --case "pgs_stockint_threads2:1:${_pgs_l} threads 2 integrator stock"
   --agree "pgs=stock:1e-6" --agree "pgs_np2=pgs:1e-6" --agree "pgs_threads2=pgs:1e-6"
-  --agree "reset_np2=reset:1e-6")
+  --agree "reset_np2=reset:1e-6"
+  --agree "pgs=pgs_stockint:0" --agree "pgs_np2=pgs_stockint_np2:0"
+  --agree "pgs_threads2=pgs_stockint_threads2:0")
 
 # Settled bed (1500 clumps, 1 s, about 5 min): bulk measures of movbed (history liggghts)
 # against stock to 1 % (issue 3). Runs at 2 ranks, and history reset (a different contact
