@@ -147,6 +147,10 @@ int FixMultispherePgs::setmask() {
 
 void FixMultispherePgs::init() {
   FixMultisphere::init();
+  if (integrator_ == Integrator::movbed && atom->quaternion)
+    error->all(FLERR,
+               "fix multisphere/pgs: 'integrator movbed' does not set per-atom quaternions (an "
+               "atom style with them): use 'integrator stock'");
   check_setup();
   check_commands_needing_pair();  // also those defined after this fix
   read_materials();
