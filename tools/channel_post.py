@@ -43,7 +43,11 @@ J. Hydraul. Eng. 132, 1159-1168; Meyer-Peter, E., Mueller, R. 1948, Proc. 2nd IA
 The flow: u* = sqrt(g h S) (steady uniform flow of depth h over the bed surface on slope S);
 Ferguson (2007) U/u* = a1 a2 (h/D84) / sqrt(a1^2 + a2^2 (h/D84)^(5/3)), a1 = 6.5, a2 = 2.5
 (J. Hydraul. Eng. 133, 1134); Keulegan (1938) U/u* = 6.25 + 5.75 log10(h/ks), ks = 2 D84; the
-log law u = (u*/kappa) ln((z - z_bed)/z0) fitted to the mean profile (kappa against 0.41).
+rough-bed log law u = (u*/kappa) ln((z - d)/z0) fitted to the mean profile above the roughness
+(the water layers with z > z_bed + D84/2), kappa, z0 and the zero-plane displacement d fitted,
+d within [z_bed - D84, z_bed + D84/2) (kappa against 0.41; fitting kappa and d, with d a
+fraction of the roughness height, is the usual check of a simulated rough-bed profile). For
+comparison it also prints the plain fit from z_bed up (d = z_bed, every layer).
 
 Open flume (--open): clumps that vanish between snapshots must have been last seen within one
 largest size + 0.1 m of the downstream end (else the run lost them: an error), and count as
@@ -197,18 +201,54 @@ def flow_profile(path, box, g, slope):
             "bed_x": bed_by_x(alpha, z, bulk)}
 
 
-def log_fit(flow):
-    """The log law u = (u*/kappa) ln((z - z_bed)/z0) fitted to the water layers between the bed
-    surface and the water surface, u* = sqrt(g h S): (kappa, z0), or None with fewer than 3."""
-    water = flow["water"] > 0.5 * (1 - flow["solid"])  # layers mostly water (not air)
-    z, u = flow["z"][water], flow["u"][water]
-    wet = (z > flow["z_bed"]) & (z < flow["z_surface"])
-    if wet.sum() < 3:
+def log_fit_from_bed(flow):
+    """The log law u = (u*/kappa) ln((z - z_bed)/z0) fitted to every water layer between the bed
+    surface and the water surface, u* = sqrt(g h S): (kappa, z0), or None with fewer than 3.
+    Printed for comparison only: its lowest layer, whose distance to z_bed depends on where the
+    bed surface falls in the grid (1 to 7 mm at 7.5 mm cells), sets most of its slope."""
+    z, u = wet_layers(flow, flow["z_bed"])
+    if len(z) < 3:
         return None
-    slope, offset = np.polyfit(np.log(z[wet] - flow["z_bed"]), u[wet], 1)
+    slope, offset = np.polyfit(np.log(z - flow["z_bed"]), u, 1)
     if not slope > 0:
         return None
     return flow["ustar"] / slope, math.exp(-offset / slope)
+
+
+def wet_layers(flow, z_min):
+    """Heights and mean velocities of the layers mostly water (not air) with z_min < z < the
+    water surface."""
+    water = flow["water"] > 0.5 * (1 - flow["solid"])
+    z, u = flow["z"][water], flow["u"][water]
+    keep = (z > z_min) & (z < flow["z_surface"])
+    return z[keep], u[keep]
+
+
+def log_fit(flow, d84, below_maximum=False, steps=600):
+    """The rough-bed log law u = (u*/kappa) ln((z - d)/z0), u* = sqrt(g h S), fitted to the
+    water layers above the roughness (z > z_bed + D84/2, below the water surface; with
+    below_maximum only those up to the fastest one, leaving out a velocity dip under the
+    surface) with kappa, z0 and the zero-plane displacement d all fitted: d is scanned over
+    [z_bed - D84, z_bed + D84/2) and, for each d, u is fitted linearly in ln(z - d); the d of
+    least squared residual wins. Returns {kappa, z0, d, layers, d_at_edge} or None with fewer
+    than 4 layers (three unknowns) or a non-rising profile."""
+    z, u = wet_layers(flow, flow["z_bed"] + 0.5 * d84)
+    if below_maximum and len(z):
+        z, u = z[:int(np.argmax(u)) + 1], u[:int(np.argmax(u)) + 1]
+    if len(z) < 4:
+        return None
+    d = flow["z_bed"] + d84 * (np.arange(steps) / steps * 1.5 - 1.0)  # [z_bed - D84, + D84/2)
+    x = np.log(z[None, :] - d[:, None])  # [d][layer]
+    xm, um = x.mean(axis=1), u.mean()
+    sxx = ((x - xm[:, None]) ** 2).sum(axis=1)
+    slope = ((x - xm[:, None]) * (u - um)[None, :]).sum(axis=1) / sxx
+    offset = um - slope * xm
+    residual = ((u[None, :] - offset[:, None] - slope[:, None] * x) ** 2).sum(axis=1)
+    best = int(np.argmin(residual))
+    if not slope[best] > 0:
+        return None
+    return {"kappa": flow["ustar"] / slope[best], "z0": math.exp(-offset[best] / slope[best]),
+            "d": float(d[best]), "layers": len(z), "d_at_edge": best in (0, steps - 1)}
 
 
 def bed_by_x(alpha, z, bulk):
@@ -381,7 +421,8 @@ def main():
         rel = flow["depth"] / d84
         ferguson = 6.5 * 2.5 * rel / math.sqrt(6.5 ** 2 + 2.5 ** 2 * rel ** (5.0 / 3.0))
         keulegan = 6.25 + 5.75 * math.log10(flow["depth"] / (2 * d84))
-        fit = log_fit(flow)
+        fit, fit_from_bed = log_fit(flow, d84), log_fit_from_bed(flow)
+        fit_below_max = log_fit(flow, d84, below_maximum=True)
         lines += ["flow at t = %.2f s: bed surface z = %.4f m, water surface z = %.4f m, depth h = "
                   "%.4f m, q = %.4g m^2/s, U = %.3f m/s, u* = sqrt(g h S) = %.4f m/s, tau_b = %.2f "
                   "Pa, U/u* = %.2f (Ferguson 2007: %.2f, Keulegan ks = 2 D84: %.2f; surface "
@@ -390,14 +431,35 @@ def main():
                      flow["U"], flow["ustar"], tau, flow["U"] / flow["ustar"], ferguson, keulegan,
                      d84 * 1000, flow["U"] / math.sqrt(args.g * flow["depth"]))]
         if fit:
-            lines.append("log law fitted to the profile above the bed (u* = sqrt(g h S)): kappa = "
-                         "%.3f (von Karman 0.41), z0 = %.2g m" % fit)
+            lines.append("log law u = (u*/kappa) ln((z - d)/z0) fitted to the %d layers above the "
+                         "roughness (z > z_bed + D84/2; u* = sqrt(g h S); kappa, z0 and d fitted): "
+                         "kappa = %.3f (von Karman 0.41), d = z_bed %+.1f mm%s, z0 = %.2g m"
+                         % (fit["layers"], fit["kappa"], (fit["d"] - flow["z_bed"]) * 1000,
+                            " (at the edge of its range [-D84, +D84/2))" if fit["d_at_edge"]
+                            else "", fit["z0"]))
+        else:
+            lines.append("log law above the roughness: no fit (fewer than 4 water layers above "
+                         "z_bed + D84/2, or no rising profile)")
+        if fit_below_max:
+            lines.append("for comparison, the same fit up to the fastest layer only (%d layers; "
+                         "without a velocity dip under the surface): kappa = %.3f, d = z_bed "
+                         "%+.1f mm" % (fit_below_max["layers"], fit_below_max["kappa"],
+                                       (fit_below_max["d"] - flow["z_bed"]) * 1000))
+        if fit_from_bed:
+            lines.append("for comparison, the log law fitted from the bed surface up (d = z_bed, "
+                         "every layer; ill-conditioned): kappa = %.3f, z0 = %.2g m" % fit_from_bed)
         # U/u* of every field file: whether the flow has reached its equilibrium
         history = []
         for path in fields:
             f_k = flow if path == fields[-1] else flow_profile(path, box, args.g, args.slope)
-            history.append((f_k["time"], f_k["U"] / f_k["ustar"]))
-        lines.append("U/u* over time (s: U/u*): " + ", ".join("%.2f: %.2f" % h for h in history))
+            fit_k = fit if path == fields[-1] else log_fit(f_k, d84)
+            history.append((f_k["time"], f_k["U"] / f_k["ustar"],
+                            fit_k["kappa"] if fit_k else float("nan")))
+        lines.append("U/u* over time (s: U/u*): " + ", ".join("%.2f: %.2f" % h[:2]
+                                                              for h in history))
+        lines.append("kappa fitted above the roughness over time (s: kappa; the surface D84 of "
+                     "the last snapshot): " + ", ".join("%.2f: %.3f" % (h[0], h[2])
+                                                        for h in history))
         sizes_m = [s / 1000.0 for s in sieve]
         wc = wilcock_crowe(tau, sizes_m, fractions, args.rho_w, big_r, args.g)
         d50 = np.interp(0.5, np.cumsum(fractions), np.array(sieve)) / 1000.0
@@ -434,15 +496,22 @@ def main():
               "clumps": len(snaps[steps[-1]]), "duration_s": float(t[-1]),
               "surface_fractions_start": [float(v) for v in fractions_start]}
     if flow:
-        record.update({"depth_m": flow["depth"], "U_m_s": flow["U"], "ustar_m_s": flow["ustar"],
+        record.update({"depth_m": flow["depth"], "z_bed_m": flow["z_bed"], "U_m_s": flow["U"],
+                       "ustar_m_s": flow["ustar"],
                        "U_over_ustar": flow["U"] / flow["ustar"], "ferguson": ferguson,
                        "keulegan": keulegan, "d84_m": float(d84), "d50_m": float(d50),
                        "tau_b_Pa": tau, "mpm_kg_s_m": mpm,
                        "wong_parker_kg_s_m": wp, "wilcock_crowe_kg_s_m": [float(v) * args.rho_s
                                                                           for v in wc],
                        "surface_fractions": [float(v) for v in fractions],
-                       "kappa_fit": fit[0] if fit else None,
-                       "U_over_ustar_history": [[float(a), float(b)] for a, b in history]})
+                       "kappa_fit": fit["kappa"] if fit else None,
+                       "kappa_fit_d_m": fit["d"] if fit else None,
+                       "kappa_fit_layers": fit["layers"] if fit else 0,
+                       "kappa_fit_from_bed": fit_from_bed[0] if fit_from_bed else None,
+                       "kappa_fit_below_maximum": fit_below_max["kappa"] if fit_below_max
+                       else None,
+                       "U_over_ustar_history": [[float(a), float(b)] for a, b, _ in history],
+                       "kappa_fit_history": [[float(a), float(k)] for a, _, k in history]})
     if args.open:
         lines += [""] + open_flume_lines(run, args, classes, removed, fed, n_removed, n_fed, t,
                                          len(snaps[steps[0]]), len(snaps[steps[-1]]), width,
@@ -453,10 +522,11 @@ def main():
         f.write(text + "\n")
     with open(os.path.join(run, "summary.json"), "w") as f:
         json.dump(record, f, indent=1)
-    plot(run, args, t, t_mid, rates, classes, sieve, (h0, g0, h1, g1), box, flow)
+    plot(run, args, t, t_mid, rates, classes, sieve, (h0, g0, h1, g1), box, flow,
+         fit if flow else None)
 
 
-def plot(run, args, t, t_mid, rates, classes, sieve, surface, box, flow):
+def plot(run, args, t, t_mid, rates, classes, sieve, surface, box, flow, fit):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -529,11 +599,13 @@ def plot(run, args, t, t_mid, rates, classes, sieve, surface, box, flow):
         zf = np.linspace(max(z0, 1e-4), flow["depth"], 50)
         ax[0].plot(flow["ustar"] / KAPPA * np.log(zf / z0), zf + flow["z_bed"], "r-",
                    label="log law, u* = sqrt(ghS), z0 = %.2g m" % z0)
-        fit = log_fit(flow)
-        if fit:
-            zf = np.linspace(max(fit[1], 1e-4), flow["depth"], 50)
-            ax[0].plot(flow["ustar"] / fit[0] * np.log(zf / fit[1]), zf + flow["z_bed"], "m--",
-                       label="log law fitted: kappa = %.2f, z0 = %.2g m" % fit)
+    if fit:
+        # the fit above the roughness, drawn over the layers it was fitted to and down to d + z0
+        zf = np.linspace(fit["d"] + fit["z0"], flow["z_surface"], 80)
+        ax[0].plot(flow["ustar"] / fit["kappa"] * np.log((zf - fit["d"]) / fit["z0"]), zf, "m--",
+                   label="log law fitted above z_bed + D84/2: kappa = %.2f, d = z_bed %+.0f mm"
+                   % (fit["kappa"], (fit["d"] - flow["z_bed"]) * 1000))
+        ax[0].axhline(fit["d"], color="m", ls=":", lw=0.8, label="zero-plane displacement d")
     ax[0].set_xlabel("u (m/s)")
     ax[0].set_ylabel("z (m)")
     ax[0].set_title("velocity profile, t = %.2f s" % flow["time"])

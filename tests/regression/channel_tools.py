@@ -10,6 +10,9 @@ sieve size as the mean b over its shapes.
 - The irregular shape (no symmetry, no stated axes): a >= b >= c > 0 and a <= D.
 - channel_post.read_classes: the sieve size of a size is the mean of its shapes' b; a classes.csv
   without the axes (an older channel_templates.py) stops with a message naming b_mm.
+- channel_post.log_fit (the flow resistance check's kappa) recovers a made rough-bed log law's
+  kappa and zero-plane displacement wherever the bed surface falls in the grid, and gives no fit
+  with fewer than 4 layers above the roughness.
 - cases/channel/run.sh stops with its own message, before it runs anything, on a FROM= that is
   not a folder and on FROM= together with SKIP_SETUP=1 (two different beds asked for).
 Usage: channel_tools.py --work DIR
@@ -81,7 +84,49 @@ def main():
         print("%s: run.sh with %s stops: %s" % ("ok" if ok else "FAIL", " ".join(
             "%s=%s" % kv for kv in env.items()), proc.stdout.strip()))
         failed |= not ok
+    failed |= check_log_fit()
     sys.exit(1 if failed else 0)
+
+
+def check_log_fit():
+    """channel_post.log_fit on made profiles: a rough-bed log law (kappa 0.41, d = z_bed + 12 mm,
+    z0 = 2 mm) above the roughness and a linear rise within it, on 7.5 mm layers, with the bed
+    surface placed 1 mm and 6.5 mm below a layer centre (where the plain fit from z_bed up is
+    ill-conditioned). The fit must give kappa to 1 % and d to 1 mm; with three layers above
+    z_bed + D84/2 it must give no fit."""
+    import numpy as np
+    failed = False
+    d84, ustar, dz = 0.0373, 0.2, 0.0075
+    for offset in (0.001, 0.0065):
+        z = 0.0375 + (np.arange(32) + 0.5) * dz
+        z_bed = z[10] - offset
+        z_surface = z_bed + 0.115
+        d, z0 = z_bed + 0.012, 0.002
+        top = z_bed + 0.5 * d84
+        u_top = ustar / 0.41 * np.log((top - d) / z0)
+        u = np.where(z > top, ustar / 0.41 * np.log(np.maximum(z - d, 1e-9) / z0),
+                     u_top * np.clip((z - z_bed + 0.02) / (top - z_bed + 0.02), 0, 1))
+        flow = {"z": z, "u": u, "water": np.where(z < z_surface, 1.0, 0.0),
+                "solid": np.where(z < z_bed, 0.6, 0.0), "z_bed": z_bed,
+                "z_surface": z_surface, "ustar": ustar}
+        fit = channel_post.log_fit(flow, d84)
+        plain = channel_post.log_fit_from_bed(flow)
+        ok = (fit is not None and abs(fit["kappa"] / 0.41 - 1) <= 0.01
+              and abs(fit["d"] - d) <= 0.001 and not fit["d_at_edge"])
+        print("%s: log_fit, bed surface %.1f mm below a layer centre: kappa %s, d = z_bed %s "
+              "(made with 0.41, +12 mm; the plain fit from z_bed up gives %.3f)"
+              % ("ok" if ok else "FAIL", offset * 1000, "%.4f" % fit["kappa"] if fit else "-",
+                 "%+.2f mm" % ((fit["d"] - z_bed) * 1000) if fit else "-", plain[0]))
+        failed |= not ok
+        flow["z_surface"] = z[z > top][2] + 1e-6  # three layer centres above the roughness
+        flow["water"] = np.where(z < flow["z_surface"], 1.0, 0.0)
+        few = channel_post.wet_layers(flow, top)[0]
+        fit = channel_post.log_fit(flow, d84)
+        ok = fit is None and len(few) < 4
+        print("%s: log_fit with %d layers above z_bed + D84/2 gives %s"
+              % ("ok" if ok else "FAIL", len(few), "no fit" if fit is None else fit))
+        failed |= not ok
+    return failed
 
 
 if __name__ == "__main__":

@@ -48,8 +48,10 @@ them (issue 8). Each case prints its numbers; a failed check exits non-zero with
               cases/channel/run.sh as a user runs it (--setup recirculating or open, --time s
               of flow, --np ranks), checked against the published relations the case README
               quotes (tools/channel_post.py has the formulas and citations): the mean velocity
-              U/u* within 20 % of Ferguson (2007), and the log law fitted to the mean
-              velocity profile with a von Karman constant within 20 % of 0.41 (--fixed: the
+              U/u* within 20 % of Ferguson (2007), and the rough-bed log law fitted to the
+              mean velocity profile above the roughness (kappa, z0 and the zero-plane
+              displacement d fitted: channel_post.log_fit) with a von Karman constant within
+              20 % of 0.41 (--fixed: the
               bed held at rest; --worked T: worked by T s of the moving bed's flow first);
               the recirculating flume's bedload within a factor of 2 of Meyer-Peter &
               Mueller (1948) or Wong & Parker (2006) at the measured bed shear stress; the water
@@ -380,8 +382,13 @@ def channel_physics(args):
     resistance = ("U/u* = %.2f against Ferguson (2007) %.2f (within 20 %%; the rough log law "
                   "gives %.2f)" % (ratio, r["ferguson"], r["keulegan"]))
     kappa = r.get("kappa_fit")
-    fit = ("log law fitted to the velocity profile: kappa = %s (0.41 within 20 %%)"
-           % ("%.3f" % kappa if kappa else "no fit"))
+    plain = r.get("kappa_fit_from_bed")
+    fit = ("log law fitted to the velocity profile above the roughness (kappa, z0 and the "
+           "zero-plane displacement d fitted): kappa = %s (0.41 within 20 %%)%s; the plain fit "
+           "from the bed surface up gives %s"
+           % ("%.3f" % kappa if kappa else "no fit",
+              ", d = z_bed %+.1f mm" % ((r["kappa_fit_d_m"] - r["z_bed_m"]) * 1000)
+              if kappa else "", "%.3f" % plain if plain else "no fit"))
     if args.fixed:
         failed |= fail_if(not abs(ratio / r["ferguson"] - 1) <= 0.2, "fixed bed: " + resistance)
         failed |= fail_if(not (kappa and abs(kappa / 0.41 - 1) <= 0.2), "fixed bed: " + fit)
