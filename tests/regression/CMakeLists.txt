@@ -105,8 +105,8 @@ movbed_clump_test(bed LABELS quick ARGS
   --case "pgs_stockint:1:${_pgs_l} integrator stock"
   --case "pgs_stockint_np2:2:${_pgs_l} integrator stock"
   --case "pgs_stockint_threads2:1:${_pgs_l} threads 2 integrator stock"
-  --agree "pgs=stock:1e-6" --agree "pgs_np2=pgs:1e-6" --agree "pgs_threads2=pgs:1e-6"
-  --agree "reset_np2=reset:1e-6"
+  --agree "pgs=stock:1e-10" --agree "pgs_np2=pgs:1e-10" --agree "pgs_threads2=pgs:1e-10"
+  --agree "reset_np2=reset:1e-10"
   --agree "pgs=pgs_stockint:0" --agree "pgs_np2=pgs_stockint_np2:0"
   --agree "pgs_threads2=pgs_stockint_threads2:0")
 
