@@ -234,7 +234,8 @@ def log_fit(flow, d84, below_maximum=False, steps=600):
     than 4 layers (three unknowns) or a non-rising profile."""
     z, u = wet_layers(flow, flow["z_bed"] + 0.5 * d84)
     if below_maximum and len(z):
-        z, u = z[:int(np.argmax(u)) + 1], u[:int(np.argmax(u)) + 1]
+        fastest = int(np.argmax(u))
+        z, u = z[:fastest + 1], u[:fastest + 1]
     if len(z) < 4:
         return None
     d = flow["z_bed"] + d84 * (np.arange(steps) / steps * 1.5 - 1.0)  # [z_bed - D84, + D84/2)

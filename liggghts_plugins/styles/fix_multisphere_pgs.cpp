@@ -27,6 +27,7 @@
 #include "force.h"
 #include "keyword_reader.h"
 #include "modify.h"
+#include "movbed/clump/counting_sort.h"
 #include "multisphere.h"
 #include "neighbor.h"
 #include "properties.h"
@@ -393,22 +394,14 @@ void FixMultispherePgs::sort_pairs_by_first(std::vector<int>& pairs, int n) {
 
 // Local body -> its spheres on this rank (owned, or the first ghost image), in atom order.
 void FixMultispherePgs::index_bodies() {
-  const int nbody = multisphere_.n_body();
   const int nall = atom->nlocal + atom->nghost;
-  body_start_.assign(nbody + 1, 0);
   std::vector<int> member_body(nall, -1);
   for (int i = 0; i < nall; ++i) {
     if (body_[i] < 0) continue;
     const int ibody = multisphere_.map(body_[i]);
-    if (ibody < 0 || !domain->is_owned_or_first_ghost(i)) continue;
-    member_body[i] = ibody;
-    ++body_start_[ibody + 1];
+    if (ibody >= 0 && domain->is_owned_or_first_ghost(i)) member_body[i] = ibody;
   }
-  for (int b = 0; b < nbody; ++b) body_start_[b + 1] += body_start_[b];
-  body_members_.resize(body_start_[nbody]);
-  std::vector<int> fill(body_start_.begin(), body_start_.end() - 1);
-  for (int i = 0; i < nall; ++i)
-    if (member_body[i] >= 0) body_members_[fill[member_body[i]]++] = i;
+  clump::group_by_key(member_body.data(), nall, multisphere_.n_body(), body_start_, body_members_);
   index_placement();
 }
 

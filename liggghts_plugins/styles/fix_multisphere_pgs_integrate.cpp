@@ -5,13 +5,12 @@
 // it changed, so that everything LIGGGHTS does between the hooks (insertion, migration, lost
 // clumps, restart, computes, dumps, fix_modify freeze, velocity) reads and writes the stock
 // table as before. `integrator stock` calls stock's hooks (the tests' oracle).
-#include <cstring>
-
 #include "atom.h"
 #include "domain.h"
 #include "error.h"
 #include "fix_multisphere_pgs.h"
 #include "modify.h"
+#include "movbed/clump/counting_sort.h"
 #include "multisphere.h"
 #include "update.h"
 
@@ -102,28 +101,20 @@ void FixMultispherePgs::store_bodies(StockBodies& s, bool pose) {
 // set_xv places them), with each image's periodic box counts (from atom->image).
 // Atoms and images change only at reneighbouring, which rebuilds this (index_bodies).
 void FixMultispherePgs::index_placement() {
-  const int nbody = multisphere_.n_body();
   const int nall = atom->nlocal + atom->nghost;
-  place_start_.assign(nbody + 1, 0);
   place_image_.resize(3 * static_cast<std::size_t>(nall));
   std::vector<int>& owner = place_scratch_;
   owner.assign(nall, -1);
   const LAMMPS_NS::tagint* image = atom->image;
   for (int i = 0; i < nall; ++i) {
     if (body_[i] < 0) continue;
-    const int b = multisphere_.map(body_[i]);
-    if (b < 0) continue;
-    owner[i] = b;
-    ++place_start_[b + 1];
+    owner[i] = multisphere_.map(body_[i]);
+    if (owner[i] < 0) continue;
     place_image_[3 * i] = static_cast<int>((image[i] & IMGMASK) - IMGMAX);
     place_image_[3 * i + 1] = static_cast<int>((image[i] >> IMGBITS & IMGMASK) - IMGMAX);
     place_image_[3 * i + 2] = static_cast<int>((image[i] >> IMG2BITS) - IMGMAX);
   }
-  for (int b = 0; b < nbody; ++b) place_start_[b + 1] += place_start_[b];
-  place_atom_.resize(place_start_[nbody]);
-  std::vector<int> fill(place_start_.begin(), place_start_.end() - 1);
-  for (int i = 0; i < nall; ++i)
-    if (owner[i] >= 0) place_atom_[fill[owner[i]]++] = i;
+  clump::group_by_key(owner.data(), nall, multisphere_.n_body(), place_start_, place_atom_);
   place_nall_ = nall;
 }
 
@@ -141,7 +132,7 @@ clump::Members FixMultispherePgs::placement() {
 }
 
 void FixMultispherePgs::initial_integrate(int vflag) {
-  if (integrator_ == Integrator::stock || std::strstr(style, "nointegration")) {
+  if (integrator_ == Integrator::stock) {
     FixMultisphere::initial_integrate(vflag);
     return;
   }
@@ -162,7 +153,7 @@ void FixMultispherePgs::initial_integrate(int vflag) {
 }
 
 void FixMultispherePgs::final_integrate() {
-  if (integrator_ == Integrator::stock || std::strstr(style, "nointegration")) {
+  if (integrator_ == Integrator::stock) {
     FixMultisphere::final_integrate();
     return;
   }

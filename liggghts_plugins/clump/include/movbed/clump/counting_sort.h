@@ -1,0 +1,23 @@
+// Counting sort of indices by key: items grouped by the group they belong to, in compressed
+// rows (fix multisphere/pgs: a clump's spheres, for the force sum and for the placement).
+#pragma once
+
+#include <vector>
+
+namespace movbed::clump {
+
+// Items i in [0, n) with key[i] in [0, groups) (a negative key leaves the item out) grouped by
+// key, stable: items[start[g] .. start[g + 1]) are group g's, in increasing i.
+inline void group_by_key(const int* key, int n, int groups, std::vector<int>& start,
+                         std::vector<int>& items) {
+  start.assign(static_cast<std::size_t>(groups) + 1, 0);
+  for (int i = 0; i < n; ++i)
+    if (key[i] >= 0) ++start[key[i] + 1];
+  for (int g = 0; g < groups; ++g) start[g + 1] += start[g];
+  items.resize(static_cast<std::size_t>(start[groups]));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int i = 0; i < n; ++i)
+    if (key[i] >= 0) items[fill[key[i]]++] = i;
+}
+
+}  // namespace movbed::clump
