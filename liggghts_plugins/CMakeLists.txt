@@ -2,6 +2,7 @@
 
 # movbed::clump: the LIGGGHTS-free clump core (no MPI, no LIGGGHTS headers).
 add_library(movbed_clump STATIC
+  clump/src/contact_batch.cpp
   clump/src/disc_union.cpp
   clump/src/mass_properties.cpp
   clump/src/sorted_grid.cpp
@@ -13,9 +14,11 @@ add_library(movbed::clump ALIAS movbed_clump)
 target_include_directories(movbed_clump PUBLIC clump/include PRIVATE clump/src)
 target_link_libraries(movbed_clump PRIVATE Eigen3::Eigen PUBLIC OpenMP::OpenMP_CXX)
 movbed_target_warnings(movbed_clump)
-# NOTE: no fused multiply-add (MOVBED_NATIVE): the integrator (rigid_body.cpp) reproduces stock
-# LIGGGHTS' arithmetic to the bit, and the Debian library is built without FMA.
-target_compile_options(movbed_clump PRIVATE -ffp-contract=off)
+# NOTE: no fused multiply-add (MOVBED_NATIVE): the integrator (rigid_body.cpp) and the contact
+# kernels reproduce stock LIGGGHTS' arithmetic to the bit, and the Debian library is built
+# without FMA. No errno from sqrt and no floating-point traps (neither changes a value): without
+# them GCC keeps sqrt and division out of vectorised loops with selects.
+target_compile_options(movbed_clump PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math)
 
 add_library(movbed_styles STATIC
   styles/compute_clump_local.cpp

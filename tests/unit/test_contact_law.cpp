@@ -10,8 +10,13 @@
 // 1e-12 relative (to the largest component of each vector).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "contact_models.h"
 #include "force.h"
@@ -180,6 +185,80 @@ TEST_F(ContactLaw, MatchesLiggghtsHertzTangentialHistory) {
   // The sweep covers both branches of the Coulomb cap.
   EXPECT_GT(sliding, 400);
   EXPECT_GT(sticking, 400);
+}
+
+// The vectorised kernel (hertz_mindlin_batch, contact_batch.cpp) against the scalar one, lane by
+// lane and bit for bit (memcmp): the same sweep of sizes, overlaps, velocities, spins and shear
+// (none, small, far beyond the Coulomb cap), both atom-type pairs, with and without history
+// update, in batches filled to every length from 1 to full.
+TEST_F(ContactLaw, BatchKernelBitIdenticalToScalar) {
+  std::mt19937 rng(271828);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
+  int sliding = 0, sticking = 0, lanes = 0;
+  for (int round = 0; round < 2 * clump::ContactBatch::kSize; ++round) {
+    const bool update = round % 2 == 0;
+    clump::ContactBatch batch;
+    batch.n = 1 + round / 2;
+    std::vector<clump::ContactForce> want(batch.n);
+    std::vector<std::array<double, 3>> want_shear(batch.n);
+    std::vector<double> want_overlap(batch.n);
+    for (int l = 0; l < batch.n; ++l) {
+      const int ti = 1 + l % 2, tj = 1 + (l / 2 + round) % 2;
+      const double r_i = 0.002 + 0.05 * pos(rng), r_j = r_i * std::pow(10.0, u(rng));
+      const double overlap = std::min(r_i, r_j) * std::pow(10.0, -7.0 + 6.5 * pos(rng));
+      const double dist = r_i + r_j - std::min(overlap, 0.3 * std::min(r_i, r_j));
+      double n[3] = {u(rng), u(rng), u(rng)};
+      const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      double v_i[3], v_j[3], w_i[3], w_j[3];
+      clump::ContactPair p;
+      for (int k = 0; k < 3; ++k) {
+        p.delta[k] = dist * n[k] / nn;
+        v_i[k] = 2 * u(rng), v_j[k] = 2 * u(rng);
+        w_i[k] = 50 * u(rng), w_j[k] = 50 * u(rng);
+      }
+      p.r_i = r_i, p.r_j = r_j;
+      p.m_i = 0.01 + 5 * pos(rng), p.m_j = p.m_i * std::pow(10.0, u(rng));
+      p.v_i = v_i, p.v_j = v_j, p.w_i = w_i, p.w_j = w_j;
+      const double size = std::pow(10.0, -9.0 + 7.0 * pos(rng)) * (l % 7 == 0 ? 0 : 1);
+      double shear[3] = {size * u(rng), size * u(rng), size * u(rng)};
+      const clump::ContactCoefficients c = movbed_coefficients(ti, tj);
+      for (int k = 0; k < 3; ++k) {
+        batch.delta[k][l] = p.delta[k];
+        batch.vr[k][l] = v_i[k] - v_j[k];
+        batch.w_i[k][l] = w_i[k], batch.w_j[k][l] = w_j[k];
+        batch.shear[k][l] = shear[k];
+      }
+      batch.r_i[l] = r_i, batch.r_j[l] = r_j, batch.m_i[l] = p.m_i, batch.m_j[l] = p.m_j;
+      batch.Y_eff[l] = c.Y_eff, batch.G_eff[l] = c.G_eff, batch.beta[l] = c.beta;
+      batch.mu[l] = c.mu;
+      clump::hertz_mindlin_force(p, c, kDt, update, shear, want[l]);
+      for (int k = 0; k < 3; ++k) want_shear[l][k] = shear[k];
+      const double rsq =
+          p.delta[0] * p.delta[0] + p.delta[1] * p.delta[1] + p.delta[2] * p.delta[2];
+      want_overlap[l] = (r_i + r_j - std::sqrt(rsq)) / std::min(r_i, r_j);
+      const double Fn_size = std::sqrt(want[l].F[0] * want[l].F[0] + want[l].F[1] * want[l].F[1] +
+                                       want[l].F[2] * want[l].F[2]);
+      const double sh = std::sqrt(shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
+      (sh > 0 && sh * 8 * c.G_eff > 1e-3 * Fn_size) ? ++sliding : ++sticking;
+    }
+    clump::hertz_mindlin_batch(batch, kDt, update);
+    for (int l = 0; l < batch.n; ++l, ++lanes) {
+      const std::string what = "round " + std::to_string(round) + " lane " + std::to_string(l);
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_EQ(0, std::memcmp(&batch.F[k][l], &want[l].F[k], sizeof(double))) << what;
+        EXPECT_EQ(0, std::memcmp(&batch.torque_i[k][l], &want[l].torque_i[k], sizeof(double)))
+            << what;
+        EXPECT_EQ(0, std::memcmp(&batch.torque_j[k][l], &want[l].torque_j[k], sizeof(double)))
+            << what;
+        EXPECT_EQ(0, std::memcmp(&batch.shear[k][l], &want_shear[l][k], sizeof(double))) << what;
+      }
+      EXPECT_EQ(0, std::memcmp(&batch.overlap[l], &want_overlap[l], sizeof(double))) << what;
+      if (HasFailure()) return;
+    }
+  }
+  EXPECT_EQ(lanes, clump::ContactBatch::kSize * (clump::ContactBatch::kSize + 1));
+  EXPECT_GT(sliding, 200);  // sheared lanes: the Coulomb cap's branches both run
+  EXPECT_GT(sticking, 200);
 }
 
 TEST_F(ContactLaw, CoefficientsMatchLiggghtsRegistry) {

@@ -83,6 +83,9 @@ inline void PairTable::clear_slots(int p) {
   slot_on_[slot_i_[p]] = slot_on_[slot_j_[p]] = 0;
 }
 
+// Each thread walks its pairs in order: the ones that touch go into a batch for the vectorised
+// kernel (contact_law.h), and a full batch is deposited lane by lane, so the pairs reach the
+// sums in increasing order as before.
 ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTable& coefficients,
                                        double dt, bool update_history, HistoryMode mode,
                                        int threads) {
@@ -98,52 +101,88 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
   {
     double local_max = 0.0;
     int local_pair = -1;
-#pragma omp for schedule(static) reduction(+ : touching)
+    long local_touching = 0;
+    ContactBatch batch;
+    int lane_pair[ContactBatch::kSize];
+    const auto flush = [&]() {
+      hertz_mindlin_batch(batch, dt, update_history);
+      for (int l = 0; l < batch.n; ++l) {
+        const int p = lane_pair[l];
+        ContactForce out;
+        for (int a = 0; a < 3; ++a) {
+          shear_[3 * static_cast<std::size_t>(p) + a] = batch.shear[a][l];
+          out.F[a] = batch.F[a][l];
+          out.torque_i[a] = batch.torque_i[a][l];
+          out.torque_j[a] = batch.torque_j[a][l];
+        }
+        deposit(p, out);
+        if (!std::isfinite(out.F[0] + out.F[1] + out.F[2])) {
+#pragma omp critical(movbed_nonfinite)
+          if (nonfinite < 0 || p < nonfinite) nonfinite = p;
+        }
+        if (batch.overlap[l] > local_max) {  // pairs run in increasing order within a thread
+          local_max = batch.overlap[l];
+          local_pair = p;
+        }
+      }
+      batch.n = 0;
+    };
+    // Locals, not members: the byte-wide flag stores below may alias any memory, and would
+    // make the compiler reload every pointer at every pair.
+    const int *pi = i_.data(), *pj = j_.data(), *type = s.type;
+    char *on = touching_.data(), *ever = touched_.data();
+    double* shear_all = shear_.data();
+    const double *x = s.x, *radius = s.radius, *v = s.v, *omega = s.omega, *mass = s.mass;
+    const std::size_t xs = s.xstride, rs = s.rstride, vs = s.vstride, ms = s.mstride;
+#pragma omp for schedule(static) nowait
     for (int p = 0; p < npairs; ++p) {
-      const int i = i_[p], j = j_[p];
-      ContactPair c;
-      const double *xi = s.x_of(i), *xj = s.x_of(j);
-      for (int k = 0; k < 3; ++k) c.delta[k] = xi[k] - xj[k];
-      c.r_i = s.radius_of(i);
-      c.r_j = s.radius_of(j);
-      const double rsq =
-          c.delta[0] * c.delta[0] + c.delta[1] * c.delta[1] + c.delta[2] * c.delta[2];
-      const double radsum = c.r_i + c.r_j;
-      double* shear = &shear_[3 * static_cast<std::size_t>(p)];
+      const std::size_t i = pi[p], j = pj[p];
+      const double *xi = x + i * xs, *xj = x + j * xs;
+      const double delta[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+      const double r_i = radius[i * rs], r_j = radius[j * rs];
+      const double rsq = delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2];
+      const double radsum = r_i + r_j;
+      double* shear = shear_all + 3 * static_cast<std::size_t>(p);
       if (!(rsq < radsum * radsum)) {
-        if (touching_[p]) {  // just separated
+        if (on[p]) {  // just separated
           if (threaded_) clear_slots(p);
           if (mode == HistoryMode::reset) shear[0] = shear[1] = shear[2] = 0.0;
-          touching_[p] = 0;
+          on[p] = 0;
         }
         continue;
       }
-      c.m_i = s.mass_of(i);
-      c.m_j = s.mass_of(j);
-      c.v_i = s.v_of(i);
-      c.v_j = s.v_of(j);
-      c.w_i = s.omega_of(i);
-      c.w_j = s.omega_of(j);
-      ContactForce out;
-      hertz_mindlin_force(c, coefficients.at(s.type[i], s.type[j]), dt, update_history, shear, out);
-      touching_[p] = touched_[p] = 1;
-      ++touching;
-      deposit(p, out);
-      if (!std::isfinite(out.F[0] + out.F[1] + out.F[2])) {
-#pragma omp critical(movbed_nonfinite)
-        if (nonfinite < 0) nonfinite = p;
+      const int l = batch.n++;
+      lane_pair[l] = p;
+      const double *vi = v + i * vs, *vj = v + j * vs, *wi = omega + i * vs, *wj = omega + j * vs;
+      for (int a = 0; a < 3; ++a) {
+        batch.delta[a][l] = delta[a];
+        batch.vr[a][l] = vi[a] - vj[a];
+        batch.w_i[a][l] = wi[a];
+        batch.w_j[a][l] = wj[a];
+        batch.shear[a][l] = shear[a];
       }
-      const double overlap = (radsum - std::sqrt(rsq)) / std::min(c.r_i, c.r_j);
-      if (overlap > local_max) {  // pairs run in increasing order within a thread
-        local_max = overlap;
-        local_pair = p;
-      }
+      batch.r_i[l] = r_i;
+      batch.r_j[l] = r_j;
+      batch.m_i[l] = mass[i * ms];
+      batch.m_j[l] = mass[j * ms];
+      const ContactCoefficients& c = coefficients.at(type[i], type[j]);
+      batch.Y_eff[l] = c.Y_eff;
+      batch.G_eff[l] = c.G_eff;
+      batch.beta[l] = c.beta;
+      batch.mu[l] = c.mu;
+      on[p] = ever[p] = 1;
+      ++local_touching;
+      if (batch.n == ContactBatch::kSize) flush();
     }
+    if (batch.n > 0) flush();
 #pragma omp critical(movbed_overlap)
-    if (local_max > max_overlap ||
-        (local_max == max_overlap && local_pair >= 0 && (max_pair < 0 || local_pair < max_pair))) {
-      max_overlap = local_max;
-      max_pair = local_pair;
+    {
+      touching += local_touching;
+      if (local_max > max_overlap || (local_max == max_overlap && local_pair >= 0 &&
+                                      (max_pair < 0 || local_pair < max_pair))) {
+        max_overlap = local_max;
+        max_pair = local_pair;
+      }
     }
   }
   ContactStats stats;

@@ -1,9 +1,20 @@
 // Spheres in locality order (see sorted_spheres.h).
 #include "movbed/clump/sorted_spheres.h"
 
-#include <algorithm>
+#include <cstdint>
 
 namespace movbed::clump {
+namespace {
+
+// `count` zeroed doubles starting at a 64-byte boundary inside v (which gets the slack).
+double* cache_aligned(std::vector<double>& v, std::size_t count) {
+  constexpr std::size_t kLine = 64;
+  v.assign(count + kLine / sizeof(double), 0.0);
+  const auto address = reinterpret_cast<std::uintptr_t>(v.data());
+  return v.data() + (kLine - address % kLine) % kLine / sizeof(double);
+}
+
+}  // namespace
 
 void SortedSpheres::reorder(const std::vector<int>& order, const double* radius, const double* mass,
                             const int* type, const int* tag, int n_owned) {
@@ -12,14 +23,15 @@ void SortedSpheres::reorder(const std::vector<int>& order, const double* radius,
   type_.resize(n);
   tag_.resize(n);
   owned_.resize(n);
-  record_.assign(kRecord * n, 0.0);
+  position_base_ = cache_aligned(position_, kPosition * n);
+  motion_base_ = cache_aligned(motion_, kMotion * n);
   for (std::size_t k = 0; k < n; ++k) {
     const int a = order[k];
     type_[k] = type[a];
     tag_[k] = tag[a];
     owned_[k] = a < n_owned;
-    record_[kRecord * k + 3] = radius[a];
-    record_[kRecord * k + 7] = mass[a];
+    position_base_[kPosition * k + 3] = radius[a];
+    motion_base_[kMotion * k + 3] = mass[a];
   }
 }
 
@@ -28,11 +40,12 @@ void SortedSpheres::gather(const double* x, const double* v, const double* omega
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int k = 0; k < n; ++k) {
     const std::size_t a = 3 * static_cast<std::size_t>(atom_[k]);
-    double* r = &record_[kRecord * static_cast<std::size_t>(k)];
+    double* p = position_base_ + kPosition * static_cast<std::size_t>(k);
+    double* m = motion_base_ + kMotion * static_cast<std::size_t>(k);
     for (int d = 0; d < 3; ++d) {
-      r[d] = x[a + d];
-      r[4 + d] = v[a + d];
-      r[8 + d] = omega[a + d];
+      p[d] = x[a + d];
+      m[d] = v[a + d];
+      m[4 + d] = omega[a + d];
     }
   }
 }
@@ -40,12 +53,13 @@ void SortedSpheres::gather(const double* x, const double* v, const double* omega
 SphereData SortedSpheres::view() const {
   SphereData s;
   s.n = size();
-  s.x = record_.data();
-  s.radius = record_.data() + 3;
-  s.v = record_.data() + 4;
-  s.mass = record_.data() + 7;
-  s.omega = record_.data() + 8;
-  s.vstride = s.sstride = kRecord;
+  s.x = position_base_;
+  s.radius = position_base_ + 3;
+  s.v = motion_base_;
+  s.mass = motion_base_ + 3;
+  s.omega = motion_base_ + 4;
+  s.xstride = s.rstride = kPosition;
+  s.vstride = s.mstride = kMotion;
   s.type = type_.data();
   s.tag = tag_.data();
   s.owned = owned_.data();

@@ -177,4 +177,22 @@ inline void hertz_mindlin_force(const ContactPair& p, const ContactCoefficients&
   }
 }
 
+// Many touching pairs in structure-of-arrays form (lane l of each array is one pair), for the
+// vectorised kernel hertz_mindlin_batch: the same operations as hertz_mindlin_force in the same
+// order, lane by lane, so each lane's result is hertz_mindlin_force's to the last bit (test
+// clump.contact_law). The caller fills lanes [0, n) and the inputs; vr = v_i - v_j.
+struct ContactBatch {
+  static constexpr int kSize = 64;
+  int n = 0;
+  double delta[3][kSize], r_i[kSize], r_j[kSize], m_i[kSize], m_j[kSize];  // in
+  double vr[3][kSize], w_i[3][kSize], w_j[3][kSize];                       // in
+  double Y_eff[kSize], G_eff[kSize], beta[kSize], mu[kSize];               // in
+  double shear[3][kSize];                                                  // in and out
+  double F[3][kSize], torque_i[3][kSize], torque_j[3][kSize];              // out
+  double overlap[kSize];  // out: overlap / smaller radius
+};
+
+// hertz_mindlin_force for lanes [0, b.n) of the batch (compiled for the CPU's widest vectors).
+void hertz_mindlin_batch(ContactBatch& b, double dt, bool update_history);
+
 }  // namespace movbed::clump

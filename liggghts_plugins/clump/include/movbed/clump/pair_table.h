@@ -17,26 +17,28 @@ namespace movbed::clump {
 
 // Views of a rank's per-sphere arrays: either in LIGGGHTS layout (owned spheres first, the
 // first n_owned) or in locality order (SortedSpheres: `owned` flags and the `atom` index of each,
-// one interleaved record per sphere). Sphere i's position is x + i*vstride (3 values), its
-// radius radius[i*sstride]; v, omega like x, mass like radius.
+// position and radius in one record per sphere, motion and mass in another). Sphere i's
+// position is x + i*xstride (3 values), its radius radius[i*rstride], its v and omega
+// v + i*vstride and omega + i*vstride, its mass mass[i*mstride].
 struct SphereData {
-  const double* x = nullptr;             // m
-  const double* v = nullptr;             // m/s
-  const double* omega = nullptr;         // 1/s
-  const double* radius = nullptr;        // m
-  const double* mass = nullptr;          // kg (rmass: the body mass for clump members)
-  int vstride = 3, sstride = 1;          // doubles between consecutive spheres
+  const double* x = nullptr;       // m
+  const double* v = nullptr;       // m/s
+  const double* omega = nullptr;   // 1/s
+  const double* radius = nullptr;  // m
+  const double* mass = nullptr;    // kg (rmass: the body mass for clump members)
+  int xstride = 3, rstride = 1;    // doubles between consecutive spheres
+  int vstride = 3, mstride = 1;
   const int* type = nullptr;             // n, atom types 1..ntypes
   const int* tag = nullptr;              // n, global ids
   const unsigned char* owned = nullptr;  // n, or nullptr: spheres [0, n_owned) are owned
   const int* atom = nullptr;             // n, index into the per-atom history, or nullptr: identity
   int n = 0, n_owned = 0;
   bool is_owned(int i) const { return owned ? owned[i] != 0 : i < n_owned; }
-  const double* x_of(int i) const { return x + static_cast<std::size_t>(i) * vstride; }
+  const double* x_of(int i) const { return x + static_cast<std::size_t>(i) * xstride; }
   const double* v_of(int i) const { return v + static_cast<std::size_t>(i) * vstride; }
   const double* omega_of(int i) const { return omega + static_cast<std::size_t>(i) * vstride; }
-  double radius_of(int i) const { return radius[static_cast<std::size_t>(i) * sstride]; }
-  double mass_of(int i) const { return mass[static_cast<std::size_t>(i) * sstride]; }
+  double radius_of(int i) const { return radius[static_cast<std::size_t>(i) * rstride]; }
+  double mass_of(int i) const { return mass[static_cast<std::size_t>(i) * mstride]; }
   int atom_index(int i) const { return atom ? atom[i] : i; }
 };
 

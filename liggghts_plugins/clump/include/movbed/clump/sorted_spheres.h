@@ -1,8 +1,9 @@
-// The spheres of one rank copied into locality order (SortedGrid::locality_order()), one record
-// per sphere (position, radius, velocity, mass, spin), so that the pair loop reads
-// neighbouring spheres from neighbouring memory and one sphere from one or two cache lines.
-// Constant properties are copied at each rebuild, positions and velocities gathered at each step;
-// the pair forces go back to the per-atom arrays through atom_index (PairTable::add_to_spheres).
+// The spheres of one rank copied into locality order (SortedGrid::locality_order()), so that
+// the pair loop reads neighbouring spheres from neighbouring memory: per sphere one 32-byte
+// record of position and radius (all the distance test of every candidate pair reads) and one
+// 64-byte record of velocity, mass and spin (read only for pairs that touch). Constant
+// properties are copied at each rebuild, positions and velocities gathered at each step; the
+// pair forces go back to the per-atom arrays through atom_index (PairTable::add_to_spheres).
 #pragma once
 
 #include <vector>
@@ -22,11 +23,13 @@ class SortedSpheres {
   int size() const { return static_cast<int>(atom_.size()); }
 
  private:
-  // Record layout: x[3], radius, v[3], mass, omega[3], unused.
-  static constexpr int kRecord = 12;
+  // Records: position x[3], radius; motion v[3], mass, omega[3], unused.
+  static constexpr int kPosition = 4, kMotion = 8;
   std::vector<int> atom_, type_, tag_;
   std::vector<unsigned char> owned_;
-  std::vector<double> record_;
+  std::vector<double> position_, motion_;  // storage; records start at a cache line:
+  double* position_base_ = nullptr;        // position_ from its first 64-byte boundary
+  double* motion_base_ = nullptr;
 };
 
 }  // namespace movbed::clump
