@@ -478,26 +478,32 @@ void FixMultispherePgs::calc_force(bool) {
   const int nbody = multisphere_.n_body();
   if (static_cast<int>(body_start_.size()) != nbody + 1)
     error->one(FLERR, "fix multisphere/pgs: internal error: body index out of date");
-  double** x = atom->x;
-  double** f = atom->f;
-  double** torque = atom->torque;
+  const double* x = atom->x[0];
+  const double* f = atom->f[0];
+  const double* torque = atom->torque[0];
   const LAMMPS_NS::tagint* image = atom->image;
   const int nlocal = atom->nlocal;
   // Without periodic axes unmap() is the identity and minimum_image() does nothing.
   const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
+  // Each clump's sums in registers, members added in atom order as stock does.
 #pragma omp parallel for schedule(dynamic, 64) num_threads(threads_)
   for (int b = 0; b < nbody; ++b) {
+    double F[3] = {fcm[b][0], fcm[b][1], fcm[b][2]};
+    double T[3] = {torquecm[b][0], torquecm[b][1], torquecm[b][2]};
+    const double centre[3] = {xcm[b][0], xcm[b][1], xcm[b][2]};
     for (int k = body_start_[b]; k < body_start_[b + 1]; ++k) {
       const int i = body_members_[k];
-      double unwrap[3] = {x[i][0], x[i][1], x[i][2]};
-      if (periodic) domain->unmap(x[i], image[i], unwrap);
-      double dx = unwrap[0] - xcm[b][0], dy = unwrap[1] - xcm[b][1], dz = unwrap[2] - xcm[b][2];
+      const double *xi = x + 3 * i, *fi = f + 3 * i, *ti = torque + 3 * i;
+      double unwrap[3] = {xi[0], xi[1], xi[2]};
+      if (periodic) domain->unmap(atom->x[i], image[i], unwrap);
+      double dx = unwrap[0] - centre[0], dy = unwrap[1] - centre[1], dz = unwrap[2] - centre[2];
       if (periodic && i >= nlocal) domain->minimum_image(dx, dy, dz);
-      for (int a = 0; a < 3; ++a) fcm[b][a] += f[i][a];
-      torquecm[b][0] += dy * f[i][2] - dz * f[i][1] + torque[i][0];
-      torquecm[b][1] += dz * f[i][0] - dx * f[i][2] + torque[i][1];
-      torquecm[b][2] += dx * f[i][1] - dy * f[i][0] + torque[i][2];
+      for (int a = 0; a < 3; ++a) F[a] += fi[a];
+      T[0] += dy * fi[2] - dz * fi[1] + ti[0];
+      T[1] += dz * fi[0] - dx * fi[2] + ti[1];
+      T[2] += dx * fi[1] - dy * fi[0] + ti[2];
     }
+    for (int a = 0; a < 3; ++a) fcm[b][a] = F[a], torquecm[b][a] = T[a];
   }
   if (fix_gravity_) {
     double grav[3];

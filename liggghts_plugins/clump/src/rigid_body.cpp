@@ -236,19 +236,21 @@ void place_spheres(const BodySet& s, const Members& members, bool positions, dou
     const double ey[3] = {s.ey[0][b], s.ey[1][b], s.ey[2][b]};
     const double ez[3] = {s.ez[0][b], s.ez[1][b], s.ez[2][b]};
     const double w[3] = {s.omega[0][b], s.omega[1][b], s.omega[2][b]};
+    const double vb[3] = {s.v[0][b], s.v[1][b], s.v[2][b]};
+    const double xb[3] = {s.x[0][b], s.x[1][b], s.x[2][b]};
+    const double period[3] = {members.period[0], members.period[1], members.period[2]};
     for (int q = members.start[b]; q < members.start[b + 1]; ++q) {
       const int i = members.atom[q];
       const double* d = members.displace + 3 * i;
       double p[3];
       for (int k = 0; k < 3; ++k) p[k] = ex[k] * d[0] + ey[k] * d[1] + ez[k] * d[2];
       double* vi = v + 3 * i;
-      vi[0] = w[1] * p[2] - w[2] * p[1] + s.v[0][b];
-      vi[1] = w[2] * p[0] - w[0] * p[2] + s.v[1][b];
-      vi[2] = w[0] * p[1] - w[1] * p[0] + s.v[2][b];
+      vi[0] = w[1] * p[2] - w[2] * p[1] + vb[0];
+      vi[1] = w[2] * p[0] - w[0] * p[2] + vb[1];
+      vi[2] = w[0] * p[1] - w[1] * p[0] + vb[2];
       if (positions) {
         const int* image = members.image + 3 * i;
-        for (int k = 0; k < 3; ++k)
-          x[3 * i + k] = p[k] + (s.x[k][b] - image[k] * members.period[k]);
+        for (int k = 0; k < 3; ++k) x[3 * i + k] = p[k] + (xb[k] - image[k] * period[k]);
       }
       for (int k = 0; k < 3; ++k) omega[3 * i + k] = w[k];
     }
