@@ -412,11 +412,10 @@ void FixMultispherePgs::pre_force(int vflag) {
   sorted_.gather(atom->x[0], atom->v[0], atom->omega[0], threads_);
   const clump::SphereData s = sorted_.view();
   const bool update_history = !update->setupflag;
-  last_stats_ =
-      pairs_.compute_forces(s, coefficients_, update->dt, update_history, history_mode_, threads_);
+  last_stats_ = pairs_.compute_forces(s, coefficients_, update->dt, update_history, history_mode_,
+                                      threads_, {atom->f[0], atom->torque[0]});
   check_contacts(last_stats_);
   check_overlap(last_stats_);
-  pairs_.add_to_spheres(s, atom->f[0], atom->torque[0], threads_);
 }
 
 // A NaN or infinite contact force stops the run, naming the spheres and clumps.

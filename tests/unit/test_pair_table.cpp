@@ -104,8 +104,8 @@ TEST(PairTable, ForcesEqualDirectKernelLoop) {
   for (int step = 0; step < 3; ++step) {
     Sums got(n), want(n);
     const ContactStats stats =
-        table.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::reset, 1);
-    table.add_to_spheres(s.view(), got.f.data(), got.torque.data(), 1);
+        table.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::reset, 1,
+                             {got.f.data(), got.torque.data()});
     long touching = 0;
     for (int p = 0; p < table.size(); ++p) {
       int i = cand[2 * p], j = cand[2 * p + 1];
@@ -161,12 +161,19 @@ TEST(PairTable, ThreadedBitIdenticalToSerial) {
   PairTable serial, threaded;
   serial.rebuild(cand, s.view(), history, HistoryMode::liggghts);
   threaded.rebuild(cand, s.view(), history, HistoryMode::liggghts);
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int step = 0; step < 20; ++step) {
     Sums a(n), b(n);
-    serial.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::liggghts, 1);
-    serial.add_to_spheres(s.view(), a.f.data(), a.torque.data(), 1);
-    threaded.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::liggghts, 2);
-    threaded.add_to_spheres(s.view(), b.f.data(), b.torque.data(), 2);
+    if (step % 2 == 1)  // forces already on the spheres (other fixes): the pairs add to them
+      for (int k = 0; k < 3 * n; ++k) {
+        a.f[k] = b.f[k] = 1e-3 * u(rng);
+        a.torque[k] = b.torque[k] = 1e-6 * u(rng);
+      }
+    serial.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::liggghts, 1,
+                          {a.f.data(), a.torque.data()});
+    threaded.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::liggghts, 2,
+                            {b.f.data(), b.torque.data()});
     for (int k = 0; k < 3 * n; ++k) {
       ASSERT_EQ(a.f[k], b.f[k]) << "sphere " << k / 3 << " step " << step;
       ASSERT_EQ(a.torque[k], b.torque[k]) << "sphere " << k / 3 << " step " << step;
@@ -192,14 +199,15 @@ TEST(PairTable, HistoryRulesAtSeparation) {
     history.resize(2);
     PairTable table;
     table.rebuild({0, 1}, s.view(), history, mode);
-    Sums f(2);
-    table.compute_forces(s.view(), coefficients(), kDt, true, mode, 1);
+    Sums touching(2), f(2);
+    table.compute_forces(s.view(), coefficients(), kDt, true, mode, 1,
+                         {touching.f.data(), touching.torque.data()});
     ASSERT_TRUE(table.touching(0));
     EXPECT_GT(std::fabs(table.shear(0)[1]), 0.0);
     const double kept = table.shear(0)[1];
     s.x[3] = 0.0205;  // apart, within the skin
-    table.compute_forces(s.view(), coefficients(), kDt, true, mode, 1);
-    table.add_to_spheres(s.view(), f.f.data(), f.torque.data(), 1);
+    table.compute_forces(s.view(), coefficients(), kDt, true, mode, 1,
+                         {f.f.data(), f.torque.data()});
     EXPECT_FALSE(table.touching(0));
     for (double fk : f.f) EXPECT_EQ(fk, 0.0);
     table.store_history(s.view(), mode, history);

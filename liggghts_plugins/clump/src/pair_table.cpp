@@ -57,25 +57,37 @@ void PairTable::index_spheres(int n) {
   slots_ready_ = true;
 }
 
-// Serial: adds the pair's force and torques to the sums of its two spheres. Threaded: writes
-// them into the pair's two slots (each pair end has its own).
-inline void PairTable::deposit(int p, const ContactForce& out) {
-  double *si, *sj;
+// Serial: adds the pair's force and torques to the per-atom sums of its owned ends (a ghost's
+// are computed by its own rank). Threaded: writes them into the pair's two slots (each pair end
+// has its own), summed per sphere afterwards (add_slots).
+inline void PairTable::deposit(int p, const ContactForce& c, const SphereData& s,
+                               const SphereForces& out) {
   if (threaded_) {
     slot_on_[slot_i_[p]] = slot_on_[slot_j_[p]] = 1;
-    si = &slots_[kSum * static_cast<std::size_t>(slot_i_[p])];
-    sj = &slots_[kSum * static_cast<std::size_t>(slot_j_[p])];
-    std::fill_n(si, kSum, 0.0);
-    std::fill_n(sj, kSum, 0.0);
-  } else {
-    si = &sums_[kSum * static_cast<std::size_t>(i_[p])];
-    sj = &sums_[kSum * static_cast<std::size_t>(j_[p])];
+    double* si = &slots_[kSum * static_cast<std::size_t>(slot_i_[p])];
+    double* sj = &slots_[kSum * static_cast<std::size_t>(slot_j_[p])];
+    for (int a = 0; a < 3; ++a) {  // what the serial path adds (f -= F as f += -F)
+      si[a] = c.F[a];
+      si[3 + a] = c.torque_i[a];
+      sj[a] = -c.F[a];
+      sj[3 + a] = c.torque_j[a];
+    }
+    return;
   }
-  for (int a = 0; a < 3; ++a) {
-    si[a] += out.F[a];
-    si[3 + a] += out.torque_i[a];
-    sj[a] -= out.F[a];
-    sj[3 + a] += out.torque_j[a];
+  const int i = i_[p], j = j_[p];
+  if (s.is_owned(i)) {
+    const std::size_t k = 3 * static_cast<std::size_t>(s.atom_index(i));
+    for (int a = 0; a < 3; ++a) {
+      out.f[k + a] += c.F[a];
+      out.torque[k + a] += c.torque_i[a];
+    }
+  }
+  if (s.is_owned(j)) {
+    const std::size_t k = 3 * static_cast<std::size_t>(s.atom_index(j));
+    for (int a = 0; a < 3; ++a) {
+      out.f[k + a] -= c.F[a];
+      out.torque[k + a] += c.torque_j[a];
+    }
   }
 }
 
@@ -88,7 +100,7 @@ inline void PairTable::clear_slots(int p) {
 // sums in increasing order as before.
 ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTable& coefficients,
                                        double dt, bool update_history, HistoryMode mode,
-                                       int threads) {
+                                       int threads, const SphereForces& out) {
   long touching = 0;
   int nonfinite = -1;
   double max_overlap = 0.0;
@@ -96,7 +108,6 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
   const int npairs = size();
   threaded_ = threads > 1;
   if (threaded_ && !slots_ready_) index_spheres(s.n);
-  if (!threaded_) sums_.assign(kSum * static_cast<std::size_t>(s.n), 0.0);
 #pragma omp parallel num_threads(threads)
   {
     double local_max = 0.0;
@@ -108,15 +119,15 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
       hertz_mindlin_batch(batch, dt, update_history);
       for (int l = 0; l < batch.n; ++l) {
         const int p = lane_pair[l];
-        ContactForce out;
+        ContactForce c;
         for (int a = 0; a < 3; ++a) {
           shear_[3 * static_cast<std::size_t>(p) + a] = batch.shear[a][l];
-          out.F[a] = batch.F[a][l];
-          out.torque_i[a] = batch.torque_i[a][l];
-          out.torque_j[a] = batch.torque_j[a][l];
+          c.F[a] = batch.F[a][l];
+          c.torque_i[a] = batch.torque_i[a][l];
+          c.torque_j[a] = batch.torque_j[a][l];
         }
-        deposit(p, out);
-        if (!std::isfinite(out.F[0] + out.F[1] + out.F[2])) {
+        deposit(p, c, s, out);
+        if (!std::isfinite(c.F[0] + c.F[1] + c.F[2])) {
 #pragma omp critical(movbed_nonfinite)
           if (nonfinite < 0 || p < nonfinite) nonfinite = p;
         }
@@ -185,6 +196,7 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
       }
     }
   }
+  if (threaded_) add_slots(s, out, threads);
   ContactStats stats;
   stats.touching = touching;
   stats.max_overlap = max_overlap;
@@ -193,31 +205,28 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
   return stats;
 }
 
-// Both paths add a sphere's pair contributions in increasing pair order, so the result does
-// not depend on the number of threads.
-void PairTable::add_to_spheres(const SphereData& s, double* f, double* torque, int threads) const {
+// Each owned sphere adds its own touching slots in increasing pair order, one at a time, as the
+// serial path adds its pairs: the result does not depend on the number of threads.
+void PairTable::add_slots(const SphereData& s, const SphereForces& out, int threads) const {
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int k = 0; k < s.n; ++k) {
     if (!s.is_owned(k)) continue;
-    double sum[kSum] = {0, 0, 0, 0, 0, 0};
-    if (threaded_) {
-      for (int e = sphere_start_[k]; e < sphere_start_[k + 1]; ++e)
-        if (slot_on_[e])
-          for (int a = 0; a < kSum; ++a) sum[a] += slots_[kSum * static_cast<std::size_t>(e) + a];
-    } else if (!sums_.empty()) {
-      for (int a = 0; a < kSum; ++a) sum[a] = sums_[kSum * static_cast<std::size_t>(k) + a];
-    }
-    const std::size_t out = 3 * static_cast<std::size_t>(s.atom_index(k));
-    for (int a = 0; a < 3; ++a) {
-      f[out + a] += sum[a];
-      torque[out + a] += sum[3 + a];
+    double* f = out.f + 3 * static_cast<std::size_t>(s.atom_index(k));
+    double* torque = out.torque + 3 * static_cast<std::size_t>(s.atom_index(k));
+    for (int e = sphere_start_[k]; e < sphere_start_[k + 1]; ++e) {
+      if (!slot_on_[e]) continue;
+      const double* slot = &slots_[kSum * static_cast<std::size_t>(e)];
+      for (int a = 0; a < 3; ++a) {
+        f[a] += slot[a];
+        torque[a] += slot[3 + a];
+      }
     }
   }
 }
 
 double PairTable::memory_bytes() const {
   auto bytes = [](const auto& v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
-  return bytes(i_) + bytes(j_) + bytes(shear_) + bytes(touching_) + bytes(touched_) + bytes(sums_) +
+  return bytes(i_) + bytes(j_) + bytes(shear_) + bytes(touching_) + bytes(touched_) +
          bytes(slot_i_) + bytes(slot_j_) + bytes(sphere_start_) + bytes(slots_) + bytes(slot_on_);
 }
 

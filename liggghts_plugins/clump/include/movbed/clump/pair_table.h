@@ -1,10 +1,11 @@
 // FSC: the table of candidate sphere pairs of one rank with each pair's contact state (shear
 // history, touching flags), the per-step Hertz-Mindlin loop over the table, and the per-sphere
-// force sum. With one thread the pair loop adds each pair's force and torques straight into
-// per-sphere sums. With several, each pair end owns a slot in an array ordered by sphere (the
-// sphere -> pair index): the pair loop writes a pair's two slots, and each sphere then sums its
-// own contiguous slots, so no loop writes where another writes (no atomics). Both add a
-// sphere's contributions in the same order: results do not depend on the thread count.
+// force sum. With one thread the pair loop adds each pair's force and torques straight into the
+// per-atom force and torque. With several, each pair end owns a slot in an array ordered by
+// sphere (the sphere -> pair index): the pair loop writes a pair's two slots, and each sphere
+// then adds its own contiguous slots, so no loop writes where another writes (no atomics). Both
+// add a sphere's contributions one by one in the same order: results do not depend on the
+// thread count.
 #pragma once
 
 #include <cstddef>
@@ -55,6 +56,12 @@ class CoefficientTable {
   std::vector<ContactCoefficients> c_;
 };
 
+// Per-atom force and torque (3 values per atom, N and N m) the pair forces are added to.
+struct SphereForces {
+  double* f = nullptr;
+  double* torque = nullptr;
+};
+
 struct ContactStats {
   long touching = 0;          // pairs in contact
   double max_overlap = 0;     // largest overlap / smaller radius
@@ -70,15 +77,13 @@ class PairTable {
   void rebuild(const std::vector<int>& candidates, const SphereData& s,
                const ContactHistory& history, HistoryMode mode);
 
-  // Hertz-Mindlin forces of all pairs at the current positions and velocities. A pair that
-  // does not touch gets zero force; its shear is cleared (HistoryMode::reset) or kept
-  // (HistoryMode::liggghts). `threads` OpenMP threads.
+  // Hertz-Mindlin forces of all pairs at the current positions and velocities, added to each
+  // owned sphere's force and torque in `out` (at s.atom_index). A pair that does not touch gets
+  // zero force; its shear is cleared (HistoryMode::reset) or kept (HistoryMode::liggghts).
+  // `threads` OpenMP threads.
   ContactStats compute_forces(const SphereData& s, const CoefficientTable& coefficients, double dt,
-                              bool update_history, HistoryMode mode, int threads);
-
-  // Adds each owned sphere's pair forces and torques to f and torque (3 per atom) at the
-  // sphere's atom index (s.atom_index). Conflict-free: each sphere writes only its own entry.
-  void add_to_spheres(const SphereData& s, double* f, double* torque, int threads) const;
+                              bool update_history, HistoryMode mode, int threads,
+                              const SphereForces& out);
 
   // Replaces the history records of the owned spheres by the pairs of the table that carry
   // history: those touching at the last force evaluation (HistoryMode::reset), or those that
@@ -96,14 +101,14 @@ class PairTable {
  private:
   static constexpr int kSum = 6;  // force (3) and torque (3) on one sphere
   void index_spheres(int n);
-  void deposit(int p, const ContactForce& out);
+  void deposit(int p, const ContactForce& c, const SphereData& s, const SphereForces& out);
+  void add_slots(const SphereData& s, const SphereForces& out, int threads) const;
   void clear_slots(int p);
   std::vector<int> i_, j_;
   std::vector<double> shear_;   // 3 per pair
   std::vector<char> touching_;  // in contact at the last force evaluation
   std::vector<char> touched_;   // in contact at some evaluation since the rebuild (or restored)
   bool threaded_ = false;       // the last compute_forces ran on several threads
-  std::vector<double> sums_;    // serial: kSum per sphere, summed over its pairs
   bool slots_ready_ = false;    // threaded: slot index built for this table
   std::vector<int> slot_i_, slot_j_;    // slot of each pair end in slots_
   std::vector<int> sphere_start_;       // n + 1: sphere k owns slots [start_k, start_k+1)

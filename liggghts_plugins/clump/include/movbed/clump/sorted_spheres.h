@@ -3,7 +3,7 @@
 // record of position and radius (all the distance test of every candidate pair reads) and one
 // 64-byte record of velocity, mass and spin (read only for pairs that touch). Constant
 // properties are copied at each rebuild, positions and velocities gathered at each step; the
-// pair forces go back to the per-atom arrays through atom_index (PairTable::add_to_spheres).
+// pair forces go back to the per-atom arrays through atom_index (PairTable::compute_forces).
 #pragma once
 
 #include <vector>
