@@ -77,10 +77,8 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void check_lost_bodies(int nbody_all_before, const std::vector<int>& tags,
                          const std::vector<double>& xcm, const std::vector<double>& speed);
   int lost_in_window(int lost);
-  struct StockBodies;  // fix_multisphere_pgs_integrate.cpp
   clump::StepConstants step_constants() const;
-  void load_bodies(const StockBodies& s);
-  void store_bodies(StockBodies& s, bool pose);
+  clump::BodySet stock_bodies();
   void index_placement();
   clump::Members placement();
 
@@ -108,7 +106,6 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   std::vector<int> candidates_, pair_scratch_, rank_;
   std::vector<int> body_start_, body_members_;  // local body -> its owned/first-ghost spheres
   bool table_valid_ = false;                    // the pair table matches the current atom indices
-  clump::BodySet bodies_;                       // the integrator's working copy of the bodies
   std::vector<int> place_start_, place_atom_, place_scratch_;  // body -> all sphere images
   std::vector<int> place_image_;  // per atom: periodic image box counts (3)
   int place_nall_ = -1;           // atoms (owned + ghost) when the placement was indexed

@@ -3,8 +3,9 @@
 // MathExtra::angmom_to_omega, richardson, q_to_exyz and matvec, called in the order of stock's
 // FixMultisphere::initial_integrate, final_integrate, set_xv and set_v (fix_multisphere.cpp).
 // Random bodies (masses, inertia with zero components, frozen force and torque components,
-// bodies still streaming in), 300 chained steps, 1 and 2 threads: every value must be equal to
-// the bit (memcmp). A fused multiply-add anywhere in the kernels fails it.
+// bodies still streaming in), in stock's body-table layout, 300 chained steps, 1 and 2
+// threads: every value must be equal to the bit (memcmp). A fused multiply-add anywhere in the
+// kernels fails it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -60,23 +61,17 @@ Stock random_bodies(std::mt19937_64& rng) {
   return s;
 }
 
-void to_set(const Stock& s, clump::BodySet& o) {
-  o.resize(kBodies);
-  for (int b = 0; b < kBodies; ++b) {
-    for (int k = 0; k < 3; ++k) {
-      o.x[k][b] = s.x[b][k], o.v[k][b] = s.v[b][k], o.f[k][b] = s.f[b][k];
-      o.torque[k][b] = s.t[b][k], o.angmom[k][b] = s.m[b][k], o.omega[k][b] = s.w[b][k];
-      o.inertia[k][b] = s.inertia[b][k], o.ex[k][b] = s.ex[b][k], o.ey[k][b] = s.ey[b][k];
-      o.ez[k][b] = s.ez[b][k], o.v_stream[k][b] = s.v_stream[b][k];
-    }
-    for (int k = 0; k < 4; ++k) o.quat[k][b] = s.q[b][k];
-    o.mass[b] = s.mass[b], o.density[b] = s.density[b], o.start_step[b] = s.start_step[b];
-    o.free_force[b] = 0, o.free_torque[b] = 0;
-    for (int k = 0; k < 3; ++k) {
-      if (s.fflag[b][k]) o.free_force[b] |= 1 << k;
-      if (s.tflag[b][k]) o.free_torque[b] |= 1 << k;
-    }
-  }
+// movbed's view of a body table laid out as stock's (one record per body).
+clump::BodySet view_of(Stock& s) {
+  clump::BodySet o;
+  o.n = static_cast<int>(s.mass.size());
+  o.x = s.x[0].data(), o.v = s.v[0].data(), o.angmom = s.m[0].data(), o.omega = s.w[0].data();
+  o.ex = s.ex[0].data(), o.ey = s.ey[0].data(), o.ez = s.ez[0].data(), o.quat = s.q[0].data();
+  o.f = s.f[0].data(), o.torque = s.t[0].data(), o.inertia = s.inertia[0].data();
+  o.v_stream = s.v_stream[0].data(), o.mass = s.mass.data(), o.density = s.density.data();
+  o.free_force = s.fflag[0].data(), o.free_torque = s.tflag[0].data();
+  o.start_step = s.start_step.data();
+  return o;
 }
 
 // Stock's initial_integrate body loop (fix_multisphere.cpp), with the library's MathExtra.
@@ -133,11 +128,8 @@ void stock_place(const Stock& s, int b, const double* d, const double* shift, bo
 }
 
 template <class A>
-bool same_bits(const std::vector<A>& stock, const std::array<std::vector<double>, 3>& ours) {
-  for (std::size_t b = 0; b < stock.size(); ++b)
-    for (int k = 0; k < 3; ++k)
-      if (std::memcmp(&stock[b][k], &ours[k][b], sizeof(double)) != 0) return false;
-  return true;
+bool same_bits(const std::vector<A>& stock, const std::vector<A>& ours) {
+  return std::memcmp(stock.data(), ours.data(), stock.size() * sizeof(A)) == 0;
 }
 
 class RigidBody : public ::testing::TestWithParam<int> {};
@@ -147,8 +139,8 @@ TEST_P(RigidBody, StepsAndPlacementEqualStockToTheBit) {
   std::mt19937_64 rng(20261221);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Stock stock = random_bodies(rng);
-  clump::BodySet ours;
-  to_set(stock, ours);
+  Stock mine = stock;  // movbed's kernels advance this copy in place
+  const clump::BodySet ours = view_of(mine);
   // members: kMembers atoms per body, in shuffled atom order, some with periodic image shifts
   const int atoms = kBodies * kMembers;
   std::vector<int> order(atoms), start(kBodies + 1), atom(atoms);
@@ -178,8 +170,8 @@ TEST_P(RigidBody, StepsAndPlacementEqualStockToTheBit) {
     c.step = step;
     for (int b = 0; b < kBodies; ++b)  // forces and torques as a contact pass would give
       for (int k = 0; k < 3; ++k) {
-        stock.f[b][k] = ours.f[k][b] = 0.05 * u(rng);
-        stock.t[b][k] = ours.torque[k][b] = 1e-4 * u(rng);
+        stock.f[b][k] = mine.f[b][k] = 0.05 * u(rng);
+        stock.t[b][k] = mine.t[b][k] = 1e-4 * u(rng);
       }
     stock_first_half(stock, c);
     clump::first_half_step(ours, c, threads);
@@ -198,37 +190,37 @@ TEST_P(RigidBody, StepsAndPlacementEqualStockToTheBit) {
                   &ws[3 * i]);
     clump::place_spheres(ours, members, false, x.data(), v.data(), w.data(), threads);
     ASSERT_EQ(std::memcmp(v.data(), vs.data(), v.size() * sizeof(double)), 0) << "v, step " << step;
-    ASSERT_TRUE(same_bits(stock.x, ours.x)) << "x_cm, step " << step;
-    ASSERT_TRUE(same_bits(stock.v, ours.v)) << "v_cm, step " << step;
-    ASSERT_TRUE(same_bits(stock.m, ours.angmom)) << "angular momentum, step " << step;
-    ASSERT_TRUE(same_bits(stock.w, ours.omega)) << "omega, step " << step;
-    ASSERT_TRUE(same_bits(stock.ex, ours.ex) && same_bits(stock.ey, ours.ey) &&
-                same_bits(stock.ez, ours.ez))
+    ASSERT_TRUE(same_bits(stock.x, mine.x)) << "x_cm, step " << step;
+    ASSERT_TRUE(same_bits(stock.v, mine.v)) << "v_cm, step " << step;
+    ASSERT_TRUE(same_bits(stock.m, mine.m)) << "angular momentum, step " << step;
+    ASSERT_TRUE(same_bits(stock.w, mine.w)) << "omega, step " << step;
+    ASSERT_TRUE(same_bits(stock.ex, mine.ex) && same_bits(stock.ey, mine.ey) &&
+                same_bits(stock.ez, mine.ez))
         << "axes, step " << step;
-    for (int b = 0; b < kBodies; ++b)
-      for (int k = 0; k < 4; ++k)
-        ASSERT_EQ(std::memcmp(&stock.q[b][k], &ours.quat[k][b], sizeof(double)), 0)
-            << "quaternion, body " << b << ", step " << step;
+    ASSERT_TRUE(same_bits(stock.q, mine.q)) << "quaternion, step " << step;
+    // the inputs are read only
+    ASSERT_TRUE(same_bits(stock.f, mine.f) && same_bits(stock.t, mine.t) &&
+                same_bits(stock.inertia, mine.inertia) && same_bits(stock.v_stream, mine.v_stream))
+        << "inputs, step " << step;
   }
   // the run moved every free body and turned it: the comparison saw real motion
   double turned = 0;
-  for (int b = 0; b < kBodies; ++b) turned += std::fabs(ours.omega[0][b]);
+  for (int b = 0; b < kBodies; ++b) turned += std::fabs(mine.w[b][0]);
   EXPECT_GT(turned, 0.0);
 }
 
 TEST(RigidBodyNorm, QuaternionStepKeepsItsNorm) {
   std::mt19937_64 rng(7);
-  Stock stock = random_bodies(rng);
-  clump::BodySet ours;
-  to_set(stock, ours);
+  Stock mine = random_bodies(rng);
+  const clump::BodySet ours = view_of(mine);
   clump::StepConstants c;
   c.dtv = 1e-3, c.dtf = 0.5e-3, c.dtq = 0.5e-3;
   for (int b = 0; b < kBodies; ++b)
-    for (int k = 0; k < 3; ++k) ours.angmom[k][b] *= 100.0;  // spin fast: many turns
+    for (int k = 0; k < 3; ++k) mine.m[b][k] *= 100.0;  // spin fast: many turns
   for (int step = 0; step < 2000; ++step) clump::first_half_step(ours, c, 1);
   for (int b = 0; b < kBodies; ++b) {
     double n = 0;
-    for (int k = 0; k < 4; ++k) n += ours.quat[k][b] * ours.quat[k][b];
+    for (int k = 0; k < 4; ++k) n += mine.q[b][k] * mine.q[b][k];
     EXPECT_NEAR(n, 1.0, 1e-14) << "body " << b;
   }
 }

@@ -3,7 +3,9 @@
 // -ffp-contract=off, so no multiply-add is fused: the results are stock's to the last bit.
 #include "movbed/clump/rigid_body.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -91,99 +93,127 @@ MOVBED_LANE void axes_from_quat(const double* q, double* ex, double* ey, double*
   ez[2] = q[0] * q[0] - q[1] * q[1] - q[2] * q[2] + q[3] * q[3];
 }
 
-// Raw pointers to a BodySet's arrays, taken once per call: loop-invariant, so that the body
-// loops below vectorise.
-struct Lanes {
-  double *x[3], *v[3], *angmom[3], *omega[3], *ex[3], *ey[3], *ez[3], *quat[4];
-  const double *f[3], *torque[3], *inertia[3], *v_stream[3], *mass, *density;
-  const unsigned char *free_force, *free_torque;
-  const int* start_step;
-  explicit Lanes(BodySet& s)
-      : mass(s.mass.data()),
-        density(s.density.data()),
-        free_force(s.free_force.data()),
-        free_torque(s.free_torque.data()),
-        start_step(s.start_step.data()) {
-    for (int k = 0; k < 3; ++k) {
-      x[k] = s.x[k].data(), v[k] = s.v[k].data(), angmom[k] = s.angmom[k].data();
-      omega[k] = s.omega[k].data(), ex[k] = s.ex[k].data(), ey[k] = s.ey[k].data();
-      ez[k] = s.ez[k].data(), f[k] = s.f[k].data(), torque[k] = s.torque[k].data();
-      inertia[k] = s.inertia[k].data(), v_stream[k] = s.v_stream[k].data();
-    }
-    for (int k = 0; k < 4; ++k) quat[k] = s.quat[k].data();
-  }
-};
-
 // One body's half-step kicks of v and of the angular momentum on the components not held fixed
 // (stock: dtfm = dtf / (m (1 + CAdd rho_f / rho)), dtt = dtf / (1 + CAdd rho_f / rho)), into
-// v_new and m_new; a fixed component keeps its value. Every branch is a select (vectorisable).
-MOVBED_LANE void kick(const Lanes& s, int b, const StepConstants& c, double* v_new, double* m_new) {
+// v_new and m_new; a fixed component keeps its value. `free` is the body's flags as bits (see
+// pack_flags). Every branch is a select (vectorisable).
+MOVBED_LANE void kick(const BodySet& s, int b, unsigned free, const StepConstants& c, double* v_new,
+                      double* m_new) {
   const double added = 1.0 + c.added_mass / s.density[b];
   const double dtfm = c.dtf / (s.mass[b] * added);
   const double dtt = c.dtf / added;
   for (int k = 0; k < 3; ++k) {
-    const double vk = s.v[k][b], mk = s.angmom[k][b];
-    const double kicked_v = vk + dtfm * s.f[k][b], kicked_m = mk + dtt * s.torque[k][b];
-    v_new[k] = (s.free_force[b] >> k & 1) ? kicked_v : vk;
-    m_new[k] = (s.free_torque[b] >> k & 1) ? kicked_m : mk;
+    const double vk = s.v[3 * b + k], mk = s.angmom[3 * b + k];
+    const double kicked_v = vk + dtfm * s.f[3 * b + k], kicked_m = mk + dtt * s.torque[3 * b + k];
+    v_new[k] = (free >> k & 1) ? kicked_v : vk;
+    m_new[k] = (free >> (3 + k) & 1) ? kicked_m : mk;
   }
 }
 
-// The body loops of first_half_step and second_half_step over bodies [begin, end): one clone
-// per vector width, the loader picks the widest the CPU has (GCC ifunc). A body still
-// streaming in (before its start_step under fix insert/stream) moves at its insertion velocity
-// and keeps its rotation; both paths are computed and one is kept.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void first_half_range(
-    const Lanes s, const StepConstants c, int begin, int end) {  // copies: loop-invariant
-#pragma GCC ivdep  // (omp simd would keep the small per-body arrays in memory)
-  for (int b = begin; b < end; ++b) {
-    const bool streaming = c.stream & (c.step < s.start_step[b]);  // & : no branch
-    double v[3], m[3], w[3], inertia[3], ex[3], ey[3], ez[3], q[4];
-    double m0[3], w0[3], ex0[3], ey0[3], ez0[3], q0[4];  // kept by a streaming body
-    kick(s, b, c, v, m);
-    for (int k = 0; k < 3; ++k) {  // every load unconditional, so that no select is a branch
-      const double v_stream = s.v_stream[k][b];
-      v[k] = streaming ? v_stream : v[k];
-      s.v[k][b] = v[k];
-      s.x[k][b] += c.dtv * v[k];
-      inertia[k] = s.inertia[k][b];
-      m0[k] = s.angmom[k][b], w0[k] = s.omega[k][b];
-      ex0[k] = ex[k] = s.ex[k][b], ey0[k] = ey[k] = s.ey[k][b], ez0[k] = ez[k] = s.ez[k][b];
+// Bodies per block of the body loops. Per block, first the flags of each body are packed into
+// one byte (the vector loops cannot load three bools per body) and the state of the bodies still
+// streaming in (before their start_step under fix insert/stream; rare) is saved; then the vector
+// loop advances every body as a free one; then the streaming ones are set back and moved at
+// their insertion velocity, as stock moves them.
+constexpr int kBlock = 64;
+
+struct Saved {  // a streaming body's state before the step
+  int b;
+  double x[3], angmom[3], omega[3], v[3], ex[3], ey[3], ez[3], quat[4];
+};
+
+// Bits 0-2: free_force, bits 3-5: free_torque of bodies [begin, begin + count); saves the
+// streaming ones, returns how many.
+int prepare_block(const BodySet& s, const StepConstants& c, int begin, int count,
+                  unsigned char* free, Saved* saved) {
+  int streaming = 0;
+  for (int q = 0; q < count; ++q) {
+    const std::size_t b = static_cast<std::size_t>(begin + q);
+    const bool *ff = s.free_force + 3 * b, *tf = s.free_torque + 3 * b;
+    free[q] = static_cast<unsigned char>(ff[0] | ff[1] << 1 | ff[2] << 2 | tf[0] << 3 | tf[1] << 4 |
+                                         tf[2] << 5);
+    if (!(c.stream && c.step < s.start_step[b])) continue;
+    Saved& o = saved[streaming++];
+    o.b = static_cast<int>(b);
+    for (int k = 0; k < 3; ++k) {
+      o.x[k] = s.x[3 * b + k], o.angmom[k] = s.angmom[3 * b + k], o.omega[k] = s.omega[3 * b + k];
+      o.v[k] = s.v[3 * b + k], o.ex[k] = s.ex[3 * b + k], o.ey[k] = s.ey[3 * b + k];
+      o.ez[k] = s.ez[3 * b + k];
     }
-    for (int k = 0; k < 4; ++k) q0[k] = q[k] = s.quat[k][b];
+    for (int k = 0; k < 4; ++k) o.quat[k] = s.quat[4 * b + k];
+  }
+  return streaming;
+}
+
+// The body loops of first_half_step and second_half_step over bodies [begin, end): one clone
+// per vector width, the loader picks the widest the CPU has (GCC ifunc).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void first_half_range(
+    const BodySet s, const StepConstants c, int begin, int end,
+    const unsigned char* free) {  // copies: loop-invariant
+#pragma GCC ivdep                 // (omp simd would keep the small per-body arrays in memory)
+  for (int b = begin; b < end; ++b) {
+    double v[3], m[3], w[3], inertia[3], ex[3], ey[3], ez[3], q[4];
+    kick(s, b, free[b - begin], c, v, m);
+    for (int k = 0; k < 3; ++k) {
+      s.v[3 * b + k] = v[k];
+      s.x[3 * b + k] += c.dtv * v[k];
+      inertia[k] = s.inertia[3 * b + k];
+      ex[k] = s.ex[3 * b + k], ey[k] = s.ey[3 * b + k], ez[k] = s.ez[3 * b + k];
+    }
+    for (int k = 0; k < 4; ++k) q[k] = s.quat[4 * b + k];
     omega_from_axes(m, ex, ey, ez, inertia, w);
     richardson(q, m, w, inertia, c.dtq);
     axes_from_quat(q, ex, ey, ez);
     for (int k = 0; k < 3; ++k) {
-      s.angmom[k][b] = streaming ? m0[k] : m[k];
-      s.omega[k][b] = streaming ? w0[k] : w[k];
-      s.ex[k][b] = streaming ? ex0[k] : ex[k];
-      s.ey[k][b] = streaming ? ey0[k] : ey[k];
-      s.ez[k][b] = streaming ? ez0[k] : ez[k];
+      s.angmom[3 * b + k] = m[k];
+      s.omega[3 * b + k] = w[k];
+      s.ex[3 * b + k] = ex[k], s.ey[3 * b + k] = ey[k], s.ez[3 * b + k] = ez[k];
     }
-    for (int k = 0; k < 4; ++k) s.quat[k][b] = streaming ? q0[k] : q[k];
+    for (int k = 0; k < 4; ++k) s.quat[4 * b + k] = q[k];
   }
 }
 
 __attribute__((target_clones("avx512f", "avx2", "default"))) void second_half_range(
-    const Lanes s, const StepConstants c, int begin, int end) {  // copies: loop-invariant
-#pragma GCC ivdep  // (omp simd would keep the small per-body arrays in memory)
+    const BodySet s, const StepConstants c, int begin, int end,
+    const unsigned char* free) {  // copies: loop-invariant
+#pragma GCC ivdep                 // (omp simd would keep the small per-body arrays in memory)
   for (int b = begin; b < end; ++b) {
-    const bool streaming = c.stream & (c.step < s.start_step[b]);  // & : no branch
     double v[3], m[3], w[3], inertia[3], ex[3], ey[3], ez[3];
-    double v0[3], m0[3], w0[3];  // kept by a streaming body
-    kick(s, b, c, v, m);
+    kick(s, b, free[b - begin], c, v, m);
     for (int k = 0; k < 3; ++k) {
-      inertia[k] = s.inertia[k][b];
-      ex[k] = s.ex[k][b], ey[k] = s.ey[k][b], ez[k] = s.ez[k][b];
-      v0[k] = s.v[k][b], m0[k] = s.angmom[k][b], w0[k] = s.omega[k][b];
+      inertia[k] = s.inertia[3 * b + k];
+      ex[k] = s.ex[3 * b + k], ey[k] = s.ey[3 * b + k], ez[k] = s.ez[3 * b + k];
     }
     omega_from_axes(m, ex, ey, ez, inertia, w);
     for (int k = 0; k < 3; ++k) {
-      s.v[k][b] = streaming ? v0[k] : v[k];
-      s.angmom[k][b] = streaming ? m0[k] : m[k];
-      s.omega[k][b] = streaming ? w0[k] : w[k];
+      s.v[3 * b + k] = v[k];
+      s.angmom[3 * b + k] = m[k];
+      s.omega[3 * b + k] = w[k];
     }
+  }
+}
+
+// Streaming bodies after the vector loop: rotation and spin as before the step; in the first
+// half step v = v_stream and x moved a step at it (stock: v = v_integrate; x += dtv v), in the
+// second v as before.
+void restore_streaming(const BodySet& s, const StepConstants& c, const Saved* saved, int count,
+                       bool first_half) {
+  for (int q = 0; q < count; ++q) {
+    const Saved& o = saved[q];
+    const std::size_t b = static_cast<std::size_t>(o.b);
+    for (int k = 0; k < 3; ++k) {
+      s.angmom[3 * b + k] = o.angmom[k], s.omega[3 * b + k] = o.omega[k];
+      if (!first_half) {
+        s.v[3 * b + k] = o.v[k];
+        continue;
+      }
+      s.v[3 * b + k] = s.v_stream[3 * b + k];
+      s.x[3 * b + k] = o.x[k];
+      s.x[3 * b + k] += c.dtv * s.v[3 * b + k];
+      s.ex[3 * b + k] = o.ex[k], s.ey[3 * b + k] = o.ey[k], s.ez[3 * b + k] = o.ez[k];
+    }
+    if (first_half)
+      for (int k = 0; k < 4; ++k) s.quat[4 * b + k] = o.quat[k];
   }
 }
 
@@ -204,40 +234,42 @@ void over_threads(int n, int threads, const Range& range) {
 
 }  // namespace
 
-void BodySet::resize(int count) {
-  n = count;
-  const auto size = static_cast<std::size_t>(count);
-  if (mass.size() >= size) return;
-  for (auto* group : {&x, &v, &f, &torque, &angmom, &omega, &inertia, &ex, &ey, &ez, &v_stream})
-    for (auto& a : *group) a.resize(size);
-  for (auto& a : quat) a.resize(size);
-  mass.resize(size);
-  density.resize(size);
-  free_force.resize(size);
-  free_torque.resize(size);
-  start_step.resize(size);
+void first_half_step(const BodySet& s, const StepConstants& c, int threads) {
+  over_threads(s.n, threads, [&](int begin, int end) {
+    unsigned char free[kBlock];
+    Saved saved[kBlock];
+    for (int b = begin; b < end; b += kBlock) {
+      const int count = std::min(kBlock, end - b);
+      const int streaming = prepare_block(s, c, b, count, free, saved);
+      first_half_range(s, c, b, b + count, free);
+      restore_streaming(s, c, saved, streaming, true);
+    }
+  });
 }
 
-void first_half_step(BodySet& s, const StepConstants& c, int threads) {
-  const Lanes lanes(s);
-  over_threads(s.n, threads, [&](int begin, int end) { first_half_range(lanes, c, begin, end); });
-}
-
-void second_half_step(BodySet& s, const StepConstants& c, int threads) {
-  const Lanes lanes(s);
-  over_threads(s.n, threads, [&](int begin, int end) { second_half_range(lanes, c, begin, end); });
+void second_half_step(const BodySet& s, const StepConstants& c, int threads) {
+  over_threads(s.n, threads, [&](int begin, int end) {
+    unsigned char free[kBlock];
+    Saved saved[kBlock];
+    for (int b = begin; b < end; b += kBlock) {
+      const int count = std::min(kBlock, end - b);
+      const int streaming = prepare_block(s, c, b, count, free, saved);
+      second_half_range(s, c, b, b + count, free);
+      restore_streaming(s, c, saved, streaming, false);
+    }
+  });
 }
 
 void place_spheres(const BodySet& s, const Members& members, bool positions, double* x, double* v,
                    double* omega, int threads) {
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int b = 0; b < s.n; ++b) {
-    const double ex[3] = {s.ex[0][b], s.ex[1][b], s.ex[2][b]};
-    const double ey[3] = {s.ey[0][b], s.ey[1][b], s.ey[2][b]};
-    const double ez[3] = {s.ez[0][b], s.ez[1][b], s.ez[2][b]};
-    const double w[3] = {s.omega[0][b], s.omega[1][b], s.omega[2][b]};
-    const double vb[3] = {s.v[0][b], s.v[1][b], s.v[2][b]};
-    const double xb[3] = {s.x[0][b], s.x[1][b], s.x[2][b]};
+    const double ex[3] = {s.ex[3 * b + 0], s.ex[3 * b + 1], s.ex[3 * b + 2]};
+    const double ey[3] = {s.ey[3 * b + 0], s.ey[3 * b + 1], s.ey[3 * b + 2]};
+    const double ez[3] = {s.ez[3 * b + 0], s.ez[3 * b + 1], s.ez[3 * b + 2]};
+    const double w[3] = {s.omega[3 * b + 0], s.omega[3 * b + 1], s.omega[3 * b + 2]};
+    const double vb[3] = {s.v[3 * b + 0], s.v[3 * b + 1], s.v[3 * b + 2]};
+    const double xb[3] = {s.x[3 * b + 0], s.x[3 * b + 1], s.x[3 * b + 2]};
     const double period[3] = {members.period[0], members.period[1], members.period[2]};
     for (int q = members.start[b]; q < members.start[b + 1]; ++q) {
       const int i = members.atom[q];

@@ -1,28 +1,28 @@
-// Rigid-clump time integration on structure-of-arrays body data: velocity-Verlet translation,
+// Rigid-clump time integration on the body table, in place: velocity-Verlet translation,
 // angular momentum and the Richardson quaternion update, and the placement of member spheres
 // from the body pose. The arithmetic is stock LIGGGHTS fix multisphere's (its
 // initial_integrate / final_integrate, MathExtra::angmom_to_omega, richardson, mq_to_omega,
 // q_to_exyz, set_xv, set_v) operation by operation in the same order, so that the results are
 // bit-identical to stock's; the equations are in docs/theory/clump_contacts.md ("Rigid clumps
-// and their integration"). No LIGGGHTS, no MPI: the glue (styles/) copies the bodies in and out.
+// and their integration"). No LIGGGHTS, no MPI: the glue (styles/) points the kernels at
+// stock's body table.
 #pragma once
-
-#include <array>
-#include <vector>
 
 namespace movbed::clump {
 
-// Bodies, one array per component (body b of component k at `x[k][b]`).
+// The bodies, as views of the caller's arrays in stock LIGGGHTS' body-table layout (one record
+// per body: body b's 3-vectors at x[3b .. 3b+2], its quaternion at quat[4b .. 4b+3], its
+// scalars at mass[b]). The kernels advance them in place, so the caller's table stays the
+// owner of record and nothing is copied.
 struct BodySet {
   int n = 0;
-  std::array<std::vector<double>, 3> x, v, f, torque, angmom, omega, inertia, ex, ey, ez;
-  std::array<std::vector<double>, 4> quat;
-  std::array<std::vector<double>, 3> v_stream;  // velocity while an inserted clump streams in
-  std::vector<double> mass, density;
-  std::vector<unsigned char> free_force, free_torque;  // bit k set: component k integrated
-  std::vector<int> start_step;                         // insert/stream: moves freely from here
-  // Sets n; grows the arrays only when n exceeds their size (no allocation in steady state).
-  void resize(int count);
+  double *x = nullptr, *v = nullptr, *angmom = nullptr, *omega = nullptr;  // advanced
+  double *ex = nullptr, *ey = nullptr, *ez = nullptr, *quat = nullptr;     // advanced
+  const double *f = nullptr, *torque = nullptr, *inertia = nullptr;
+  const double* v_stream = nullptr;  // velocity while an inserted clump streams in
+  const double *mass = nullptr, *density = nullptr;
+  const bool *free_force = nullptr, *free_torque = nullptr;  // 3 per body: component integrated
+  const int* start_step = nullptr;  // insert/stream: moves freely from here
 };
 
 // The step's constants, as stock fix multisphere holds them: dtv = dt, dtf = dt/2 (force->ftm2v
@@ -35,9 +35,9 @@ struct StepConstants {
 
 // initial_integrate: half a step of v and angular momentum, a full step of x and the quaternion,
 // the axes from the new quaternion, omega at the half step (what the spheres get).
-void first_half_step(BodySet& bodies, const StepConstants& c, int threads);
+void first_half_step(const BodySet& bodies, const StepConstants& c, int threads);
 // final_integrate: half a step of v and angular momentum, omega from the new axes.
-void second_half_step(BodySet& bodies, const StepConstants& c, int threads);
+void second_half_step(const BodySet& bodies, const StepConstants& c, int threads);
 
 // Member spheres of each body, every image on this rank (owned and ghost atoms):
 // atom[start[b] .. start[b + 1]) are body b's; displace (3 per atom) the body-frame offset and
