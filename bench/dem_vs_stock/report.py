@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
-"""Table of bench/dem_vs_stock: speed and bulk results of every run side by side.
+"""Tables of bench/dem_vs_stock: speed and bulk results of every run side by side, per scene.
 
-Reads log.NAME (LIGGGHTS 'Loop time' line), spheres_NAME.txt (final spheres) and ke_NAME.txt
-(kinetic-energy history) in --workdir for the runs of run.sh, prints a Markdown table and
-writes it, with the set-up and the profile (profile.txt, if present), to --out. The last line
-printed is `speedup_vs_stock_serial: X`, X = loop time of stock at 1 rank / loop time of
-multisphere/pgs at 1 rank (history liggghts, the mode that reproduces stock).
+Reads, in --workdir, for each scene S, run NAME and repeat R of run.sh: log.S_NAME_R (LIGGGHTS
+'Loop time' line), spheres_S_NAME_R.txt (final spheres) and ke_S_NAME_R.txt (kinetic-energy
+history); prints a Markdown table per scene (loop time of every repeat, ns per sphere-step,
+speed against stock at 1 rank per repeat with median and spread, 2-rank and 2-thread scaling,
+bulk results) and writes them, with the set-up and the profiles (profile_S.txt, if present), to
+--out. The last line printed is `speedup_vs_stock_serial: S X (lo-hi), ...`: per scene, the
+median over repeats of the stock 1-rank loop time over the multisphere/pgs 1-rank loop time of
+the same repeat (history liggghts, the mode that reproduces stock), with its range.
 """
 import argparse
 import datetime
@@ -17,14 +20,14 @@ import re
 import numpy as np
 
 RUNS = [("stock", "stock fix multisphere + pair gran", "1 x 1"),
-        ("stock_np2", "stock fix multisphere + pair gran", "2 x 1"),
         ("pgs", "multisphere/pgs, history liggghts", "1 x 1"),
+        ("stock_np2", "stock fix multisphere + pair gran", "2 x 1"),
         ("pgs_np2", "multisphere/pgs, history liggghts", "2 x 1"),
         ("pgs_threads2", "multisphere/pgs, history liggghts", "1 x 2"),
         ("pgs_reset", "multisphere/pgs, history reset", "1 x 1"),
-        ("pgs_stockint", "multisphere/pgs, history liggghts, integrator stock", "1 x 1"),
-        ("pgs_stockint_threads2", "multisphere/pgs, history liggghts, integrator stock",
-         "1 x 2")]
+        ("pgs_stockint", "multisphere/pgs, history liggghts, integrator stock", "1 x 1")]
+SCENES = {"bed": "the settled bed (bed.restart)",
+          "rain": "a cloud of clumps falling at 2 m/s onto the settled bed (rain.restart)"}
 
 
 def loop_time(path):
@@ -62,10 +65,64 @@ def bulk(tools, workdir, name):
             "clumps": clumps, "spheres": len(x)}
 
 
+def spread(values):
+    return "%.2f (%.2f-%.2f)" % (float(np.median(values)), min(values), max(values))
+
+
+def scene_table(tools, workdir, scene, repeats):
+    """Rows of one scene: per run its loop times, atoms, steps and bulk results of repeat 1."""
+    runs = {}
+    for name, what, layout in RUNS:
+        times = []
+        for rep in range(1, repeats + 1):
+            log = os.path.join(workdir, "log.%s_%s_%d" % (scene, name, rep))
+            if not os.path.exists(log):
+                break
+            t, procs, steps, atoms = loop_time(log)
+            times.append(t)
+        if len(times) != repeats:
+            continue
+        runs[name] = {"what": what, "layout": layout, "times": times, "steps": steps,
+                      "atoms": atoms, "bulk": bulk(tools, workdir, "%s_%s_1" % (scene, name))}
+    if "stock" not in runs or "pgs" not in runs:
+        raise SystemExit("report.py: scene %s lacks the stock or pgs serial runs" % scene)
+    stock = runs["stock"]
+    lines = ["| run | contacts | ranks x threads | loop time (s), each repeat "
+             "| ns per sphere-step | speed vs stock 1 rank, median (range) "
+             "| bed height (m) | solid fraction | mean KE (J) | bulk difference vs stock |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for name, r in runs.items():
+        b, ref = r["bulk"], stock["bulk"]
+        diff = max(abs(b[k] - ref[k]) / abs(ref[k]) for k in ("height", "fraction", "ke"))
+        ns = 1e9 * float(np.median(r["times"])) / (r["steps"] * r["atoms"])
+        speed = [a / t for a, t in zip(stock["times"], r["times"])]
+        lines.append("| %s | %s | %s | %s | %.0f | %s | %.4f | %.4f | %.4g | %.2f %% |"
+                     % (name, r["what"], r["layout"], " / ".join("%.2f" % t for t in r["times"]),
+                        ns, spread(speed), b["height"], b["fraction"], b["ke"], 100 * diff))
+    pgs = runs["pgs"]["times"]
+    scaling = []
+    for name, label in (("stock_np2", "stock, 2 ranks / 1 rank"),
+                        ("pgs_np2", "multisphere/pgs, 2 ranks / 1 rank"),
+                        ("pgs_threads2", "multisphere/pgs, 2 threads / 1 thread"),
+                        ("pgs_stockint", "multisphere/pgs, integrator movbed / stock")):
+        if name not in runs:
+            continue
+        base = stock["times"] if name == "stock_np2" else pgs
+        scaling.append("%s: %s" % (label, spread([a / t if name != "pgs_stockint" else t / a
+                                                   for a, t in zip(base, runs[name]["times"])])))
+    speedup = [a / t for a, t in zip(stock["times"], pgs)]
+    b0 = stock["bulk"]
+    head = ("%s: %d clumps, %d spheres, %d steps of 5e-5 s, %d repeats"
+            % (SCENES.get(scene, scene), b0["clumps"], b0["spheres"], stock["steps"], repeats))
+    return head, "\n".join(lines), scaling, speedup
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--workdir", default=".")
     p.add_argument("--nsteps", type=int, required=True)
+    p.add_argument("--repeats", type=int, default=1)
+    p.add_argument("--scenes", nargs="+", default=["bed", "rain"])
     p.add_argument("--out", required=True)
     p.add_argument("--tools", required=True, help="folder of plot_bed.py")
     args = p.parse_args()
@@ -74,72 +131,52 @@ def main():
     tools = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(tools)
 
-    rows, ref = [], None
-    for name, what, layout in RUNS:
-        log = os.path.join(args.workdir, "log.%s" % name)
-        if not os.path.exists(log):
-            continue
-        t, procs, steps, atoms = loop_time(log)
-        b = bulk(tools, args.workdir, name)
-        rows.append((name, what, layout, t, steps, atoms, b))
-        if name == "stock":
-            ref = (t, b)
-    if ref is None:
-        raise SystemExit("report.py: the stock serial run is missing")
+    machine = "machine: %s, %d cores; %s" % (platform.processor() or platform.machine(),
+                                             os.cpu_count(), datetime.date.today().isoformat())
+    sections, headline = [], []
+    for scene in args.scenes:
+        head, table, scaling, speedup = scene_table(tools, args.workdir, scene, args.repeats)
+        print(head)
+        print(table)
+        for line in scaling:
+            print(line)
+        headline.append("%s %s" % (scene, spread(speedup)))
+        share = stock_contact_share(os.path.join(args.workdir, "log.%s_stock_1" % scene))
+        bound = ""
+        if share is not None and share < 1.0:
+            bound = ("Stock spends %.1f %% of its serial loop here in pair gran and neighbour "
+                     "lists (the part multisphere/pgs replaces; its `integrator movbed`, the "
+                     "default, also replaces the clump integration, which LIGGGHTS times under "
+                     "Modify with walls and gravity); replacing contacts alone could give at "
+                     "most %.2fx serially (Amdahl)." % (100 * share, 1.0 / (1.0 - share)))
+        text = "## Scene %s\n\n%s.\n\n%s\n\n" % (scene, head, table)
+        text += "".join("- %s\n" % line for line in scaling) + "\n"
+        if bound:
+            text += bound + "\n\n"
+        profile = os.path.join(args.workdir, "profile_%s.txt" % scene)
+        if os.path.exists(profile):
+            text += ("Profile of the serial multisphere/pgs run (perf, self time):\n\n```\n%s```"
+                     "\n\n" % open(profile).read())
+        sections.append(text)
 
-    lines = ["| run | contacts | ranks x threads | loop time (s) | steps/s | sphere-steps/s "
-             "| speed vs stock 1 rank | bed height (m) | solid fraction | mean KE (J) "
-             "| bulk difference vs stock |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for name, what, layout, t, steps, atoms, b in rows:
-        diff = max(abs(b[k] - ref[1][k]) / abs(ref[1][k]) for k in ("height", "fraction", "ke"))
-        lines.append("| %s | %s | %s | %.2f | %.1f | %.3g | %.2f | %.4f | %.4f | %.4g | %.2f %% |"
-                     % (name, what, layout, t, steps / t, steps * atoms / t, ref[0] / t,
-                        b["height"], b["fraction"], b["ke"], 100 * diff))
-    speedup = ref[0] / next(r[3] for r in rows if r[0] == "pgs")
-    best = max((ref[0] / r[3], r[0]) for r in rows if r[0].startswith("pgs"))
-    b0 = rows[0][6]
-    setup = ("%d clumps, %d spheres (settled bed from bed.restart), %d steps of 5e-5 s; "
-             "machine: %s, %d cores; %s" % (b0["clumps"], b0["spheres"], args.nsteps,
-                                           platform.processor() or platform.machine(),
-                                           os.cpu_count(), datetime.date.today().isoformat()))
-    table = "\n".join(lines)
-    share = stock_contact_share(os.path.join(args.workdir, "log.stock"))
-    bound = ""
-    if share is not None and share < 1.0:
-        bound = ("Stock spends %.1f %% of its serial loop in pair gran and neighbour lists (the "
-                 "part multisphere/pgs replaces; its `integrator movbed`, the default, also "
-                 "replaces the clump integration, which LIGGGHTS times under Modify with walls "
-                 "and gravity); replacing contacts alone can give at most %.2fx serially "
-                 "(Amdahl). The pgs_stockint rows run stock's integrator with movbed's "
-                 "contacts: their ratio to pgs and pgs_threads2 is what the integrator gains."
-                 % (100 * share, 1.0 / (1.0 - share)))
-    print(setup)
-    print(table)
-    if bound:
-        print(bound)
-
-    profile = os.path.join(args.workdir, "profile.txt")
+    result = "speedup_vs_stock_serial: " + ", ".join(headline)
     with open(args.out, "w") as f:
         f.write("# DEM benchmark: fix multisphere/pgs against stock fix multisphere\n\n")
         f.write("Generated by `bench/dem_vs_stock/run.sh` (do not edit by hand).\n\n")
-        f.write(setup + "\n\n" + table + "\n\n")
-        f.write("Speed ratios are loop times measured in the same command on the same machine; "
-                "the bulk difference is the largest relative difference of bed height, solid "
-                "fraction and mean kinetic energy from the stock serial run. The bed is settled, "
-                "so N steps move it little: these columns show that every run keeps the same "
-                "bed, not the settling itself (that is test styles.multisphere_pgs.bed_settled)."
-                "\n\n")
-        if bound:
-            f.write(bound + "\n\n")
-        f.write("speedup_vs_stock_serial: %.2f (multisphere/pgs serial); best %.2f (%s)\n"
-                % (speedup, best[0], best[1]))
-        if os.path.exists(profile):
-            f.write("\n## Profile of the serial multisphere/pgs run (perf, self time)\n\n```\n")
-            f.write(open(profile).read())
-            f.write("```\n")
-    print("best multisphere/pgs configuration: %.2f (%s)" % best)
-    print("speedup_vs_stock_serial: %.2f" % speedup)
+        f.write(machine + ".\n\n")
+        f.write("Speed ratios are loop times measured in the same command on the same machine, "
+                "each repeat against the stock serial run of the same repeat (stock and movbed "
+                "alternate); the figure is the median over repeats with the range in brackets. "
+                "ns per sphere-step is the median loop time over steps x spheres (wall time, "
+                "whatever the ranks and threads). The bulk difference is the largest relative "
+                "difference of bed height, solid fraction and mean kinetic energy from the stock "
+                "serial run. On the settled bed N steps move little: the columns show that "
+                "every run keeps the same bed (the settling itself is test "
+                "styles.multisphere_pgs.bed_settled); on the raining scene they compare where "
+                "the cloud came to rest and how fast it lost its energy.\n\n")
+        f.write("".join(sections))
+        f.write(result + " (median over repeats, range in brackets)\n")
+    print(result)
 
 
 if __name__ == "__main__":

@@ -1,16 +1,21 @@
 #!/usr/bin/env bash
 # bench/dem_vs_stock: movbed's fix multisphere/pgs against stock LIGGGHTS fix multisphere +
-# pair gran on the same settled gravel bed, side by side in one command.
-#   1. pack a bed of about 5,000 clumps (20 templates: 4 shapes x 40-120 mm, 5-12 spheres)
-#      with LIGGGHTS insertion, serially with stock contacts, settle it, write bed.restart
-#      (kept and reused while in.pack is unchanged);
-#   2. time the same NSTEPS steps from bed.restart with stock (1 and 2 MPI ranks) and with
-#      multisphere/pgs (1 and 2 ranks, 2 OpenMP threads, both history modes, and with stock's
-#      clump integrator at 1 and 2 threads: what movbed's integrator gains);
-#   3. print the table (speed and bulk results side by side), write docs/benchmarks/dem.md.
+# pair gran on the same two scenes, side by side in one command.
+#   1. pack a bed of about 5,000 clumps (20 templates, in.templates: 4 shapes x 40-120 mm,
+#      5-12 spheres) with LIGGGHTS insertion, serially with stock contacts, settle it, write
+#      bed.restart (in.pack); insert a falling cloud of about 900 clumps above it and write
+#      rain.restart (in.rain). Both are kept and reused while their inputs are unchanged;
+#   2. on each scene ("bed": the settled bed; "rain": the cloud landing on it, contacts
+#      starting and ending every few steps), time the same NSTEPS steps with stock (1 and 2 MPI
+#      ranks) and with multisphere/pgs (1 and 2 ranks, 2 OpenMP threads, both history modes,
+#      and with stock's clump integrator: what movbed's integrator gains), REPEATS times,
+#      stock and movbed alternating so that the machine's drift falls on both;
+#   3. print the tables (speed with its spread, ns per sphere-step, bulk results side by side)
+#      and write docs/benchmarks/dem.md.
 # Usage: bench/dem_vs_stock/run.sh [work-folder]   (default build/bench/dem_vs_stock)
-# Environment: NSTEPS (default 2000), SETTLE_TIME (default 1.0 s), MOVBED, PROFILE=1 (adds a
-# perf profile of the serial movbed run to the report).
+# Environment: NSTEPS (default 2000), REPEATS (default 2), SCENES (default "bed rain"),
+# SETTLE_TIME (default 1.0 s), MOVBED, PROFILE=1 (adds a perf profile of the serial
+# multisphere/pgs run on each scene to the report).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -18,47 +23,63 @@ work=${1:-$root/build/bench/dem_vs_stock}
 movbed=${MOVBED:-$root/build/bin/movbed}
 [[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed  # runs cd into their folders
 nsteps=${NSTEPS:-2000}
+repeats=${REPEATS:-2}
+scenes=${SCENES:-bed rain}
 settle=${SETTLE_TIME:-1.0}
 [[ -x "$movbed" ]] || { echo "run.sh: no movbed at $movbed (scripts/build.sh first)" >&2; exit 1; }
 if [[ $(id -u) -eq 0 ]]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
 export OMP_NUM_THREADS=1
 
 mkdir -p "$work"
-cp "$here"/in.pack "$here"/in.time "$here"/in.pair_* "$work/"
+cp "$here"/in.pack "$here"/in.rain "$here"/in.templates "$here"/in.time "$here"/in.pair_* "$work/"
 cp -r "$root/cases/packing/data" "$work/"
 cd "$work"
-stamp="$(sha1sum in.pack | cut -c1-12)-$settle"
+stamp="$(cat in.pack in.templates | sha1sum | cut -c1-12)-$settle"
 if [[ ! -f bed.restart || "$(cat bed.stamp 2>/dev/null)" != "$stamp" ]]; then
   echo "packing the bed (stock, 1 rank, ${settle} s of settling; a few minutes) ..."
   "$movbed" -in in.pack -var settle_time "$settle" -log log.pack | grep -E "^ +[0-9]+ |inserted"
   echo "$stamp" > bed.stamp
+  rm -f rain.restart
+fi
+rain_stamp="$(cat bed.stamp in.rain in.templates | sha1sum | cut -c1-12)"
+if [[ ! -f rain.restart || "$(cat rain.stamp 2>/dev/null)" != "$rain_stamp" ]]; then
+  echo "inserting the falling cloud above the bed (stock, 1 step) ..."
+  "$movbed" -in in.rain -log log.rain > /dev/null
+  echo "$rain_stamp" > rain.stamp
 fi
 
-# name ranks clumpfix pairstyle options
+# name ranks clumpfix pairstyle options (stock and movbed alternate)
 runs=(
   "stock          1 multisphere     gran -"
-  "stock_np2      2 multisphere     gran -"
   "pgs            1 multisphere/pgs none history_liggghts"
+  "stock_np2      2 multisphere     gran -"
   "pgs_np2        2 multisphere/pgs none history_liggghts"
   "pgs_threads2   1 multisphere/pgs none history_liggghts_threads_2"
   "pgs_reset      1 multisphere/pgs none -"
   "pgs_stockint   1 multisphere/pgs none history_liggghts_integrator_stock"
-  "pgs_stockint_threads2 1 multisphere/pgs none history_liggghts_threads_2_integrator_stock"
 )
-for run in "${runs[@]}"; do
-  read -r name np fix pair options <<< "$run"
-  options=${options//_/ }
-  [[ "$options" == "-" ]] && options=""
-  echo "timing $name ($np rank(s), fix $fix $options) ..."
-  mpirun --bind-to none -np "$np" "$movbed" -in in.time -var clumpfix "$fix" -var pairstyle "$pair" \
-    -var options "$options" -var nsteps "$nsteps" -var tag "$name" -log "log.$name" > /dev/null
+for scene in $scenes; do
+  for ((rep = 1; rep <= repeats; rep++)); do
+    for run in "${runs[@]}"; do
+      read -r name np fix pair options <<< "$run"
+      options=${options//_/ }
+      [[ "$options" == "-" ]] && options=""
+      tag="${scene}_${name}_${rep}"
+      echo "$scene, repeat $rep: timing $name ($np rank(s), fix $fix $options) ..."
+      mpirun --bind-to none -np "$np" "$movbed" -in in.time -var restart "$scene.restart" \
+        -var clumpfix "$fix" -var pairstyle "$pair" -var options "$options" \
+        -var nsteps "$nsteps" -var tag "$tag" -log "log.$tag" > /dev/null
+    done
+  done
+  if [[ "${PROFILE:-0}" == 1 ]] && command -v perf > /dev/null; then
+    perf record -o "perf.$scene.data" -- "$movbed" -in in.time -var restart "$scene.restart" \
+      -var clumpfix multisphere/pgs -var pairstyle none -var options "history liggghts" \
+      -var nsteps "$nsteps" -var tag "${scene}_profile" -log "log.${scene}_profile" \
+      > /dev/null 2>&1 || true
+    perf report -i "perf.$scene.data" --no-children --sort dso,symbol 2> /dev/null \
+      | grep -E "^ +[0-9]" | sed -E "s/[ -]+$//" | cut -c1-150 | head -15 \
+      > "profile_$scene.txt" || true
+  fi
 done
-if [[ "${PROFILE:-0}" == 1 ]] && command -v perf > /dev/null; then
-  perf record -o perf.data -- "$movbed" -in in.time -var clumpfix multisphere/pgs \
-    -var pairstyle none -var options "history liggghts" -var nsteps "$nsteps" -var tag profile \
-    -log log.profile > /dev/null 2>&1 || true
-  perf report -i perf.data --no-children --sort dso,symbol 2> /dev/null \
-    | grep -E "^ +[0-9]" | sed -E "s/[ -]+$//" | cut -c1-150 | head -15 > profile.txt || true
-fi
-/usr/bin/python3 "$here/report.py" --workdir . --nsteps "$nsteps" \
-  --out "$root/docs/benchmarks/dem.md" --tools "$root/tools"
+/usr/bin/python3 "$here/report.py" --workdir . --nsteps "$nsteps" --repeats "$repeats" \
+  --scenes $scenes --out "$root/docs/benchmarks/dem.md" --tools "$root/tools"

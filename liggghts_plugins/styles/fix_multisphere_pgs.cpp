@@ -409,11 +409,11 @@ void FixMultispherePgs::pre_force(int vflag) {
   FixMultisphere::pre_force(vflag);  // clears body forces
   if (neighbor->ago == 0 || !table_valid_) rebuild_contacts();
   if (sorted_.size() == 0) return;
-  sorted_.gather(atom->x[0], atom->v[0], atom->omega[0], threads_);
+  const double moved = sorted_.gather(atom->x[0], atom->v[0], atom->omega[0], threads_);
   const clump::SphereData s = sorted_.view();
   const bool update_history = !update->setupflag;
   last_stats_ = pairs_.compute_forces(s, coefficients_, update->dt, update_history, history_mode_,
-                                      threads_, {atom->f[0], atom->torque[0]});
+                                      threads_, {atom->f[0], atom->torque[0]}, moved);
   check_contacts(last_stats_);
   check_overlap(last_stats_);
 }

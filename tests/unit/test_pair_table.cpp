@@ -4,6 +4,7 @@
 // threaded path must give bit-identical sphere forces), and the two history rules.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -105,7 +106,7 @@ TEST(PairTable, ForcesEqualDirectKernelLoop) {
     Sums got(n), want(n);
     const ContactStats stats =
         table.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::reset, 1,
-                             {got.f.data(), got.torque.data()});
+                             {got.f.data(), got.torque.data()}, PairTable::kUnknownMotion);
     long touching = 0;
     for (int p = 0; p < table.size(); ++p) {
       int i = cand[2 * p], j = cand[2 * p + 1];
@@ -171,15 +172,67 @@ TEST(PairTable, ThreadedBitIdenticalToSerial) {
         a.torque[k] = b.torque[k] = 1e-6 * u(rng);
       }
     serial.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::liggghts, 1,
-                          {a.f.data(), a.torque.data()});
+                          {a.f.data(), a.torque.data()}, PairTable::kUnknownMotion);
     threaded.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::liggghts, 2,
-                            {b.f.data(), b.torque.data()});
+                            {b.f.data(), b.torque.data()}, PairTable::kUnknownMotion);
     for (int k = 0; k < 3 * n; ++k) {
       ASSERT_EQ(a.f[k], b.f[k]) << "sphere " << k / 3 << " step " << step;
       ASSERT_EQ(a.torque[k], b.torque[k]) << "sphere " << k / 3 << " step " << step;
     }
     advance(s);  // pairs come into and out of contact: slots switch on and off
   }
+}
+
+// Skipping pairs that are apart and cannot have closed their gap (compute_forces with the
+// spheres' largest motion) gives the forces, torques, shear and touching flags of testing every
+// pair, to the bit, while the spheres move fast enough for contacts to start and end; and it
+// does skip pairs.
+TEST(PairTable, SkippingFarPairsChangesNothing) {
+  Spheres s = make_spheres(600, 17);
+  const std::vector<int> cand = candidates(s, kSkin);
+  const int n = static_cast<int>(s.radius.size());
+  ContactHistory history;
+  history.resize(n);
+  PairTable all, skip;
+  all.rebuild(cand, s.view(), history, HistoryMode::reset);
+  skip.rebuild(cand, s.view(), history, HistoryMode::reset);
+  long skipped = 0, started = 0;
+  std::vector<char> was(all.size(), 0);
+  double moved = 0.0;  // the first call after a rebuild: nothing moved since
+  for (int step = 0; step < 200; ++step) {
+    Sums a(n), b(n);
+    const ContactStats sa =
+        all.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::reset, 1,
+                           {a.f.data(), a.torque.data()}, PairTable::kUnknownMotion);
+    const ContactStats sb =
+        skip.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::reset,
+                            step % 3 == 2 ? 2 : 1, {b.f.data(), b.torque.data()}, moved);
+    ASSERT_EQ(sa.tested, all.size());
+    ASSERT_EQ(sa.touching, sb.touching) << "step " << step;
+    skipped += all.size() - sb.tested;
+    for (int p = 0; p < all.size(); ++p) {
+      ASSERT_EQ(all.touching(p), skip.touching(p)) << "pair " << p << " step " << step;
+      if (step > 0 && all.touching(p) && !was[p]) ++started;
+      was[p] = all.touching(p);
+      for (int k = 0; k < 3; ++k) ASSERT_EQ(all.shear(p)[k], skip.shear(p)[k]);
+    }
+    for (int k = 0; k < 3 * n; ++k) {
+      ASSERT_EQ(a.f[k], b.f[k]) << "sphere " << k / 3 << " step " << step;
+      ASSERT_EQ(a.torque[k], b.torque[k]) << "sphere " << k / 3 << " step " << step;
+    }
+    // move 30 times a time step (up to 0.15 mm): pairs close and open within the run
+    const std::vector<double> before = s.x;
+    for (std::size_t k = 0; k < s.x.size(); ++k) s.x[k] += s.v[k] * 30 * kDt;
+    moved = 0.0;
+    for (int i = 0; i < n; ++i) {
+      double d2 = 0.0;
+      for (int k = 0; k < 3; ++k) d2 += std::pow(s.x[3 * i + k] - before[3 * i + k], 2);
+      moved = std::max(moved, std::sqrt(d2));
+    }
+  }
+  EXPECT_GT(started, 100) << "contacts should start during the run";
+  EXPECT_GT(skipped, 50L * all.size()) << "far pairs should be skipped a quarter of the time";
+  EXPECT_LT(skipped, 200L * all.size());
 }
 
 // Two spheres in contact with sliding, then pulled apart: history reset clears the shear at
@@ -201,13 +254,13 @@ TEST(PairTable, HistoryRulesAtSeparation) {
     table.rebuild({0, 1}, s.view(), history, mode);
     Sums touching(2), f(2);
     table.compute_forces(s.view(), coefficients(), kDt, true, mode, 1,
-                         {touching.f.data(), touching.torque.data()});
+                         {touching.f.data(), touching.torque.data()}, PairTable::kUnknownMotion);
     ASSERT_TRUE(table.touching(0));
     EXPECT_GT(std::fabs(table.shear(0)[1]), 0.0);
     const double kept = table.shear(0)[1];
     s.x[3] = 0.0205;  // apart, within the skin
     table.compute_forces(s.view(), coefficients(), kDt, true, mode, 1,
-                         {f.f.data(), f.torque.data()});
+                         {f.f.data(), f.torque.data()}, PairTable::kUnknownMotion);
     EXPECT_FALSE(table.touching(0));
     for (double fk : f.f) EXPECT_EQ(fk, 0.0);
     table.store_history(s.view(), mode, history);

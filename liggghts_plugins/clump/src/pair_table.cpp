@@ -15,6 +15,8 @@ void PairTable::rebuild(const std::vector<int>& candidates, const SphereData& s,
   shear_.assign(3 * n, 0.0);
   touching_.assign(n, 0);
   touched_.assign(n, 0);
+  wake_.assign(n, 0.0);
+  travel_ = 0.0;
   for (std::size_t p = 0; p < n; ++p) {
     int a = candidates[2 * p], b = candidates[2 * p + 1];
     if (s.tag[a] > s.tag[b]) std::swap(a, b);
@@ -100,19 +102,26 @@ inline void PairTable::clear_slots(int p) {
 // sums in increasing order as before.
 ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTable& coefficients,
                                        double dt, bool update_history, HistoryMode mode,
-                                       int threads, const SphereForces& out) {
-  long touching = 0;
+                                       int threads, const SphereForces& out, double moved) {
+  long touching = 0, tested = 0;
   int nonfinite = -1;
   double max_overlap = 0.0;
   int max_pair = -1;
   const int npairs = size();
+  const bool was_threaded = threaded_;
   threaded_ = threads > 1;
   if (threaded_ && !slots_ready_) index_spheres(s.n);
+  // After a serial call the slots are stale: none is on until this call's pairs write theirs.
+  if (threaded_ && !was_threaded) std::fill(slot_on_.begin(), slot_on_.end(), 0);
+  // Two spheres approach each other by at most twice the largest motion (a margin of 1e-9
+  // covers the rounding of the distances).
+  travel_ += std::isfinite(moved) ? 2.0 * moved * (1.0 + 1e-9) : kUnknownMotion;
+  const double travel = travel_;
 #pragma omp parallel num_threads(threads)
   {
     double local_max = 0.0;
     int local_pair = -1;
-    long local_touching = 0;
+    long local_touching = 0, local_tested = 0;
     ContactBatch batch;
     int lane_pair[ContactBatch::kSize];
     const auto flush = [&]() {
@@ -143,10 +152,13 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
     const int *pi = i_.data(), *pj = j_.data(), *type = s.type;
     char *on = touching_.data(), *ever = touched_.data();
     double* shear_all = shear_.data();
+    double* wake = wake_.data();
     const double *x = s.x, *radius = s.radius, *v = s.v, *omega = s.omega, *mass = s.mass;
     const std::size_t xs = s.xstride, rs = s.rstride, vs = s.vstride, ms = s.mstride;
 #pragma omp for schedule(static) nowait
     for (int p = 0; p < npairs; ++p) {
+      if (wake[p] > travel) continue;  // apart, and cannot have closed the gap yet
+      ++local_tested;
       const std::size_t i = pi[p], j = pj[p];
       const double *xi = x + i * xs, *xj = x + j * xs;
       const double delta[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
@@ -160,6 +172,8 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
           if (mode == HistoryMode::reset) shear[0] = shear[1] = shear[2] = 0.0;
           on[p] = 0;
         }
+        // tested again once the summed motion can have closed the gap
+        wake[p] = travel + (std::sqrt(rsq) - radsum) - 1e-9 * radsum;
         continue;
       }
       const int l = batch.n++;
@@ -189,6 +203,7 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
 #pragma omp critical(movbed_overlap)
     {
       touching += local_touching;
+      tested += local_tested;
       if (local_max > max_overlap || (local_max == max_overlap && local_pair >= 0 &&
                                       (max_pair < 0 || local_pair < max_pair))) {
         max_overlap = local_max;
@@ -199,6 +214,7 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
   if (threaded_) add_slots(s, out, threads);
   ContactStats stats;
   stats.touching = touching;
+  stats.tested = tested;
   stats.max_overlap = max_overlap;
   stats.max_overlap_pair = max_pair;
   stats.nonfinite_pair = nonfinite;
@@ -226,7 +242,7 @@ void PairTable::add_slots(const SphereData& s, const SphereForces& out, int thre
 
 double PairTable::memory_bytes() const {
   auto bytes = [](const auto& v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
-  return bytes(i_) + bytes(j_) + bytes(shear_) + bytes(touching_) + bytes(touched_) +
+  return bytes(i_) + bytes(j_) + bytes(shear_) + bytes(touching_) + bytes(touched_) + bytes(wake_) +
          bytes(slot_i_) + bytes(slot_j_) + bytes(sphere_start_) + bytes(slots_) + bytes(slot_on_);
 }
 

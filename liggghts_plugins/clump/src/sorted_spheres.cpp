@@ -1,6 +1,8 @@
 // Spheres in locality order (see sorted_spheres.h).
 #include "movbed/clump/sorted_spheres.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 namespace movbed::clump {
@@ -35,19 +37,24 @@ void SortedSpheres::reorder(const std::vector<int>& order, const double* radius,
   }
 }
 
-void SortedSpheres::gather(const double* x, const double* v, const double* omega, int threads) {
+double SortedSpheres::gather(const double* x, const double* v, const double* omega, int threads) {
   const int n = size();
-#pragma omp parallel for schedule(static) num_threads(threads)
+  double moved_sq = 0.0;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(max : moved_sq)
   for (int k = 0; k < n; ++k) {
     const std::size_t a = 3 * static_cast<std::size_t>(atom_[k]);
     double* p = position_base_ + kPosition * static_cast<std::size_t>(k);
     double* m = motion_base_ + kMotion * static_cast<std::size_t>(k);
+    double d2 = 0.0;
     for (int d = 0; d < 3; ++d) {
+      d2 += (x[a + d] - p[d]) * (x[a + d] - p[d]);
       p[d] = x[a + d];
       m[d] = v[a + d];
       m[4 + d] = omega[a + d];
     }
+    moved_sq = std::max(moved_sq, d2);
   }
+  return std::sqrt(moved_sq);
 }
 
 SphereData SortedSpheres::view() const {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "movbed/clump/contact_history.h"
@@ -64,6 +65,7 @@ struct SphereForces {
 
 struct ContactStats {
   long touching = 0;          // pairs in contact
+  long tested = 0;            // pairs whose distance was computed (the others cannot touch)
   double max_overlap = 0;     // largest overlap / smaller radius
   int max_overlap_pair = -1;  // the pair with that overlap (lowest index on ties), or -1
   int nonfinite_pair = -1;    // a pair whose force is NaN or infinite, or -1
@@ -80,10 +82,14 @@ class PairTable {
   // Hertz-Mindlin forces of all pairs at the current positions and velocities, added to each
   // owned sphere's force and torque in `out` (at s.atom_index). A pair that does not touch gets
   // zero force; its shear is cleared (HistoryMode::reset) or kept (HistoryMode::liggghts).
-  // `threads` OpenMP threads.
+  // `moved`: the largest distance any sphere moved since the previous call (kUnknownMotion:
+  // not known). A pair found apart by a gap g is not tested again until the spheres' summed
+  // motion since then can have closed it (2 x moved per call, added up, reaches g): it cannot
+  // touch before, so the forces are those of testing every pair. `threads` OpenMP threads.
   ContactStats compute_forces(const SphereData& s, const CoefficientTable& coefficients, double dt,
                               bool update_history, HistoryMode mode, int threads,
-                              const SphereForces& out);
+                              const SphereForces& out, double moved);
+  static constexpr double kUnknownMotion = std::numeric_limits<double>::infinity();
 
   // Replaces the history records of the owned spheres by the pairs of the table that carry
   // history: those touching at the last force evaluation (HistoryMode::reset), or those that
@@ -108,6 +114,8 @@ class PairTable {
   std::vector<double> shear_;   // 3 per pair
   std::vector<char> touching_;  // in contact at the last force evaluation
   std::vector<char> touched_;   // in contact at some evaluation since the rebuild (or restored)
+  std::vector<double> wake_;    // a pair apart is tested again once travel_ reaches this
+  double travel_ = 0;           // 2 x the largest motion per call, summed since the rebuild
   bool threaded_ = false;       // the last compute_forces ran on several threads
   bool slots_ready_ = false;    // threaded: slot index built for this table
   std::vector<int> slot_i_, slot_j_;    // slot of each pair end in slots_

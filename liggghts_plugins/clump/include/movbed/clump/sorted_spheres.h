@@ -17,8 +17,9 @@ class SortedSpheres {
   // At a rebuild: order[k] = atom index of sorted sphere k; atoms [0, n_owned) are owned.
   void reorder(const std::vector<int>& order, const double* radius, const double* mass,
                const int* type, const int* tag, int n_owned);
-  // Every step: current x, v, omega (3 per atom, atom order) into sorted order.
-  void gather(const double* x, const double* v, const double* omega, int threads);
+  // Every step: current x, v, omega (3 per atom, atom order) into sorted order. Returns the
+  // largest distance a sphere moved since the previous gather (since the reorder: from 0).
+  double gather(const double* x, const double* v, const double* omega, int threads);
   SphereData view() const;
   int size() const { return static_cast<int>(atom_.size()); }
 
