@@ -3,7 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <utility>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace movbed::clump {
 
@@ -35,71 +40,33 @@ void PairTable::rebuild(const std::vector<int>& candidates, const SphereData& s,
     for (int k = 0; k < 3; ++k) shear_[3 * p + k] = r->shear[k];
     touching_[p] = touched_[p] = 1;
   }
-  slots_ready_ = false;
 }
 
-// Slots grouped by sphere (counting sort of pair ends): sphere k owns [start_k, start_k+1),
-// in increasing pair order.
-void PairTable::index_spheres(int n) {
-  sphere_start_.assign(n + 1, 0);
-  for (int p = 0; p < size(); ++p) {
-    ++sphere_start_[i_[p] + 1];
-    ++sphere_start_[j_[p] + 1];
-  }
-  for (int k = 0; k < n; ++k) sphere_start_[k + 1] += sphere_start_[k];
-  std::vector<int> fill(sphere_start_.begin(), sphere_start_.end() - 1);
-  slot_i_.resize(size());
-  slot_j_.resize(size());
-  for (int p = 0; p < size(); ++p) {
-    slot_i_[p] = fill[i_[p]]++;
-    slot_j_[p] = fill[j_[p]]++;
-  }
-  slots_.assign(kSum * static_cast<std::size_t>(sphere_start_[n]), 0.0);
-  slot_on_.assign(sphere_start_[n], 0);
-  slots_ready_ = true;
-}
-
-// Serial: adds the pair's force and torques to the per-atom sums of its owned ends (a ghost's
-// are computed by its own rank). Threaded: writes them into the pair's two slots (each pair end
-// has its own), summed per sphere afterwards (add_slots).
+// Adds a touching pair's force and torques to the per-atom sums of its owned ends (a ghost's
+// are computed by its own rank) whose atom index is in [lo, hi).
 inline void PairTable::deposit(int p, const ContactForce& c, const SphereData& s,
-                               const SphereForces& out) {
-  if (threaded_) {
-    slot_on_[slot_i_[p]] = slot_on_[slot_j_[p]] = 1;
-    double* si = &slots_[kSum * static_cast<std::size_t>(slot_i_[p])];
-    double* sj = &slots_[kSum * static_cast<std::size_t>(slot_j_[p])];
-    for (int a = 0; a < 3; ++a) {  // what the serial path adds (f -= F as f += -F)
-      si[a] = c.F[a];
-      si[3 + a] = c.torque_i[a];
-      sj[a] = -c.F[a];
-      sj[3 + a] = c.torque_j[a];
-    }
-    return;
-  }
+                               const SphereForces& out, std::size_t lo, std::size_t hi) const {
   const int i = i_[p], j = j_[p];
-  if (s.is_owned(i)) {
-    const std::size_t k = 3 * static_cast<std::size_t>(s.atom_index(i));
+  const std::size_t ai = static_cast<std::size_t>(s.atom_index(i));
+  const std::size_t aj = static_cast<std::size_t>(s.atom_index(j));
+  if (s.is_owned(i) && ai >= lo && ai < hi)
     for (int a = 0; a < 3; ++a) {
-      out.f[k + a] += c.F[a];
-      out.torque[k + a] += c.torque_i[a];
+      out.f[3 * ai + a] += c.F[a];
+      out.torque[3 * ai + a] += c.torque_i[a];
     }
-  }
-  if (s.is_owned(j)) {
-    const std::size_t k = 3 * static_cast<std::size_t>(s.atom_index(j));
+  if (s.is_owned(j) && aj >= lo && aj < hi)
     for (int a = 0; a < 3; ++a) {
-      out.f[k + a] -= c.F[a];
-      out.torque[k + a] += c.torque_j[a];
+      out.f[3 * aj + a] -= c.F[a];
+      out.torque[3 * aj + a] += c.torque_j[a];
     }
-  }
-}
-
-inline void PairTable::clear_slots(int p) {
-  slot_on_[slot_i_[p]] = slot_on_[slot_j_[p]] = 0;
 }
 
 // Each thread walks its pairs in order: the ones that touch go into a batch for the vectorised
-// kernel (contact_law.h), and a full batch is deposited lane by lane, so the pairs reach the
-// sums in increasing order as before.
+// kernel (contact_law.h). With one thread a full batch is deposited lane by lane; with several,
+// each thread keeps its pairs' forces (in increasing pair order, its pairs a contiguous range)
+// and after the loop each thread adds all kept forces, thread after thread, to its own range
+// of atoms: in both, every sphere gets its pairs' forces one by one in increasing pair order,
+// whatever the number of threads.
 ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTable& coefficients,
                                        double dt, bool update_history, HistoryMode mode,
                                        int threads, const SphereForces& out, double moved) {
@@ -108,11 +75,8 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
   double max_overlap = 0.0;
   int max_pair = -1;
   const int npairs = size();
-  const bool was_threaded = threaded_;
-  threaded_ = threads > 1;
-  if (threaded_ && !slots_ready_) index_spheres(s.n);
-  // After a serial call the slots are stale: none is on until this call's pairs write theirs.
-  if (threaded_ && !was_threaded) std::fill(slot_on_.begin(), slot_on_.end(), 0);
+  const bool threaded = threads > 1;
+  if (threaded && static_cast<int>(kept_.size()) < threads) kept_.resize(threads);
   // Two spheres approach each other by at most twice the largest motion (a margin of 1e-9
   // covers the rounding of the distances).
   travel_ += std::isfinite(moved) ? 2.0 * moved * (1.0 + 1e-9) : kUnknownMotion;
@@ -122,6 +86,15 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
     double local_max = 0.0;
     int local_pair = -1;
     long local_touching = 0, local_tested = 0;
+    int parts = 1, me = 0;
+#ifdef _OPENMP
+    parts = omp_get_num_threads(), me = omp_get_thread_num();
+#endif
+    // This thread's pairs: a contiguous range, the threads' ranges in thread order.
+    const int begin = static_cast<int>(static_cast<long>(npairs) * me / parts);
+    const int end = static_cast<int>(static_cast<long>(npairs) * (me + 1) / parts);
+    std::vector<KeptForce>* kept = threaded ? &kept_[me].forces : nullptr;
+    if (kept) kept->clear();
     ContactBatch batch;
     int lane_pair[ContactBatch::kSize];
     const auto flush = [&]() {
@@ -135,7 +108,10 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
           c.torque_i[a] = batch.torque_i[a][l];
           c.torque_j[a] = batch.torque_j[a][l];
         }
-        deposit(p, c, s, out);
+        if (kept)
+          kept->push_back({p, c});
+        else
+          deposit(p, c, s, out, 0, static_cast<std::size_t>(s.n));
         if (!std::isfinite(c.F[0] + c.F[1] + c.F[2])) {
 #pragma omp critical(movbed_nonfinite)
           if (nonfinite < 0 || p < nonfinite) nonfinite = p;
@@ -155,8 +131,7 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
     double* wake = wake_.data();
     const double *x = s.x, *radius = s.radius, *v = s.v, *omega = s.omega, *mass = s.mass;
     const std::size_t xs = s.xstride, rs = s.rstride, vs = s.vstride, ms = s.mstride;
-#pragma omp for schedule(static) nowait
-    for (int p = 0; p < npairs; ++p) {
+    for (int p = begin; p < end; ++p) {
       if (wake[p] > travel) continue;  // apart, and cannot have closed the gap yet
       ++local_tested;
       const std::size_t i = pi[p], j = pj[p];
@@ -168,7 +143,6 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
       double* shear = shear_all + 3 * static_cast<std::size_t>(p);
       if (!(rsq < radsum * radsum)) {
         if (on[p]) {  // just separated
-          if (threaded_) clear_slots(p);
           if (mode == HistoryMode::reset) shear[0] = shear[1] = shear[2] = 0.0;
           on[p] = 0;
         }
@@ -200,6 +174,13 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
       if (batch.n == ContactBatch::kSize) flush();
     }
     if (batch.n > 0) flush();
+    if (kept) {  // each thread adds the kept forces on its own range of atoms, in pair order
+#pragma omp barrier
+      const std::size_t lo = static_cast<std::size_t>(s.n) * me / parts;
+      const std::size_t hi = static_cast<std::size_t>(s.n) * (me + 1) / parts;
+      for (int t = 0; t < parts; ++t)
+        for (const KeptForce& k : kept_[t].forces) deposit(k.pair, k.force, s, out, lo, hi);
+    }
 #pragma omp critical(movbed_overlap)
     {
       touching += local_touching;
@@ -211,7 +192,6 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
       }
     }
   }
-  if (threaded_) add_slots(s, out, threads);
   ContactStats stats;
   stats.touching = touching;
   stats.tested = tested;
@@ -221,29 +201,11 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
   return stats;
 }
 
-// Each owned sphere adds its own touching slots in increasing pair order, one at a time, as the
-// serial path adds its pairs: the result does not depend on the number of threads.
-void PairTable::add_slots(const SphereData& s, const SphereForces& out, int threads) const {
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int k = 0; k < s.n; ++k) {
-    if (!s.is_owned(k)) continue;
-    double* f = out.f + 3 * static_cast<std::size_t>(s.atom_index(k));
-    double* torque = out.torque + 3 * static_cast<std::size_t>(s.atom_index(k));
-    for (int e = sphere_start_[k]; e < sphere_start_[k + 1]; ++e) {
-      if (!slot_on_[e]) continue;
-      const double* slot = &slots_[kSum * static_cast<std::size_t>(e)];
-      for (int a = 0; a < 3; ++a) {
-        f[a] += slot[a];
-        torque[a] += slot[3 + a];
-      }
-    }
-  }
-}
-
 double PairTable::memory_bytes() const {
   auto bytes = [](const auto& v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
   return bytes(i_) + bytes(j_) + bytes(shear_) + bytes(touching_) + bytes(touched_) + bytes(wake_) +
-         bytes(slot_i_) + bytes(slot_j_) + bytes(sphere_start_) + bytes(slots_) + bytes(slot_on_);
+         std::accumulate(kept_.begin(), kept_.end(), 0.0,
+                         [&](double sum, const Kept& k) { return sum + bytes(k.forces); });
 }
 
 void PairTable::store_history(const SphereData& s, HistoryMode mode,

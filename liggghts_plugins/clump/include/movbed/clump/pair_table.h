@@ -1,11 +1,11 @@
 // FSC: the table of candidate sphere pairs of one rank with each pair's contact state (shear
 // history, touching flags), the per-step Hertz-Mindlin loop over the table, and the per-sphere
-// force sum. With one thread the pair loop adds each pair's force and torques straight into the
-// per-atom force and torque. With several, each pair end owns a slot in an array ordered by
-// sphere (the sphere -> pair index): the pair loop writes a pair's two slots, and each sphere
-// then adds its own contiguous slots, so no loop writes where another writes (no atomics). Both
-// add a sphere's contributions one by one in the same order: results do not depend on the
-// thread count.
+// force sum. The pair loop runs over contiguous ranges of pairs, one per thread. With one
+// thread it adds each pair's force and torques straight into the per-atom force and torque;
+// with several, each thread keeps its touching pairs' forces, and after the loop each thread
+// adds all of them, thread after thread, to its own range of atoms. Either way a sphere gets its
+// contributions one by one in increasing pair order: results do not depend on the thread count (and
+// no loop writes where another writes).
 #pragma once
 
 #include <cstddef>
@@ -105,23 +105,22 @@ class PairTable {
   double memory_bytes() const;  // capacity of all tables
 
  private:
-  static constexpr int kSum = 6;  // force (3) and torque (3) on one sphere
-  void index_spheres(int n);
-  void deposit(int p, const ContactForce& c, const SphereData& s, const SphereForces& out);
-  void add_slots(const SphereData& s, const SphereForces& out, int threads) const;
-  void clear_slots(int p);
+  struct KeptForce {  // a touching pair's forces, kept by its thread until the loop ends
+    int pair;
+    ContactForce force;
+  };
+  void deposit(int p, const ContactForce& c, const SphereData& s, const SphereForces& out,
+               std::size_t lo, std::size_t hi) const;
   std::vector<int> i_, j_;
   std::vector<double> shear_;   // 3 per pair
   std::vector<char> touching_;  // in contact at the last force evaluation
   std::vector<char> touched_;   // in contact at some evaluation since the rebuild (or restored)
   std::vector<double> wake_;    // a pair apart is tested again once travel_ reaches this
   double travel_ = 0;           // 2 x the largest motion per call, summed since the rebuild
-  bool threaded_ = false;       // the last compute_forces ran on several threads
-  bool slots_ready_ = false;    // threaded: slot index built for this table
-  std::vector<int> slot_i_, slot_j_;    // slot of each pair end in slots_
-  std::vector<int> sphere_start_;       // n + 1: sphere k owns slots [start_k, start_k+1)
-  std::vector<double> slots_;           // kSum per pair end, grouped by sphere
-  std::vector<unsigned char> slot_on_;  // 1 if the slot's pair touches
+  struct alignas(64) Kept {  // one cache line per thread's list header (no false sharing)
+    std::vector<KeptForce> forces;
+  };
+  std::vector<Kept> kept_;  // several threads: per thread, grow-only
 };
 
 }  // namespace movbed::clump
