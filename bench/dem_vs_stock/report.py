@@ -30,6 +30,11 @@ SCENES = {"bed": "the settled bed (bed.restart)",
           "rain": "a cloud of clumps falling at 2 m/s onto the settled bed (rain.restart)"}
 
 
+def rebuilds(path):
+    m = re.findall(r"^Neighbor list builds = (\d+)", open(path).read(), re.M)
+    return int(m[-1]) if m else None
+
+
 def loop_time(path):
     text = open(path).read()
     m = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms",
@@ -83,22 +88,24 @@ def scene_table(tools, workdir, scene, repeats):
         if len(times) != repeats:
             continue
         runs[name] = {"what": what, "layout": layout, "times": times, "steps": steps,
-                      "atoms": atoms, "bulk": bulk(tools, workdir, "%s_%s_1" % (scene, name))}
+                      "atoms": atoms, "bulk": bulk(tools, workdir, "%s_%s_1" % (scene, name)),
+                      "rebuilds": rebuilds(os.path.join(workdir, "log.%s_%s_1" % (scene, name)))}
     if "stock" not in runs or "pgs" not in runs:
         raise SystemExit("report.py: scene %s lacks the stock or pgs serial runs" % scene)
     stock = runs["stock"]
     lines = ["| run | contacts | ranks x threads | loop time (s), each repeat "
-             "| ns per sphere-step | speed vs stock 1 rank, median (range) "
+             "| ns per sphere-step | speed vs stock 1 rank, median (range) | neighbour rebuilds "
              "| bed height (m) | solid fraction | mean KE (J) | bulk difference vs stock |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, r in runs.items():
         b, ref = r["bulk"], stock["bulk"]
         diff = max(abs(b[k] - ref[k]) / abs(ref[k]) for k in ("height", "fraction", "ke"))
         ns = 1e9 * float(np.median(r["times"])) / (r["steps"] * r["atoms"])
         speed = [a / t for a, t in zip(stock["times"], r["times"])]
-        lines.append("| %s | %s | %s | %s | %.0f | %s | %.4f | %.4f | %.4g | %.2f %% |"
+        lines.append("| %s | %s | %s | %s | %.0f | %s | %s | %.4f | %.4f | %.4g | %.2f %% |"
                      % (name, r["what"], r["layout"], " / ".join("%.2f" % t for t in r["times"]),
-                        ns, spread(speed), b["height"], b["fraction"], b["ke"], 100 * diff))
+                        ns, spread(speed), r["rebuilds"], b["height"], b["fraction"], b["ke"],
+                        100 * diff))
     pgs = runs["pgs"]["times"]
     scaling = []
     for name, label in (("stock_np2", "stock, 2 ranks / 1 rank"),

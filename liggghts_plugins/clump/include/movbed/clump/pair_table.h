@@ -4,8 +4,8 @@
 // thread it adds each pair's force and torques straight into the per-atom force and torque;
 // with several, each thread keeps its touching pairs' forces, and after the loop each thread
 // adds all of them, thread after thread, to its own range of atoms. Either way a sphere gets its
-// contributions one by one in increasing pair order: results do not depend on the thread count (and
-// no loop writes where another writes).
+// contributions one by one in increasing pair order: results do not depend on the thread count
+// (and no loop writes where another writes).
 #pragma once
 
 #include <cstddef>
@@ -117,7 +117,7 @@ class PairTable {
   std::vector<char> touched_;   // in contact at some evaluation since the rebuild (or restored)
   std::vector<double> wake_;    // a pair apart is tested again once travel_ reaches this
   double travel_ = 0;           // 2 x the largest motion per call, summed since the rebuild
-  struct alignas(64) Kept {  // one cache line per thread's list header (no false sharing)
+  struct alignas(64) Kept {     // one cache line per thread's list header (no false sharing)
     std::vector<KeptForce> forces;
   };
   std::vector<Kept> kept_;  // several threads: per thread, grow-only
