@@ -6,6 +6,8 @@
 #include <numeric>
 #include <utility>
 
+#include "movbed/clump/thread_range.h"
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -45,19 +47,18 @@ void PairTable::rebuild(const std::vector<int>& candidates, const SphereData& s,
 // Adds a touching pair's force and torques to the per-atom sums of its owned ends (a ghost's
 // are computed by its own rank) whose atom index is in [lo, hi).
 inline void PairTable::deposit(int p, const ContactForce& c, const SphereData& s,
-                               const SphereForces& out, std::size_t lo, std::size_t hi) const {
+                               const SphereForces& out, int lo, int hi) const {
   const int i = i_[p], j = j_[p];
-  const std::size_t ai = static_cast<std::size_t>(s.atom_index(i));
-  const std::size_t aj = static_cast<std::size_t>(s.atom_index(j));
+  const int ai = s.atom_index(i), aj = s.atom_index(j);
   if (s.is_owned(i) && ai >= lo && ai < hi)
     for (int a = 0; a < 3; ++a) {
-      out.f[3 * ai + a] += c.F[a];
-      out.torque[3 * ai + a] += c.torque_i[a];
+      out.f[3 * static_cast<std::size_t>(ai) + a] += c.F[a];
+      out.torque[3 * static_cast<std::size_t>(ai) + a] += c.torque_i[a];
     }
   if (s.is_owned(j) && aj >= lo && aj < hi)
     for (int a = 0; a < 3; ++a) {
-      out.f[3 * aj + a] -= c.F[a];
-      out.torque[3 * aj + a] += c.torque_j[a];
+      out.f[3 * static_cast<std::size_t>(aj) + a] -= c.F[a];
+      out.torque[3 * static_cast<std::size_t>(aj) + a] += c.torque_j[a];
     }
 }
 
@@ -90,9 +91,7 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
 #ifdef _OPENMP
     parts = omp_get_num_threads(), me = omp_get_thread_num();
 #endif
-    // This thread's pairs: a contiguous range, the threads' ranges in thread order.
-    const int begin = static_cast<int>(static_cast<long>(npairs) * me / parts);
-    const int end = static_cast<int>(static_cast<long>(npairs) * (me + 1) / parts);
+    const auto [begin, end] = thread_range(npairs);  // the threads' ranges in thread order
     std::vector<KeptForce>* kept = threaded ? &kept_[me].forces : nullptr;
     if (kept) kept->clear();
     ContactBatch batch;
@@ -111,7 +110,7 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
         if (kept)
           kept->push_back({p, c});
         else
-          deposit(p, c, s, out, 0, static_cast<std::size_t>(s.n));
+          deposit(p, c, s, out, 0, s.n);
         if (!std::isfinite(c.F[0] + c.F[1] + c.F[2])) {
 #pragma omp critical(movbed_nonfinite)
           if (nonfinite < 0 || p < nonfinite) nonfinite = p;
@@ -176,8 +175,7 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
     if (batch.n > 0) flush();
     if (kept) {  // each thread adds the kept forces on its own range of atoms, in pair order
 #pragma omp barrier
-      const std::size_t lo = static_cast<std::size_t>(s.n) * me / parts;
-      const std::size_t hi = static_cast<std::size_t>(s.n) * (me + 1) / parts;
+      const auto [lo, hi] = thread_range(s.n);
       for (int t = 0; t < parts; ++t)
         for (const KeptForce& k : kept_[t].forces) deposit(k.pair, k.force, s, out, lo, hi);
     }

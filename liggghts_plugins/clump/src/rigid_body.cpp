@@ -7,9 +7,7 @@
 #include <cmath>
 #include <cstddef>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include "movbed/clump/thread_range.h"
 
 namespace movbed::clump {
 namespace {
@@ -217,47 +215,34 @@ void restore_streaming(const BodySet& s, const StepConstants& c, const Saved* sa
   }
 }
 
-// Bodies [0, n) split into one contiguous range per thread (as schedule(static)).
-template <class Range>
-void over_threads(int n, int threads, const Range& range) {
+// Advances bodies [0, n) block by block, threaded over contiguous ranges of bodies.
+template <bool first_half>
+void advance_blocks(const BodySet& s, const StepConstants& c, int threads) {
 #pragma omp parallel num_threads(threads)
   {
-    int parts = 1, me = 0;
-#ifdef _OPENMP
-    parts = omp_get_num_threads(), me = omp_get_thread_num();
-#endif
-    const long begin = static_cast<long>(n) * me / parts,
-               end = static_cast<long>(n) * (me + 1) / parts;
-    range(static_cast<int>(begin), static_cast<int>(end));
+    const auto [begin, end] = thread_range(s.n);
+    unsigned char free[kBlock];
+    Saved saved[kBlock];
+    for (int b = begin; b < end; b += kBlock) {
+      const int count = std::min(kBlock, end - b);
+      const int streaming = prepare_block(s, c, b, count, free, saved);
+      if constexpr (first_half)
+        first_half_range(s, c, b, b + count, free);
+      else
+        second_half_range(s, c, b, b + count, free);
+      restore_streaming(s, c, saved, streaming, first_half);
+    }
   }
 }
 
 }  // namespace
 
 void first_half_step(const BodySet& s, const StepConstants& c, int threads) {
-  over_threads(s.n, threads, [&](int begin, int end) {
-    unsigned char free[kBlock];
-    Saved saved[kBlock];
-    for (int b = begin; b < end; b += kBlock) {
-      const int count = std::min(kBlock, end - b);
-      const int streaming = prepare_block(s, c, b, count, free, saved);
-      first_half_range(s, c, b, b + count, free);
-      restore_streaming(s, c, saved, streaming, true);
-    }
-  });
+  advance_blocks<true>(s, c, threads);
 }
 
 void second_half_step(const BodySet& s, const StepConstants& c, int threads) {
-  over_threads(s.n, threads, [&](int begin, int end) {
-    unsigned char free[kBlock];
-    Saved saved[kBlock];
-    for (int b = begin; b < end; b += kBlock) {
-      const int count = std::min(kBlock, end - b);
-      const int streaming = prepare_block(s, c, b, count, free, saved);
-      second_half_range(s, c, b, b + count, free);
-      restore_streaming(s, c, saved, streaming, false);
-    }
-  });
+  advance_blocks<false>(s, c, threads);
 }
 
 void place_spheres(const BodySet& s, const Members& members, bool positions, double* x, double* v,

@@ -109,8 +109,8 @@ class PairTable {
     int pair;
     ContactForce force;
   };
-  void deposit(int p, const ContactForce& c, const SphereData& s, const SphereForces& out,
-               std::size_t lo, std::size_t hi) const;
+  void deposit(int p, const ContactForce& c, const SphereData& s, const SphereForces& out, int lo,
+               int hi) const;
   std::vector<int> i_, j_;
   std::vector<double> shear_;   // 3 per pair
   std::vector<char> touching_;  // in contact at the last force evaluation
