@@ -4,6 +4,9 @@
 // the owner of record for everything LIGGGHTS does between the hooks (insertion, migration,
 // lost clumps, restart, computes, dumps, fix_modify freeze, velocity) and nothing is copied.
 // `integrator stock` calls stock's hooks (the tests' oracle).
+#include <cstddef>
+#include <string>
+
 #include "atom.h"
 #include "domain.h"
 #include "error.h"
@@ -27,19 +30,29 @@ using I = LAMMPS_NS::ScalarContainer<int>;
 // storage moves when the table grows.
 clump::BodySet FixMultispherePgs::stock_bodies() {
   LAMMPS_NS::CustomValueTracker& p = multisphere_.prop();
-  const auto v3 = [&](const char* name) { return p.getElementProperty<V3>(name)->begin()[0]; };
   clump::BodySet o;
   o.n = multisphere_.n_body();
   if (o.n == 0) return o;
+  // The first row of a container, after checking that its rows are one block (LIGGGHTS'
+  // memory_ns create/grow make them so; a different layout would be read wrongly).
+  const auto block = [&](auto* container, const char* name, int width) {
+    auto** rows = container->begin();
+    if (rows[o.n - 1] != rows[0] + static_cast<std::ptrdiff_t>(width) * (o.n - 1))
+      error->one(FLERR, (std::string("fix multisphere/pgs: internal error: the body table's '") +
+                         name + "' is not one contiguous block (use integrator stock)")
+                            .c_str());
+    return rows[0];
+  };
+  const auto v3 = [&](const char* name) { return block(p.getElementProperty<V3>(name), name, 3); };
   o.x = v3("xcm"), o.v = v3("vcm"), o.angmom = v3("angmom"), o.omega = v3("omega");
   o.ex = v3("ex_space"), o.ey = v3("ey_space"), o.ez = v3("ez_space");
-  o.quat = p.getElementProperty<V4>("quat")->begin()[0];
+  o.quat = block(p.getElementProperty<V4>("quat"), "quat", 4);
   o.f = v3("fcm"), o.torque = v3("torque"), o.inertia = v3("inertia");
   o.v_stream = v3("v_integrate");
   o.mass = p.getElementProperty<S>("masstotal")->begin();
   o.density = p.getElementProperty<S>("density")->begin();
-  o.free_force = p.getElementProperty<B3>("fflag")->begin()[0];
-  o.free_torque = p.getElementProperty<B3>("tflag")->begin()[0];
+  o.free_force = block(p.getElementProperty<B3>("fflag"), "fflag", 3);
+  o.free_torque = block(p.getElementProperty<B3>("tflag"), "tflag", 3);
   o.start_step = p.getElementProperty<I>("start_step")->begin();
   return o;
 }
