@@ -179,7 +179,7 @@ TEST(PairTable, ThreadedBitIdenticalToSerial) {
       ASSERT_EQ(a.f[k], b.f[k]) << "sphere " << k / 3 << " step " << step;
       ASSERT_EQ(a.torque[k], b.torque[k]) << "sphere " << k / 3 << " step " << step;
     }
-    advance(s);  // pairs come into and out of contact: slots switch on and off
+    advance(s);  // pairs come into and out of contact
   }
 }
 

@@ -94,7 +94,7 @@ MOVBED_LANE void axes_from_quat(const double* q, double* ex, double* ey, double*
 // One body's half-step kicks of v and of the angular momentum on the components not held fixed
 // (stock: dtfm = dtf / (m (1 + CAdd rho_f / rho)), dtt = dtf / (1 + CAdd rho_f / rho)), into
 // v_new and m_new; a fixed component keeps its value. `free` is the body's flags as bits (see
-// pack_flags). Every branch is a select (vectorisable).
+// prepare_block). Every branch is a select (vectorisable).
 MOVBED_LANE void kick(const BodySet& s, int b, unsigned free, const StepConstants& c, double* v_new,
                       double* m_new) {
   const double added = 1.0 + c.added_mass / s.density[b];
