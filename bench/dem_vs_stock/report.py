@@ -4,8 +4,8 @@
 Reads, in --workdir, for each scene S, run NAME and repeat R of run.sh: log.S_NAME_R (LIGGGHTS
 'Loop time' line), spheres_S_NAME_R.txt (final spheres) and ke_S_NAME_R.txt (kinetic-energy
 history); prints a Markdown table per scene (loop time of every repeat, ns per sphere-step,
-speed against stock at 1 rank per repeat with median and spread, 2-rank and 2-thread scaling,
-bulk results) and writes them, with the set-up and the profiles (profile_S.txt, if present), to
+speed against stock at 1 rank per repeat with median and spread, neighbour rebuilds, the pair
+counts of multisphere/pgs, 2-rank and 2-thread scaling, bulk results) and writes them, with the set-up and the profiles (profile_S.txt, if present), to
 --out. The last line printed is `speedup_vs_stock_serial: S X (lo-hi), ...`: per scene, the
 median over repeats of the stock 1-rank loop time over the multisphere/pgs 1-rank loop time of
 the same repeat (history liggghts, the mode that reproduces stock), with its range.
@@ -33,6 +33,23 @@ SCENES = {"bed": "the settled bed (bed.restart)",
 def rebuilds(path):
     m = re.findall(r"^Neighbor list builds = (\d+)", open(path).read(), re.M)
     return int(m[-1]) if m else None
+
+
+def pair_counts(path):
+    """Mean candidate, touching and tested pairs over the thermo lines (f_ID[2], [3], [7] of
+    multisphere/pgs, all ranks), the first line (every pair tested at the set-up) left out;
+    None for a run without them (stock)."""
+    names, rows = None, []
+    for line in open(path):
+        words = line.split()
+        if words[:2] == ["Step", "Atoms"]:
+            names = words
+        elif names and len(words) == len(names) and words[0].isdigit():
+            rows.append(words)
+    if names is None or "clumps[7" not in names or len(rows) < 2:
+        return None
+    cols = [names.index(k) for k in ("clumps[2", "clumps[3", "clumps[7")]
+    return np.array([[float(r[c]) for c in cols] for r in rows[1:]]).mean(axis=0)
 
 
 def loop_time(path):
@@ -89,23 +106,26 @@ def scene_table(tools, workdir, scene, repeats):
             continue
         runs[name] = {"what": what, "layout": layout, "times": times, "steps": steps,
                       "atoms": atoms, "bulk": bulk(tools, workdir, "%s_%s_1" % (scene, name)),
-                      "rebuilds": rebuilds(os.path.join(workdir, "log.%s_%s_1" % (scene, name)))}
+                      "rebuilds": rebuilds(os.path.join(workdir, "log.%s_%s_1" % (scene, name))),
+                      "pairs": pair_counts(os.path.join(workdir, "log.%s_%s_1" % (scene, name)))}
     if "stock" not in runs or "pgs" not in runs:
         raise SystemExit("report.py: scene %s lacks the stock or pgs serial runs" % scene)
     stock = runs["stock"]
     lines = ["| run | contacts | ranks x threads | loop time (s), each repeat "
              "| ns per sphere-step | speed vs stock 1 rank, median (range) | neighbour rebuilds "
+             "| pairs: candidates / touching / tested per step "
              "| bed height (m) | solid fraction | mean KE (J) | bulk difference vs stock |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, r in runs.items():
         b, ref = r["bulk"], stock["bulk"]
         diff = max(abs(b[k] - ref[k]) / abs(ref[k]) for k in ("height", "fraction", "ke"))
         ns = 1e9 * float(np.median(r["times"])) / (r["steps"] * r["atoms"])
         speed = [a / t for a, t in zip(stock["times"], r["times"])]
-        lines.append("| %s | %s | %s | %s | %.0f | %s | %s | %.4f | %.4f | %.4g | %.2f %% |"
+        pairs = "-" if r["pairs"] is None else "%.0f / %.0f / %.0f" % tuple(r["pairs"])
+        lines.append("| %s | %s | %s | %s | %.0f | %s | %s | %s | %.4f | %.4f | %.4g | %.2f %% |"
                      % (name, r["what"], r["layout"], " / ".join("%.2f" % t for t in r["times"]),
-                        ns, spread(speed), r["rebuilds"], b["height"], b["fraction"], b["ke"],
-                        100 * diff))
+                        ns, spread(speed), r["rebuilds"], pairs, b["height"], b["fraction"],
+                        b["ke"], 100 * diff))
     pgs = runs["pgs"]["times"]
     scaling = []
     for name, label in (("stock_np2", "stock, 2 ranks / 1 rank"),
@@ -156,7 +176,7 @@ def main():
                      "default, also replaces the clump integration, which LIGGGHTS times under "
                      "Modify with walls and gravity); replacing contacts alone could give at "
                      "most %.2fx serially (Amdahl)." % (100 * share, 1.0 / (1.0 - share)))
-        text = "## Scene %s\n\n%s.\n\n%s\n\n" % (scene, head, table)
+        text = "## Scene %s\n\n%s.\n\n%s\n\n" % (scene, head[0].upper() + head[1:], table)
         text += "".join("- %s\n" % line for line in scaling) + "\n"
         if bound:
             text += bound + "\n\n"
@@ -175,7 +195,10 @@ def main():
                 "each repeat against the stock serial run of the same repeat (stock and movbed "
                 "alternate); the figure is the median over repeats with the range in brackets. "
                 "ns per sphere-step is the median loop time over steps x spheres (wall time, "
-                "whatever the ranks and threads). The bulk difference is the largest relative "
+                "whatever the ranks and threads). The pairs of multisphere/pgs are the means over the "
+                "thermo lines of f_ID[2], [3] and [7]: candidate pairs in the table, touching "
+                "pairs, and pairs whose distance was tested (the others were apart and cannot "
+                "have closed their gap). The bulk difference is the largest relative "
                 "difference of bed height, solid fraction and mean kinetic energy from the stock "
                 "serial run. On the settled bed N steps move little: the columns show that "
                 "every run keeps the same bed (the settling itself is test "

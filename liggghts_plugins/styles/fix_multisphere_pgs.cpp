@@ -56,7 +56,7 @@ FixMultispherePgs::FixMultispherePgs(LAMMPS_NS::LAMMPS* instance, int narg, char
   std::strcpy(accepts_restart_data_from_style, "multisphere");
   check_commands_needing_pair();  // those defined before this fix (init catches the rest)
   vector_flag = 1;
-  size_vector = 6;
+  size_vector = 7;
   global_freq = 1;
   extvector = 0;
   history_.resize(atom->nmax);
@@ -520,7 +520,8 @@ void FixMultispherePgs::calc_force(bool) {
 
 // f_ID[1] clumps removed (lost policy delete), [2] candidate pairs, [3] touching pairs,
 // [4] PGS rebuilds, [5] largest overlap / smaller radius (all ranks), [6] time step / Rayleigh
-// time of the smallest sphere (0 without spheres).
+// time of the smallest sphere (0 without spheres), [7] pairs whose distance was tested at the
+// last step (the others cannot have closed their gap).
 double FixMultispherePgs::compute_vector(int i) {
   double mine = 0.0, all = 0.0;
   switch (i) {
@@ -539,6 +540,9 @@ double FixMultispherePgs::compute_vector(int i) {
       return all;
     case 5:
       return rayleigh_time_ > 0 ? update->dt / rayleigh_time_ : 0.0;
+    case 6:
+      mine = static_cast<double>(last_stats_.tested);
+      break;
     default:
       return 0.0;
   }
