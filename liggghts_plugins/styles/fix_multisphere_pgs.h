@@ -111,7 +111,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   int place_nall_ = -1;           // atoms (owned + ghost) when the placement was indexed
   std::vector<std::string> corrected_templates_;
 
-  // Totals for thermo output (f_ID[1..6]).
+  // Totals for thermo output (f_ID[1..7]).
   double bodies_removed_ = 0;
   long rebuilds_ = 0;
   clump::ContactStats last_stats_;

@@ -173,23 +173,24 @@ TEST_P(RigidBody, StepsAndPlacementEqualStockToTheBit) {
         stock.f[b][k] = mine.f[b][k] = 0.05 * u(rng);
         stock.t[b][k] = mine.t[b][k] = 1e-4 * u(rng);
       }
+    // set_xv (positions) or set_v, stock's and ours, compared to the bit
+    const auto place_both = [&](bool positions) {
+      for (int i = 0; i < atoms; ++i)
+        stock_place(stock, body_of[i], &displace[3 * i], &shift[3 * i], positions, &xs[3 * i],
+                    &vs[3 * i], &ws[3 * i]);
+      clump::place_spheres(ours, members, positions, x.data(), v.data(), w.data(), threads);
+      EXPECT_EQ(std::memcmp(x.data(), xs.data(), x.size() * sizeof(double)), 0) << "x";
+      EXPECT_EQ(std::memcmp(v.data(), vs.data(), v.size() * sizeof(double)), 0) << "v";
+      EXPECT_EQ(std::memcmp(w.data(), ws.data(), w.size() * sizeof(double)), 0) << "omega";
+    };
     stock_first_half(stock, c);
     clump::first_half_step(ours, c, threads);
-    for (int i = 0; i < atoms; ++i)
-      stock_place(stock, body_of[i], &displace[3 * i], &shift[3 * i], true, &xs[3 * i], &vs[3 * i],
-                  &ws[3 * i]);
-    clump::place_spheres(ours, members, true, x.data(), v.data(), w.data(), threads);
-    ASSERT_EQ(std::memcmp(x.data(), xs.data(), x.size() * sizeof(double)), 0) << "x, step " << step;
-    ASSERT_EQ(std::memcmp(v.data(), vs.data(), v.size() * sizeof(double)), 0) << "v, step " << step;
-    ASSERT_EQ(std::memcmp(w.data(), ws.data(), w.size() * sizeof(double)), 0)
-        << "omega, step " << step;
+    place_both(true);
+    ASSERT_FALSE(HasFailure()) << "placement after the first half, step " << step;
     stock_second_half(stock, c);
     clump::second_half_step(ours, c, threads);
-    for (int i = 0; i < atoms; ++i)
-      stock_place(stock, body_of[i], &displace[3 * i], &shift[3 * i], false, &xs[3 * i], &vs[3 * i],
-                  &ws[3 * i]);
-    clump::place_spheres(ours, members, false, x.data(), v.data(), w.data(), threads);
-    ASSERT_EQ(std::memcmp(v.data(), vs.data(), v.size() * sizeof(double)), 0) << "v, step " << step;
+    place_both(false);
+    ASSERT_FALSE(HasFailure()) << "placement after the second half, step " << step;
     ASSERT_TRUE(same_bits(stock.x, mine.x)) << "x_cm, step " << step;
     ASSERT_TRUE(same_bits(stock.v, mine.v)) << "v_cm, step " << step;
     ASSERT_TRUE(same_bits(stock.m, mine.m)) << "angular momentum, step " << step;
