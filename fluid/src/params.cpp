@@ -47,6 +47,7 @@ void Params::check() const {
   require(tolerance > 0 && tolerance < 1, "tolerance", "must be in (0, 1)", tolerance);
   require(stage_tolerance > 0 && stage_tolerance < 1, "stage_tolerance", "must be in (0, 1)",
           stage_tolerance);
+  require(projections == 1 || projections == 3, "projections", "must be 1 or 3", projections);
   require(max_iterations >= 1, "max_iterations", "must be >= 1", max_iterations);
   require(c_s >= 0 && c_s <= 1, "cs", "the Smagorinsky constant must be in [0, 1]", c_s);
   require(a_plus > 0, "van_driest", "A+ must be > 0", a_plus);

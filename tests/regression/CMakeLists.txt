@@ -271,7 +271,8 @@ movbed_add_test(NAME fluid.dam_break NP 1 LABELS quick TIMEOUT 1200
 movbed_add_test(NAME fluid.water_balance NP 1 2 LABELS quick
   DRIVER ${_fluid} balance --np @NP@ --cells 32 --time 2 --limit 1e-10 --vof thinc donor)
 movbed_add_test(NAME fluid.reference_dam_break NP 1 2 LABELS quick
-  DRIVER ${_fluid} reference --np @NP@ --cells 48 --time 0.26 --limit 1e-6 --vof thinc donor)
+  DRIVER ${_fluid} reference --np @NP@ --cells 48 --time 0.26 --limit 1e-6 --vof thinc donor
+         --projections 1 3)
 movbed_add_test(NAME fluid.decompose NP 2 LABELS quick
   DRIVER ${_fluid} decompose --time 0.05 --limit 1e-10 --grids "1 1 1" "2 1 1" "1 2 1" "1 1 2")
 movbed_add_test(NAME fluid.restart NP 1 2 LABELS quick

@@ -21,8 +21,9 @@
   decompose   tests/regression/inputs/in.fluid_box3d on processor grids --grids "1 1 1" ...:
               every field equal to the first grid's within --limit (pressure tolerance 1e-12 in all
               stages), velocities relative to the largest speed, p to the largest |p|.
-  reference   cases/dam_break at --cells N (THINC and donor-cell, CFL 0.5) against the stored
-              front history tests/regression/reference/dam_break_n<N>_<vof>.csv: every Z within
+  reference   cases/dam_break at --cells N (THINC and donor-cell, CFL 0.5, each of --projections)
+              against the stored front history
+              tests/regression/reference/dam_break_n<N>_<vof>_p<projections>.csv: every Z within
               --limit; --regenerate rewrites the files (the command is stored in them).
   restart     the same box run for 2T straight and as T + restart + T (the second half at
               --np-read ranks): fields identical bit for bit at the same rank count, within
@@ -181,33 +182,40 @@ def dam_break(args):
 def reference(args):
     bad = False
     n = args.cells[0]
-    for vof in args.vof:
-        work = os.path.join(args.work, "reference_%s_n%d" % (vof, n))
-        for old in glob.glob(os.path.join(work, "dam_*.h5")):
-            os.remove(old)
-        run(args, os.path.join(ROOT, "cases", "dam_break", "in.dam_break"), args.np,
-            {"N": n, "vof": vof, "T": args.time, "out": "dam", "cfl": 0.5, "tol": 1e-10}, work)
-        T, Z = dam_break_front.front_history(os.path.join(work, "dam"), 0.1461, 9.81)
-        path = os.path.join(HERE, "reference", "dam_break_n%d_%s.csv" % (n, vof))
-        if args.regenerate:
-            with open(path, "w") as f:
-                f.write("# front Z(T) of cases/dam_break, N = %d, vof %s, cfl 0.5, tolerance "
-                        "1e-10, %g s, 1 rank; regenerate with:\n# tests/regression/"
-                        "fluid_cases.py reference --movbed build/bin/movbed --cells %d "
-                        "--time %g --regenerate\nT,Z\n" % (n, vof, args.time, n, args.time))
-                for t, z in zip(T, Z):
-                    f.write("%.9f,%.12f\n" % (t, z))
-            print("wrote %s" % path)
-            continue
-        rows = [l for l in open(path) if not l.startswith("#")]
-        ref = np.genfromtxt(rows, delimiter=",", names=True)
-        if len(ref["T"]) != len(T) or np.abs(ref["T"] - T).max() > 1e-9:
-            bad |= fail_if(True, "%s: output times differ from %s" % (vof, path))
-            continue
-        diff = np.abs(ref["Z"] - Z).max()
-        bad |= fail_if(diff > args.limit, "%s: front history equals the stored reference within "
-                       "%.0e (largest difference %.2e, %d ranks)" % (vof, args.limit, diff, args.np))
+    for projections in args.projections:
+        for vof in args.vof:
+            bad |= reference_run(args, n, vof, projections)
     return bad
+
+
+def reference_run(args, n, vof, projections):
+    work = os.path.join(args.work, "reference_%s_n%d_p%d" % (vof, n, projections))
+    for old in glob.glob(os.path.join(work, "dam_*.h5")):
+        os.remove(old)
+    run(args, os.path.join(ROOT, "cases", "dam_break", "in.dam_break"), args.np,
+        {"N": n, "vof": vof, "T": args.time, "out": "dam", "cfl": 0.5, "tol": 1e-10,
+         "projections": projections}, work)
+    T, Z = dam_break_front.front_history(os.path.join(work, "dam"), 0.1461, 9.81)
+    path = os.path.join(HERE, "reference", "dam_break_n%d_%s_p%d.csv" % (n, vof, projections))
+    if args.regenerate:
+        with open(path, "w") as f:
+            f.write("# front Z(T) of cases/dam_break, N = %d, vof %s, projections %d, cfl 0.5, "
+                    "tolerance 1e-10, %g s, 1 rank; regenerate with:\n# tests/regression/"
+                    "fluid_cases.py reference --movbed build/bin/movbed --cells %d "
+                    "--time %g --projections %d --regenerate\nT,Z\n"
+                    % (n, vof, projections, args.time, n, args.time, projections))
+            for t, z in zip(T, Z):
+                f.write("%.9f,%.12f\n" % (t, z))
+        print("wrote %s" % path)
+        return False
+    rows = [l for l in open(path) if not l.startswith("#")]
+    ref = np.genfromtxt(rows, delimiter=",", names=True)
+    if len(ref["T"]) != len(T) or np.abs(ref["T"] - T).max() > 1e-9:
+        return fail_if(True, "%s: output times differ from %s" % (vof, path))
+    diff = np.abs(ref["Z"] - Z).max()
+    return fail_if(diff > args.limit, "%s, projections %d: front history equals the stored "
+                   "reference within %.0e (largest difference %.2e, %d ranks)"
+                   % (vof, projections, args.limit, diff, args.np))
 
 
 def decompose(args):
@@ -335,6 +343,8 @@ def main():
     ap.add_argument("--volume", type=float, default=1e-10)
     ap.add_argument("--cfl", type=float, default=0.5)
     ap.add_argument("--vof", nargs="+", default=["thinc", "donor"])
+    ap.add_argument("--projections", type=int, nargs="+", default=[1],
+                    help="reference: pressure solves per step of each run (1, 3)")
     ap.add_argument("--grids", nargs="+", default=["1 1 1", "2 1 1", "1 2 1"])
     args = ap.parse_args()
     args.work = os.path.abspath(args.work)

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -61,8 +62,25 @@ TEST(FluidStops, CourantExplosionNamesCell) {
   EXPECT_NE(m.find("fluid: Courant number"), std::string::npos) << m;
   EXPECT_NE(m.find("after step 1"), std::string::npos) << m;
   EXPECT_NE(m.find("lower cfl or dt_max"), std::string::npos) << m;
-  // the forced face is the lower x-face of cell (2, 4, 4), where the flow is fastest
-  EXPECT_NE(m.find("in cell (2, 4, 4)"), std::string::npos) << m;
+  // the named cell is the fastest one of the state the step left (recomputed here: with
+  // `projections 1` it is a cell downstream of the forced face, with 3 the forced cell itself)
+  const BlockGeometry& g = s.geometry();
+  const std::array<Field, 3>& u = s.state().u;
+  double fastest = -1;
+  Index3 where{};
+  for_each(u[0], {0, 0, 0}, g.n, [&](int i, int j, int k, std::ptrdiff_t c) {
+    double r = 0;
+    for (int a = 0; a < 3; ++a)
+      r += 0.5 * (std::fabs(u[a][c]) + std::fabs(u[a][c + u[a].stride(a)])) / g.grid.spacing[a];
+    if (r > fastest) fastest = r, where = {g.block.lo[0] + i, j, k};
+  });
+  if (fastest == s.comm().max(fastest)) {
+    const std::string cell = "in cell (" + std::to_string(where[0]) + ", " +
+                             std::to_string(where[1]) + ", " + std::to_string(where[2]) + ")";
+    EXPECT_NE(m.find(cell), std::string::npos) << m << " (expected " << cell << ")";
+    EXPECT_EQ(where[1], 4);  // in the forced cell's row
+    EXPECT_EQ(where[2], 4);
+  }
 }
 
 TEST(FluidStops, OverflowingDivergenceNamesCell) {

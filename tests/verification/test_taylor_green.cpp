@@ -17,7 +17,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double taylor_green_error(int n, MomentumScheme scheme, double nu, double t_end) {
+double taylor_green_error(int n, MomentumScheme scheme, int projections, double nu, double t_end) {
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   const Grid grid = Grid::on_box({0, 0, 0}, {2 * kPi, 2 * kPi, 2 * kPi / n}, {n, n, 1});
@@ -26,6 +26,7 @@ double taylor_green_error(int n, MomentumScheme scheme, double nu, double t_end)
   p.gravity = {0, 0, 0};
   p.vof = VofScheme::none;
   p.momentum = scheme;
+  p.projections = projections;
   p.cfl = 0.5;
   p.tolerance = 1e-12;
   for (BoundaryFace& b : p.boundary) b.kind = BoundaryKind::periodic;
@@ -51,20 +52,25 @@ double taylor_green_error(int n, MomentumScheme scheme, double nu, double t_end)
   return solver.comm().max(err);
 }
 
-void expect_second_order(MomentumScheme scheme, const char* name) {
-  const double e16 = taylor_green_error(16, scheme, 0.01, 1.0);
-  const double e32 = taylor_green_error(32, scheme, 0.01, 1.0);
-  const double e64 = taylor_green_error(64, scheme, 0.01, 1.0);
+void expect_second_order(MomentumScheme scheme, int projections, const char* name) {
+  const double e16 = taylor_green_error(16, scheme, projections, 0.01, 1.0);
+  const double e32 = taylor_green_error(32, scheme, projections, 0.01, 1.0);
+  const double e64 = taylor_green_error(64, scheme, projections, 0.01, 1.0);
   const double order = std::log2(e16 / e64) / 2.0;
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank == 0)
     std::printf(
-        "taylor_green %s: max |u - u_exact| = %.3e %.3e %.3e, observed order %.2f "
-        "(%.2f, %.2f)\n",
-        name, e16, e32, e64, order, std::log2(e16 / e32), std::log2(e32 / e64));
+        "taylor_green %s, projections %d: max |u - u_exact| = %.3e %.3e %.3e, observed order "
+        "%.2f (%.2f, %.2f)\n",
+        name, projections, e16, e32, e64, order, std::log2(e16 / e32), std::log2(e32 / e64));
   EXPECT_GE(order, 1.8);
   EXPECT_GE(std::log2(e32 / e64), 1.8);
+}
+
+// projections 3 (every SSP-RK3 stage) and 1 (the last stage only)
+void expect_second_order(MomentumScheme scheme, const char* name) {
+  for (int projections : {3, 1}) expect_second_order(scheme, projections, name);
 }
 
 TEST(TaylorGreen, QuickIsSecondOrder) {

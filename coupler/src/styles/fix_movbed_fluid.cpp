@@ -489,7 +489,7 @@ void FixMovbedFluid::write_output() {
 // Cost summary of the run: per cell-step, the share of each stage, halo traffic.
 void FixMovbedFluid::post_run() {
   if (!solver_) return;
-  const fluid::StageTimes& t = solver_->times();
+  const fluid::StageTimes t = solver_->times();
   const double total = std::max(t.total(), 1e-300);
   std::int64_t messages = 0, bytes = 0;
   for (const auto& [name, c] : solver_->comm().counters()) messages += c.messages, bytes += c.bytes;
@@ -498,17 +498,26 @@ void FixMovbedFluid::post_run() {
   if (comm->me != 0) return;
   const double cells = static_cast<double>(solver_->geometry().grid.cell_count());
   const auto steps = static_cast<double>(std::max<std::int64_t>(steps_timed_, 1));
-  char line[768];
+  const fluid::SolveCounts& n = solver_->solve_counts();
+  const auto mean_of = [](std::int64_t iterations, std::int64_t solves) {
+    return solves > 0 ? static_cast<double>(iterations) / static_cast<double>(solves) : 0.0;
+  };
+  char line[1024];
   std::snprintf(line, sizeof line,
                 "fix movbed/fluid: %lld fluid steps, %.4g s in the fluid, %.4g us per cell-step; "
                 "shares: vof %.1f%%, sgs %.1f%%, mixture %.1f%%, pressure setup %.1f%%, momentum "
-                "%.1f%%, forcing %.1f%%, pressure solve %.1f%%, projection %.1f%%, checks %.1f%%; "
-                "halo %lld messages, %.4g MB\n",
+                "%.1f%%, forcing %.1f%%, pressure solve %.1f%%, projection %.1f%%, checks %.1f%%, "
+                "halo exchange %.1f%%, reductions %.1f%%; halo %lld messages, %.4g MB; %.3g "
+                "pressure solves per step, %.3g PCG iterations per solve (%.3g in the last "
+                "stage's)\n",
                 static_cast<long long>(steps_timed_), wall_in_fluid_,
                 1e6 * wall_in_fluid_ / (steps * cells), 100 * t.vof / total, 100 * t.sgs / total,
                 100 * t.mixture / total, 100 * t.pressure_setup / total, 100 * t.momentum / total,
                 100 * t.forcing / total, 100 * t.pressure_solve / total, 100 * t.projection / total,
-                100 * t.check / total, static_cast<long long>(messages), bytes / 1e6);
+                100 * t.check / total, 100 * t.halo / total, 100 * t.reductions / total,
+                static_cast<long long>(messages), bytes / 1e6,
+                static_cast<double>(n.solves) / steps, mean_of(n.iterations, n.solves),
+                mean_of(n.last_stage_iterations, n.last_stage_solves));
   if (screen) std::fputs(line, screen);
   if (logfile) std::fputs(line, logfile);
   if (coupled() && intervals_ > 0) {

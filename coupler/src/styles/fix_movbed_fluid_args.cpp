@@ -163,6 +163,8 @@ bool parse_numerics_and_output(const std::string& key, Reader& r, FluidFixSettin
     p.tolerance = r.number(key);
   else if (key == "stage_tolerance")
     p.stage_tolerance = r.number(key);
+  else if (key == "projections")
+    p.projections = r.integer(key, 1, 3);
   else if (key == "max_iterations")
     p.max_iterations = r.integer(key, 1, 100000);
   else if (key == "preconditioner")
@@ -202,7 +204,8 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
           "' (allowed: every, cells, dx, zrange, water, initial_flow, rho_water, mu_water, "
           "rho_air, mu_air, gravity, pressure_gradient, boundary, vof, thinc_beta, les, cs, "
           "van_driest, momentum, cfl, dt_max, dt_min, tolerance, stage_tolerance, "
-          "max_iterations, preconditioner, output, restart, read_restart, progress, couple)");
+          "projections, max_iterations, preconditioner, output, restart, read_restart, progress, "
+          "couple)");
   }
   for (const auto& [key, n] : {std::pair<const char*, int>{"output", s.output_every},
                                std::pair<const char*, int>{"restart", s.restart_every}})
@@ -214,6 +217,17 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
     throw std::invalid_argument(
         "keyword 'initial_flow' sets the flow of a new run; a run continued by 'read_restart' "
         "takes the restart file's");
+  // NOTE: coupled runs keep one projection per RK stage. With `projections 1` the first two
+  // stages use the pressure of the step's start, which holds the direct forcing's pressure of
+  // the last step: a sphere dropped onto a bed (coupler.hard.drop) blew up, and water over a
+  // resting bed (coupler.resting_bed_zrange) did not stay still (docs/theory/fluid.md).
+  if (!s.couple.empty()) {
+    if (seen.count("projections") && s.params.projections == 1)
+      throw std::invalid_argument(
+          "keyword 'projections': 1 is for the fluid alone; with 'couple' it must be 3 (the "
+          "default there)");
+    s.params.projections = 3;
+  }
   if (seen.count("cells") && seen.count("dx"))
     throw std::invalid_argument("give the grid by 'cells nx ny nz' or by 'dx h', not both");
   if (s.dx <= 0 && (s.cells[0] < 1 || s.cells[1] < 1 || s.cells[2] < 1))

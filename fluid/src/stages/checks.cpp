@@ -42,12 +42,14 @@ void Solver::stop_if(bool bad, const std::ostringstream& message) {
 }
 
 void Solver::check_velocity(int stage) {
+  StageClock::Scope timer(&clock_, times_.check);
   std::ostringstream message;
   const std::string when = "in RK stage " + std::to_string(stage + 1) + " (before projection) of";
   stop_if(find_non_finite(3, when.c_str(), message), message);
 }
 
 void Solver::check_pressure(const SolveStats& stats) {
+  StageClock::Scope timer(&clock_, times_.check);
   if (stats.residual <= params_.tolerance) return;  // the same numbers on every rank
   std::ostringstream message;
   message << "fluid: the pressure solve of step " << state_.step + 1 << " stopped at relative "
@@ -60,6 +62,7 @@ void Solver::check_pressure(const SolveStats& stats) {
 }
 
 void Solver::check_divergence(const Field& div) {
+  StageClock::Scope timer(&clock_, times_.check);
   std::ostringstream message;
   bool bad = false;
   for_each(div, {0, 0, 0}, geometry_.n, [&](int i, int j, int k, std::ptrdiff_t c) {

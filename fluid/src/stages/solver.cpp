@@ -2,9 +2,9 @@
 #include "movbed/fluid/solver.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "../bc/boundary.h"
@@ -15,6 +15,7 @@ namespace movbed::fluid {
 struct Solver::Work {
   Field rho, mu_eff, div, phi, f_c, flux;
   std::array<Field, 3> beta, mu_edge, u0, rhs;
+  std::array<Field, 3> p_accel;  // -beta grad p of the step's start (projections 1)
   explicit Work(const Index3& n)
       : rho(n, kHalo),
         mu_eff(n, kHalo),
@@ -24,28 +25,19 @@ struct Solver::Work {
         flux(n, kHalo) {
     for (int a = 0; a < 3; ++a)
       beta[a] = Field(n, kHalo, 0.0), mu_edge[a] = Field(n, kHalo, 0.0), u0[a] = Field(n, kHalo),
-      rhs[a] = Field(n, kHalo);
+      rhs[a] = Field(n, kHalo), p_accel[a] = Field(n, kHalo, 0.0);
   }
 };
 
 namespace {
-// Adds the wall time of its scope to `slot`.
-class ScopedTimer {
- public:
-  explicit ScopedTimer(double& slot) : slot_(slot), start_(std::chrono::steady_clock::now()) {}
-  ~ScopedTimer() {
-    slot_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-  ScopedTimer(const ScopedTimer&) = delete;
-  ScopedTimer& operator=(const ScopedTimer&) = delete;
-
- private:
-  double& slot_;
-  std::chrono::steady_clock::time_point start_;
-};
-
 // The default dt_min as a fraction of the first stable step of the run.
 constexpr double kDtMinFraction = 1e-6;
+
+// The explicit-diffusion step limit with `projections 1`, as a fraction of Euler's: the
+// unprojected stages are less stable. NOTE: measured on the Re 100 cavity at 64^2 (viscous
+// step limit 6.1 ms): 5.56 ms steps (0.91 of Euler's limit) blew up after 287 steps, 5.0 ms
+// (0.82) ran to steady state; 0.8 keeps a margin.
+constexpr double kViscousLimitOneProjection = 0.8;
 
 std::array<bool, 3> periodic_axes(const Params& p) {
   return {p.periodic(0), p.periodic(1), p.periodic(2)};
@@ -57,6 +49,7 @@ Solver::Solver(MPI_Comm comm, const Grid& grid, const Decomposition& decompositi
     : params_(params) {
   params_.check();
   halo_ = std::make_unique<HaloExchange>(comm, decomposition, periodic_axes(params_));
+  halo_->time_on(&clock_);
   geometry_ = BlockGeometry(grid, decomposition.block(halo_->coords()), params_);
   state_ = State(geometry_.n);
   work_ = std::make_unique<Work>(geometry_.n);
@@ -77,12 +70,12 @@ void Solver::fill_velocity(std::array<Field, 3>& u, bool projected) {
 void Solver::update_mixture() {
   Work& w = *work_;
   {
-    ScopedTimer timer(times_.mixture);
+    StageClock::Scope timer(&clock_, times_.mixture);
     kernels::mixture(params_, state_.f, state_.nu_t, w.rho, w.mu_eff);
     kernels::edge_viscosity(geometry_, w.mu_eff, w.mu_edge);
     kernels::face_beta(geometry_, w.rho, w.beta);
   }
-  ScopedTimer timer(times_.pressure_setup);
+  StageClock::Scope timer(&clock_, times_.pressure_setup);
   pressure_->set_coefficients(w.beta);
   matrix_ready_ = true;
 }
@@ -139,7 +132,7 @@ void Solver::solid_force(SolidFaces& s) {
 SolveStats Solver::project(std::array<Field, 3>& u, double weight_dt, double tolerance) {
   Work& w = *work_;
   {
-    ScopedTimer timer(times_.projection);
+    StageClock::Scope timer(&clock_, times_.projection);
     kernels::divergence(geometry_, u, w.div);
     check_divergence(w.div);
     if (pressure_->singular()) {  // pure Neumann: remove the (round-off) mean of the source
@@ -154,12 +147,21 @@ SolveStats Solver::project(std::array<Field, 3>& u, double weight_dt, double tol
   }
   SolveStats stats;
   {
-    ScopedTimer timer(times_.pressure_solve);
+    StageClock::Scope timer(&clock_, times_.pressure_solve);
     stats = pressure_->solve(w.div, w.phi, tolerance);
   }
-  ScopedTimer timer(times_.projection);
+  StageClock::Scope timer(&clock_, times_.projection);
   halo_->exchange("pressure", w.phi);
   bc::apply_pressure(geometry_, params_, w.phi);
+  subtract_gradient(w.phi, u);
+  if (weight_dt > 0)
+    for (std::size_t c = 0; c < w.phi.size(); ++c) state_.p.data()[c] = w.phi.data()[c] / weight_dt;
+  return stats;
+}
+
+// u -= beta grad phi on the faces a projection corrects: the interior ones and those of an
+// atmosphere face (phi = 0 there). phi's ghosts must be filled.
+void Solver::subtract_gradient(const Field& phi, std::array<Field, 3>& u) {
   std::array<Index3, 3> lo, hi;
   for (int a = 0; a < 3; ++a) {
     lo[a] = geometry_.face_lo(a);
@@ -169,10 +171,17 @@ SolveStats Solver::project(std::array<Field, 3>& u, double weight_dt, double tol
     if (geometry_.physical[a][0] && open_lo) lo[a][a] = 0;
     if (geometry_.physical[a][1] && open_hi) hi[a][a] = geometry_.n[a] + 1;
   }
-  kernels::subtract_gradient(geometry_, w.phi, w.beta, lo, hi, u);
-  if (weight_dt > 0)
-    for (std::size_t c = 0; c < w.phi.size(); ++c) state_.p.data()[c] = w.phi.data()[c] / weight_dt;
-  return stats;
+  kernels::subtract_gradient(geometry_, phi, work_->beta, lo, hi, u);
+}
+
+// The pressure acceleration -beta grad p of the step's start, with the beta p was solved with
+// (projections 1): called before the step's mixture changes beta.
+void Solver::save_pressure_acceleration() {
+  Work& w = *work_;
+  StageClock::Scope timer(&clock_, times_.projection);
+  for (int a = 0; a < 3; ++a)
+    if (geometry_.active[a]) w.p_accel[a].fill(0.0);
+  subtract_gradient(state_.p, w.p_accel);
 }
 
 void Solver::momentum_rhs(std::array<Field, 3>& u, std::array<Field, 3>& rhs) {
@@ -216,7 +225,12 @@ int Solver::advect_vof(double dt, double& clipped) {
   return substeps;
 }
 
+double Solver::viscous_limit() const {
+  return params_.projections == 1 ? kViscousLimitOneProjection : 1.0;
+}
+
 double Solver::stable_dt() {
+  StageClock::Scope timer(&clock_, times_.check);
   dt_previous_ = next_stable_dt();  // the growth limit applies to stable steps, not shortened ones
   return dt_previous_;
 }
@@ -243,7 +257,7 @@ double Solver::next_stable_dt() {
   if (adv > 0) dt = std::min(dt, params_.cfl / adv);
   // the explicit-diffusion limit of Euler; SSP-RK3 reaches 2.51 on the negative real axis, but
   // 1.2 times this limit let a steady cavity drift (advection adds imaginary parts)
-  if (visc > 0) dt = std::min(dt, 1.0 / visc);
+  if (visc > 0) dt = std::min(dt, viscous_limit() / visc);
   double h_min = INFINITY, g = 0;
   for (int a = 0; a < 3; ++a)
     if (geometry_.active[a]) h_min = std::min(h_min, geometry_.grid.spacing[a]);
@@ -256,6 +270,7 @@ double Solver::next_stable_dt() {
 // A stable step that is not finite or below dt_min stops the run, naming the limit that
 // collapsed.
 void Solver::check_time_step(double dt) {
+  StageClock::Scope timer(&clock_, times_.check);
   if (dt_min_ == 0 && std::isfinite(dt) && dt > 0)
     dt_min_ = params_.dt_min > 0 ? params_.dt_min : kDtMinFraction * dt;
   if (std::isfinite(dt) && dt >= dt_min_ && dt > 0) return;
@@ -273,7 +288,7 @@ void Solver::check_time_step(double dt) {
           << (params_.dt_min > 0 ? "" : ", 1e-6 of the first step") << "): ";
   constexpr double kNone = std::numeric_limits<double>::infinity();
   const double by_adv = adv > 0 ? params_.cfl / adv : kNone;
-  const double by_visc = visc > 0 ? 1.0 / visc : kNone;
+  const double by_visc = visc > 0 ? viscous_limit() / visc : kNone;
   bool mine = halo_->rank() == 0;
   if (by_adv <= by_visc && adv > 0) {
     const Real3 x = geometry_.centre(where[0], where[1], where[2]);
@@ -295,15 +310,19 @@ void Solver::check_time_step(double dt) {
 StepReport Solver::step(double dt) {
   StepReport report;
   report.dt = dt;
-  report.courant = dt * halo_->max(kernels::advective_rate(geometry_, state_.u));
+  {
+    StageClock::Scope timer(&clock_, times_.check);
+    report.courant = dt * halo_->max(kernels::advective_rate(geometry_, state_.u));
+  }
+  if (params_.projections == 1) save_pressure_acceleration();
   // 1. vof
   if (params_.vof != VofScheme::none) {
-    ScopedTimer timer(times_.vof);
+    StageClock::Scope timer(&clock_, times_.vof);
     report.vof_substeps = advect_vof(dt, report.clipped);
   }
   // 2. sgs
   if (params_.les == LesModel::smagorinsky) {
-    ScopedTimer timer(times_.sgs);
+    StageClock::Scope timer(&clock_, times_.sgs);
     kernels::smagorinsky(geometry_, params_, state_.u, state_.nu_t);
     halo_->exchange("scalar", state_.nu_t);
     bc::apply_scalar(geometry_, params_, state_.nu_t);
@@ -312,7 +331,7 @@ StepReport Solver::step(double dt) {
   if (!matrix_ready_ || params_.vof != VofScheme::none) {
     update_mixture();
   } else {
-    ScopedTimer timer(times_.mixture);
+    StageClock::Scope timer(&clock_, times_.mixture);
     kernels::mixture(params_, state_.f, state_.nu_t, work_->rho, work_->mu_eff);
     kernels::edge_viscosity(geometry_, work_->mu_eff, work_->mu_edge);
   }
@@ -321,35 +340,51 @@ StepReport Solver::step(double dt) {
   std::array<Field, 3>& u = state_.u;
   const double dV = geometry_.cell_volume();
   if (solids_) {
-    ScopedTimer timer(times_.forcing);
+    StageClock::Scope timer(&clock_, times_.forcing);
     kernels::add_solid_momentum(u, w.beta, dV, -1.0, *solids_);
     kernels::subtract_solid_body_force(params_.gravity, state_.accel, w.beta, dV, dt, *solids_);
   }
   for (int a = 0; a < 3; ++a) w.u0[a] = u[a];
   static constexpr double kOld[3] = {0.0, 0.75, 1.0 / 3.0}, kNew[3] = {1.0, 0.25, 2.0 / 3.0};
   for (int s = 0; s < 3; ++s) {
-    const auto start = std::chrono::steady_clock::now();
+    std::optional<StageClock::Scope> momentum_timer(std::in_place, &clock_, times_.momentum);
     momentum_rhs(u, w.rhs);
+    // NOTE: with `projections 1` the first two stages are not projected: the pressure
+    // acceleration of the step's start stands in for theirs, and the last projection removes
+    // any gradient part they leave (docs/theory/fluid.md, "Time"). It is -beta^n grad p^n, not
+    // -beta^{n+1} grad p^n: after the VOF stage an interface cell that turned to air would get
+    // the water's pressure gradient times the air's 1/rho (the dam break blew up at cfl 1).
+    // It enters before the boundary fill, so that an open face extrapolates the balanced
+    // interior (filled after, a still tank's top face kept dt g and the water moved).
+    const bool projected = s == 2 || params_.projections == 3;
     for (int a = 0; a < 3; ++a) {
       if (!geometry_.active[a]) continue;
-      for_each(u[a], geometry_.face_lo(a), geometry_.face_hi(a),
-               [&](int, int, int, std::ptrdiff_t c) {
-                 u[a][c] = kOld[s] * w.u0[a][c] + kNew[s] * (u[a][c] + dt * w.rhs[a][c]);
-               });
+      if (projected) {
+        for_each(u[a], geometry_.face_lo(a), geometry_.face_hi(a),
+                 [&](int, int, int, std::ptrdiff_t c) {
+                   u[a][c] = kOld[s] * w.u0[a][c] + kNew[s] * (u[a][c] + dt * w.rhs[a][c]);
+                 });
+      } else {
+        for_each(
+            u[a], geometry_.face_lo(a), geometry_.face_hi(a), [&](int, int, int, std::ptrdiff_t c) {
+              u[a][c] =
+                  kOld[s] * w.u0[a][c] + kNew[s] * (u[a][c] + dt * (w.rhs[a][c] + w.p_accel[a][c]));
+            });
+      }
     }
     fill_velocity(u);
     check_velocity(s);
-    times_.momentum +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    momentum_timer.reset();
     // 4b. forcing, once per step on the last stage's prediction (Kajishima et al. 2001): forcing
     // every stage as well made the effective particle too large, more so the more fluid steps
     // per unit time (docs/theory/coupling.md, "Where the forcing acts"). Its increment enters
     // u^{n+1} with weight 1, so all of the exchanged momentum is booked here.
     if (solids_ && s == 2) {
-      ScopedTimer timer(times_.forcing);
+      StageClock::Scope timer(&clock_, times_.forcing);
       kernels::apply_direct_forcing(geometry_, state_.p, w.beta, kNew[s] * dt, 1.0, *solids_, u);
       fill_velocity(u);
     }
+    if (!projected) continue;
     // NOTE: the first two stages only feed the next right-hand side, the last one sets div u;
     // a looser stage_tolerance (1e-4) leaves the Taylor-Green errors of fluid.taylor_green
     // unchanged to three digits and saves pressure iterations.
@@ -358,19 +393,23 @@ StepReport Solver::step(double dt) {
     const SolveStats stats = project(u, kNew[s] * dt, tol);
     fill_velocity(u, true);
     report.iterations += stats.iterations;
+    ++solve_counts_.solves;
+    solve_counts_.iterations += stats.iterations;
+    if (s == 2)
+      ++solve_counts_.last_stage_solves, solve_counts_.last_stage_iterations += stats.iterations;
     if (s == 2) {  // the solve that sets div u
       report.residual = stats.residual;
       check_pressure(stats);
     }
   }
   if (solids_) {
-    ScopedTimer timer(times_.forcing);
+    StageClock::Scope timer(&clock_, times_.forcing);
     kernels::add_solid_momentum(u, w.beta, dV, 1.0, *solids_);
   }
   state_.time += dt;
   ++state_.step;
   // 6. check
-  ScopedTimer timer(times_.check);
+  StageClock::Scope timer(&clock_, times_.check);
   check_state(report);
   return report;
 }
@@ -389,6 +428,13 @@ StepReport Solver::advance_to(double t_end, const std::function<void(const StepR
     if (on_step) on_step(last);
   }
   return last;
+}
+
+StageTimes Solver::times() const {
+  StageTimes t = times_;
+  t.halo = halo_->exchange_seconds();
+  t.reductions = halo_->reduction_seconds();
+  return t;
 }
 
 Real3 Solver::momentum(const SolidFaces* solids) {

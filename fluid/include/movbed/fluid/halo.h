@@ -12,6 +12,7 @@
 
 #include "movbed/fluid/decomposition.h"
 #include "movbed/fluid/field.h"
+#include "movbed/fluid/stage_clock.h"
 
 namespace movbed::fluid {
 
@@ -31,7 +32,8 @@ class HaloExchange {
 
   // Fills every ghost layer (faces, edges and corners) shared with a neighbour rank or a
   // periodic image; ghosts on a physical boundary are left to the boundary conditions, and so
-  // are those of a periodic axis one cell wide (inactive: no stencil reads them).
+  // are those of a periodic axis one cell wide (inactive: no stencil reads them). At most two
+  // messages per axis, whatever the number of fields (the three velocities travel together).
   void exchange(const char* name, Field& f);
   void exchange(const char* name, std::array<Field, 3>& u);
 
@@ -48,15 +50,23 @@ class HaloExchange {
   const Index3& coords() const { return coords_; }
   bool has_neighbour(int axis, int side) const { return neighbour_[axis][side] != MPI_PROC_NULL; }
   const std::map<std::string, CommCounter>& counters() const { return counters_; }
+  // Exchanges and reductions are timed on `clock` (exclusive of the stage that calls them):
+  // seconds spent in each since construction.
+  void time_on(StageClock* clock) { clock_ = clock; }
+  double exchange_seconds() const { return exchange_seconds_; }
+  double reduction_seconds() const { return reduction_seconds_; }
 
  private:
-  void exchange_axis(Field& f, int axis, CommCounter& counter);
+  void exchange_axis(Field* const* fields, int count, int axis, CommCounter& counter);
   MPI_Comm cart_ = MPI_COMM_NULL;
   int rank_ = 0;
   Index3 coords_{};
   std::array<std::array<int, 2>, 3> neighbour_{};
-  std::vector<double> send_, recv_;
+  std::array<std::vector<double>, 2> send_, recv_;  // per side
   std::map<std::string, CommCounter> counters_;
+  StageClock* clock_ = nullptr;
+  double exchange_seconds_ = 0;
+  mutable double reduction_seconds_ = 0;
 };
 
 }  // namespace movbed::fluid

@@ -60,6 +60,9 @@ struct Params {
   double dt_min = 0;         // s, a smaller stable step stops the run; 0: 1e-6 of the first step
   double tolerance = 1e-10;  // relative residual of the pressure solve (last RK stage)
   double stage_tolerance = 1e-4;  // the same for the first two RK stages (max with tolerance)
+  // pressure solves per step: 3, one per SSP-RK3 stage; 1, the last stage only, the first two
+  // subtracting the gradient of the step's starting pressure instead (docs/theory/fluid.md)
+  int projections = 1;
   int max_iterations = 200;
   Preconditioner preconditioner = Preconditioner::pfmg;
 

@@ -22,6 +22,7 @@
 
 #include <mpi.h>
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <sstream>
@@ -32,6 +33,7 @@
 #include "movbed/fluid/halo.h"
 #include "movbed/fluid/immersed.h"
 #include "movbed/fluid/pressure.h"
+#include "movbed/fluid/stage_clock.h"
 #include "movbed/fluid/state.h"
 
 namespace movbed::fluid {
@@ -62,13 +64,21 @@ struct StepReport {
 };
 
 // Wall time per stage, s, accumulated since construction (for the benchmark's cost shares).
+// Each row is exclusive: the halo exchanges and global reductions a stage calls are in `halo`
+// and `reductions`, the checks it makes (NaN, Courant number, time step) in `check`.
 struct StageTimes {
   double vof = 0, sgs = 0, mixture = 0, pressure_setup = 0, momentum = 0, forcing = 0,
-         pressure_solve = 0, projection = 0, check = 0;
+         pressure_solve = 0, projection = 0, check = 0, halo = 0, reductions = 0;
   double total() const {
     return vof + sgs + mixture + pressure_setup + momentum + forcing + pressure_solve + projection +
-           check;
+           check + halo + reductions;
   }
+};
+
+// Pressure solves since construction and their PCG iterations: all of them, and those of the
+// last RK stage (the solve that sets div u).
+struct SolveCounts {
+  std::int64_t solves = 0, iterations = 0, last_stage_solves = 0, last_stage_iterations = 0;
 };
 
 class Solver {
@@ -119,7 +129,8 @@ class Solver {
   // Smallest stable step before the run stops: Params::dt_min, or 1e-6 of the first stable
   // step of this run (0 before the first step).
   double dt_min() const { return dt_min_; }
-  const StageTimes& times() const { return times_; }
+  StageTimes times() const;
+  const SolveCounts& solve_counts() const { return solve_counts_; }
   double previous_dt() const { return dt_previous_; }  // last stable step (restart)
   void set_previous_dt(double dt) { dt_previous_ = dt; }
 
@@ -128,6 +139,9 @@ class Solver {
   void fill_velocity(std::array<Field, 3>& u, bool projected = false);
   void update_mixture();
   SolveStats project(std::array<Field, 3>& u, double weight_dt, double tolerance = 0);
+  void subtract_gradient(const Field& phi, std::array<Field, 3>& u);
+  void save_pressure_acceleration();
+  double viscous_limit() const;  // the explicit-diffusion step limit, times 1 / rate
   void momentum_rhs(std::array<Field, 3>& u, std::array<Field, 3>& rhs);
   int advect_vof(double dt, double& clipped);
   void check_state(StepReport& report);
@@ -151,6 +165,8 @@ class Solver {
   WaterBudget budget_;
   bool matrix_ready_ = false;
   StageTimes times_;
+  StageClock clock_;
+  SolveCounts solve_counts_;
 };
 
 }  // namespace movbed::fluid
