@@ -15,5 +15,5 @@ add_library(movbed_fluid STATIC
   src/io/hdf5_io.cpp)
 add_library(movbed::fluid ALIAS movbed_fluid)
 target_include_directories(movbed_fluid PUBLIC include)
-target_link_libraries(movbed_fluid PUBLIC MPI::MPI_CXX PRIVATE HYPRE::HYPRE HDF5::HDF5)
+target_link_libraries(movbed_fluid PUBLIC MPI::MPI_CXX OpenMP::OpenMP_CXX PRIVATE HYPRE::HYPRE HDF5::HDF5)
 movbed_target_warnings(movbed_fluid)

@@ -85,4 +85,5 @@ movbed_add_gtest(fluid.periodic_axes SOURCES verification/test_periodic_axes.cpp
   LIBS movbed::fluid)
 movbed_add_gtest(fluid.stops SOURCES unit/test_fluid_stops.cpp LIBS movbed::fluid)
 movbed_add_gtest(fluid.halo SOURCES unit/test_halo.cpp LIBS movbed::fluid)
+movbed_add_gtest(fluid.threads SOURCES unit/test_fluid_threads.cpp LIBS movbed::fluid)
 movbed_add_gtest(fluid.boundaries SOURCES unit/test_fluid_boundaries.cpp LIBS movbed::fluid)

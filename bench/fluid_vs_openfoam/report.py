@@ -164,24 +164,27 @@ def main():
         emit()
         emit("## 3-D box, 40 fixed steps of 1e-4 s (in.box3d)")
         emit()
-        emit("| cells | ranks | us per cell-step | PCG iterations per solve | pressure solve | "
-             "pressure setup | momentum | vof | projection | checks | halo exchange | "
+        emit("| cells | ranks | threads | us per cell-step | PCG iterations per solve | pressure "
+             "solve | pressure setup | momentum | vof | projection | checks | halo exchange | "
              "reductions |")
-        emit("|---|---|---|---|---|---|---|---|---|---|---|---|")
-        boxes = [(nb, 1) for nb in a.box] + [(a.box[-1], 2)]
+        emit("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        big = a.box[-1]
+        boxes = [(nb, 1, 1) for nb in a.box] + [(big, 2, 1), (big, 1, 2)]
         cost = {}
-        for nb, ranks in boxes:
-            s = movbed_summary(os.path.join(w, "box_%d_np%d" % (nb, ranks), "stdout.txt"))
+        for nb, ranks, threads in boxes:
+            s = movbed_summary(os.path.join(w, "box_%d_np%d_t%d" % (nb, ranks, threads),
+                                            "stdout.txt"))
             sh = s["shares"]
-            cost[(nb, ranks)] = s["us_per_cell_step"]
-            emit("| %d^3 | %d | %.3f | %.1f | %s |" % (
-                nb, ranks, s["us_per_cell_step"], s["iterations"], " | ".join(
+            cost[(nb, ranks, threads)] = s["us_per_cell_step"]
+            emit("| %d^3 | %d | %d | %.3f | %.1f | %s |" % (
+                nb, ranks, threads, s["us_per_cell_step"], s["iterations"], " | ".join(
                     "%.1f %%" % sh.get(k, 0) for k in (
                         "pressure solve", "pressure setup", "momentum", "vof", "projection",
                         "checks", "halo exchange", "reductions"))))
         emit()
-        emit("2 ranks / 1 rank at %d^3: %.2f x (cost per cell-step is wall time: 1 rank over 2)."
-             % (a.box[-1], cost[(a.box[-1], 1)] / cost[(a.box[-1], 2)]))
+        emit("At %d^3 (cost per cell-step is wall time in the fluid per cell-step): 2 ranks / 1 "
+             "rank %.2f x, 2 threads / 1 thread %.2f x." % (
+                 big, cost[(big, 1, 1)] / cost[(big, 2, 1)], cost[(big, 1, 1)] / cost[(big, 1, 2)]))
     emit()
     if qualified:
         best = min(qualified, key=lambda k: np.median([r["wall"] for r in runs[k]]))

@@ -11,7 +11,8 @@
 #      movbed's default THINC run): wall time against front deviation, plotted to
 #      docs/benchmarks/speed_vs_error.png;
 #   3. movbed on a 3-D box at 32^3, 64^3, 128^3 (in.box3d, 40 fixed steps), serial, and the
-#      largest box again at 2 ranks: cost per cell-step, stage shares, PCG iterations;
+#      largest box again at 2 ranks and at 2 threads (`threads` from OMP_NUM_THREADS): cost per
+#      cell-step, stage shares, PCG iterations;
 #   4. report.py: the tables, written to docs/benchmarks/fluid.md; the last line is
 #      `speedup_vs_interfoam: X`: interFoam's wall time over that of the fastest movbed run at
 #      equal or better front error, median over the repeats (report.py).
@@ -66,16 +67,18 @@ for nr in $res; do
 done
 
 largest=${box##* }
-for nb in $box "$largest@2"; do
-  cells=${nb%@*} ranks=1
-  [[ "$nb" == *@* ]] && ranks=${nb#*@}
-  echo "== movbed 3-D box $cells^3, $ranks rank(s)"
-  dir="$work/box_${cells}_np$ranks"
+specs=()
+for nb in $box; do specs+=("$nb:1:1"); done
+specs+=("$largest:2:1" "$largest:1:2")  # the largest box at 2 ranks and at 2 threads
+for spec in "${specs[@]}"; do
+  IFS=: read -r cells ranks threads <<< "$spec"
+  echo "== movbed 3-D box $cells^3, $ranks rank(s), $threads thread(s)"
+  dir="$work/box_${cells}_np${ranks}_t$threads"
   rm -rf "$dir" && mkdir -p "$dir"
   launch=()
   ((ranks > 1)) && launch=(mpiexec -np "$ranks")
-  (cd "$dir" && "${launch[@]}" "$movbed" -in "$here/in.box3d" -var N "$cells" -echo none \
-     -log log.movbed > stdout.txt)
+  (cd "$dir" && OMP_NUM_THREADS=$threads "${launch[@]}" "$movbed" -in "$here/in.box3d" \
+     -var N "$cells" -echo none -log log.movbed > stdout.txt)
   grep "fix movbed/fluid: [0-9]" "$dir/stdout.txt"
 done
 

@@ -48,6 +48,7 @@ void Params::check() const {
   require(stage_tolerance > 0 && stage_tolerance < 1, "stage_tolerance", "must be in (0, 1)",
           stage_tolerance);
   require(projections == 1 || projections == 3, "projections", "must be 1 or 3", projections);
+  require(threads >= 1 && threads <= 1024, "threads", "must be in 1..1024", threads);
   require(max_iterations >= 1, "max_iterations", "must be >= 1", max_iterations);
   require(c_s >= 0 && c_s <= 1, "cs", "the Smagorinsky constant must be in [0, 1]", c_s);
   require(a_plus > 0, "van_driest", "A+ must be > 0", a_plus);

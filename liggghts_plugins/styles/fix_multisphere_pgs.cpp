@@ -34,18 +34,8 @@
 #include "update.h"
 
 namespace movbed::styles {
-namespace {
-
-int default_threads() {
-  const char* env = std::getenv("OMP_NUM_THREADS");
-  const int n = env ? std::atoi(env) : 1;
-  return n >= 1 ? n : 1;
-}
-
-}  // namespace
-
 FixMultispherePgs::FixMultispherePgs(LAMMPS_NS::LAMMPS* instance, int narg, char** arg)
-    : FixMultisphere(instance, narg, arg), threads_(default_threads()) {
+    : FixMultisphere(instance, narg, arg), threads_(styles::default_threads()) {
   // Checked here, not in init(): LIGGGHTS' own mass check would otherwise fail first.
   if (!atom->sphere_flag)
     error->all(FLERR, "fix multisphere/pgs needs 'atom_style sphere' (radius, rmass, omega)");

@@ -87,4 +87,11 @@ class KeywordReader {
   int i_;
 };
 
+// The default of every movbed `threads` keyword: OMP_NUM_THREADS, else 1.
+inline int default_threads() {
+  const char* env = std::getenv("OMP_NUM_THREADS");
+  const int n = env ? std::atoi(env) : 1;
+  return n >= 1 ? n : 1;
+}
+
 }  // namespace movbed::styles

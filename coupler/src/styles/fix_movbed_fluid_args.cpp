@@ -165,6 +165,8 @@ bool parse_numerics_and_output(const std::string& key, Reader& r, FluidFixSettin
     p.stage_tolerance = r.number(key);
   else if (key == "projections")
     p.projections = r.integer(key, 1, 3);
+  else if (key == "threads")
+    p.threads = r.integer(key, 1, 1024);
   else if (key == "max_iterations")
     p.max_iterations = r.integer(key, 1, 100000);
   else if (key == "preconditioner")
@@ -191,6 +193,7 @@ bool parse_numerics_and_output(const std::string& key, Reader& r, FluidFixSettin
 
 FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
   FluidFixSettings s;
+  s.params.threads = default_threads();
   Reader r(narg, arg);
   every = 1;
   std::set<std::string> seen;
@@ -204,7 +207,8 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
           "' (allowed: every, cells, dx, zrange, water, initial_flow, rho_water, mu_water, "
           "rho_air, mu_air, gravity, pressure_gradient, boundary, vof, thinc_beta, les, cs, "
           "van_driest, momentum, cfl, dt_max, dt_min, tolerance, stage_tolerance, "
-          "projections, max_iterations, preconditioner, output, restart, read_restart, progress, "
+          "projections, threads, max_iterations, preconditioner, output, restart, read_restart, "
+          "progress, "
           "couple)");
   }
   for (const auto& [key, n] : {std::pair<const char*, int>{"output", s.output_every},

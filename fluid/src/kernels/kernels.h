@@ -21,10 +21,6 @@ void mixture(const Params& p, const Field& f, const Field& nu_t, Field& rho, Fie
 // beta_a = 1/rho on a-faces, rho of the face the mean of its two cells; faces 0..n.
 void face_beta(const BlockGeometry& g, const Field& rho, Vec& beta);
 
-// rhs_a -= (div(u u_a)) on the faces the momentum equation updates: flux form with transport
-// velocities averaged to the control-volume faces and QUICK (Leonard 1979) or central values.
-void add_advection(const BlockGeometry& g, MomentumScheme scheme, const Vec& u, Vec& rhs);
-
 // The viscosity on the cell edges parallel to axis k (edge[k]; lower corner of cell e in the
 // two other axes): the harmonic mean of the four cells around the edge, so that an edge of the
 // free surface carries the air's viscosity, not the water's (continuity of the shear stress
@@ -33,15 +29,16 @@ void add_advection(const BlockGeometry& g, MomentumScheme scheme, const Vec& u, 
 // cells are in the block (ghosts included).
 void edge_viscosity(const BlockGeometry& g, const Field& mu_eff, Vec& edge);
 
-// rhs_a += beta_a div(mu_eff (grad u + grad u^T))_a: normal stresses with cell mu, shear
-// stresses with the edge viscosity of edge_viscosity.
-void add_viscous(const BlockGeometry& g, const Vec& u, const Field& mu_eff, const Vec& edge,
-                 const Vec& beta, Vec& rhs);
-
-// rhs_a += g_a - beta_a G_a + accel_a (gravity, the uniform pressure gradient G over the face
-// density, and the coupler's external acceleration).
-void add_body_force(const BlockGeometry& g, const Real3& gravity, const Real3& pressure_gradient,
-                    const Vec& beta, const Vec& accel, Vec& rhs);
+// The momentum rate on the faces the momentum equation updates (the other entries of rhs are
+// not written):
+//   rhs_a = -div(u u_a) + beta_a div(mu_eff (grad u + grad u^T))_a + g_a - beta_a G_a + accel_a.
+// Advection in flux form with transport velocities averaged to the control-volume faces and
+// TVD-limited QUICK, QUICK (Leonard 1979) or central values (p.momentum); normal stresses with
+// the cell mu_eff, shear stresses with the edge viscosity of edge_viscosity; G the uniform
+// pressure gradient (p.pressure_gradient) over the face density, accel the external
+// acceleration. One pass over the faces.
+void momentum_rate(const BlockGeometry& g, const Params& p, const Vec& u, const Field& mu_eff,
+                   const Vec& edge, const Vec& beta, const Vec& accel, Vec& rhs);
 
 // nu_t = (C_s Delta D)^2 |S|, |S| = sqrt(2 S:S), Delta = cube root of the cell volume over the
 // active axes, D = 1 - exp(-y+/A+) with van Driest damping (y+ from the local strain, NOTE in

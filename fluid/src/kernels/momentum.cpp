@@ -2,6 +2,7 @@
 // divergence and the projection's gradient correction.
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "kernels.h"
 
@@ -11,46 +12,154 @@ namespace {
 // Face value of the transported quantity between q[p] and q[p + s] for transport velocity v,
 // from the upwind value C, the downwind D and the next upstream U: QUICK (Leonard 1979)
 // (6 C + 3 D - U) / 8 = C + (C - U) psi(r) / 2 with psi = (1 + 3 r) / 4, r = (D - C) / (C - U);
-// tvd: the same psi limited to Sweby's (1984) TVD region, max(0, min(2 r, (1 + 3 r) / 4, 2)).
-inline double face_value(const Field& q, std::ptrdiff_t p, std::ptrdiff_t s, double v,
-                         MomentumScheme scheme) {
-  if (scheme == MomentumScheme::central) return 0.5 * (q[p] + q[p + s]);
-  const double c = v >= 0 ? q[p] : q[p + s], d = v >= 0 ? q[p + s] : q[p];
-  const double u = v >= 0 ? q[p - s] : q[p + 2 * s];
-  if (scheme == MomentumScheme::quick) return 0.125 * (6.0 * c + 3.0 * d - u);
-  const double up = c - u, down = d - c;
-  if (up * down <= 0.0) return c;  // local extremum: first order
-  const double r = down / up;
-  return c + 0.5 * up * std::max(0.0, std::min({2.0 * r, 0.25 * (1.0 + 3.0 * r), 2.0}));
+// tvd: the same psi limited to Sweby's (1984) TVD region, max(0, min(2 r, (1 + 3 r) / 4, 2)),
+// and C at a local extremum. Written with selects and no division, so that the face loops
+// vectorise.
+template <MomentumScheme S>
+inline double face_value(const double* q, std::ptrdiff_t p, std::ptrdiff_t s, double v) {
+  if constexpr (S == MomentumScheme::central) {
+    return 0.5 * (q[p] + q[p + s]);
+  } else {
+    const bool forward = v >= 0;
+    const double c = forward ? q[p] : q[p + s], d = forward ? q[p + s] : q[p];
+    const double u = forward ? q[p - s] : q[p + 2 * s];
+    if constexpr (S == MomentumScheme::quick) {
+      return 0.125 * (6.0 * c + 3.0 * d - u);
+    } else {
+      const double up = c - u, down = d - c;
+      // up psi(r) without the division: r > 0 here, so up psi = min(2 down, (up + 3 down) / 4,
+      // 2 up) for up > 0, and the max of the three for up < 0
+      const bool smooth = up * down > 0.0;
+      const double a = 2.0 * down, b = 0.25 * (up + 3.0 * down), e = 2.0 * up;
+      const double limited = up > 0 ? std::min(std::min(a, b), e) : std::max(std::max(a, b), e);
+      return smooth ? c + 0.5 * limited : c;
+    }
+  }
+}
+
+constexpr bool is_active(int mask, int axis) {
+  return ((mask >> axis) & 1) != 0;
+}
+
+// Calls body(c, end) for each x row [c, end) of linear indices of the box [lo, hi) of `f`, the
+// rows shared among `threads` OpenMP threads (a body writes only its own row).
+template <class Body>
+void for_each_row(const Field& f, const Index3& lo, const Index3& hi, int threads, Body&& body) {
+  const int rows_j = hi[1] - lo[1];
+  const long rows = rows_j > 0 && hi[2] > lo[2] ? static_cast<long>(rows_j) * (hi[2] - lo[2]) : 0;
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && rows > 1)
+  for (long r = 0; r < rows; ++r) {
+    const std::ptrdiff_t c =
+        f.index(lo[0], lo[1] + static_cast<int>(r % rows_j), lo[2] + static_cast<int>(r / rows_j));
+    body(c, c + (hi[0] - lo[0]));
+  }
+}
+
+// The momentum rate on the faces of axis A, active axes known at compile time (Mask):
+//   rhs_a = -div(u u_a) + beta_a div(mu_eff (grad u + grad u^T))_a + g_a - beta_a G_a + accel_a,
+// advection in flux form with transport velocities averaged to the control-volume faces;
+// normal stresses with the cell mu, shear stresses with the edge viscosity (edge_viscosity).
+template <MomentumScheme S, int Mask, int A>
+void rate_axis(const BlockGeometry& g, const Params& p, const Vec& u, const Field& mu,
+               const Vec& edge, const Vec& beta, const Vec& accel, Vec& rhs) {
+  const Field& ua = u[A];
+  const double* q = ua.data();
+  const double* v[3] = {u[0].data(), u[1].data(), u[2].data()};
+  const double* me[3] = {edge[0].data(), edge[1].data(), edge[2].data()};
+  const double* mc = mu.data();
+  const double* ba = beta[A].data();
+  const double* acc = accel[A].data();
+  const std::ptrdiff_t st[3] = {ua.stride(0), ua.stride(1), ua.stride(2)};
+  const std::ptrdiff_t sa = st[A];
+  double inv_h[3];
+  for (int b = 0; b < 3; ++b) inv_h[b] = 1.0 / g.grid.spacing[b];
+  const double inv_ha2 = inv_h[A] * inv_h[A];
+  const double ga = p.gravity[A], pa = p.pressure_gradient[A];
+  double* out = rhs[A].data();
+  for_each_row(
+      ua, g.face_lo(A), g.face_hi(A), g.threads, [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
+        for (std::ptrdiff_t c = begin; c < end; ++c) {
+          double advection = 0, viscous = 0;
+          auto add = [&](auto axis) {
+            constexpr int b = decltype(axis)::value;
+            if constexpr (is_active(Mask, b)) {
+              double hi, lo;
+              if constexpr (b == A) {  // fluxes at the cell centres either side of the face
+                const double vh = 0.5 * (q[c] + q[c + sa]), vl = 0.5 * (q[c - sa] + q[c]);
+                hi = vh * face_value<S>(q, c, sa, vh);
+                lo = vl * face_value<S>(q, c - sa, sa, vl);
+                // normal stress 2 mu du_a/dx_a at the cells either side
+                viscous +=
+                    (2.0 * mc[c] * (q[c + sa] - q[c]) - 2.0 * mc[c - sa] * (q[c] - q[c - sa])) *
+                    inv_ha2;
+              } else {  // fluxes at the edges above and below along b
+                const std::ptrdiff_t sb = st[b];
+                const double* ub = v[b];
+                const double vh = 0.5 * (ub[c + sb] + ub[c + sb - sa]),
+                             vl = 0.5 * (ub[c] + ub[c - sa]);
+                hi = vh * face_value<S>(q, c, sb, vh);
+                lo = vl * face_value<S>(q, c - sb, sb, vl);
+                // shear stress mu (du_a/dx_b + du_b/dx_a) on the edges at c + sb and c
+                const double* m = me[3 - A - b];
+                const auto tau = [&](std::ptrdiff_t e) {
+                  return m[e] * ((q[e] - q[e - sb]) * inv_h[b] + (ub[e] - ub[e - sa]) * inv_h[A]);
+                };
+                viscous += (tau(c + sb) - tau(c)) * inv_h[b];
+              }
+              advection += (hi - lo) * inv_h[b];
+            }
+          };
+          add(std::integral_constant<int, 0>{});
+          add(std::integral_constant<int, 1>{});
+          add(std::integral_constant<int, 2>{});
+          out[c] = -advection + ba[c] * viscous + (ga - ba[c] * pa + acc[c]);
+        }
+      });
+}
+
+template <MomentumScheme S, int Mask>
+void rate(const BlockGeometry& g, const Params& p, const Vec& u, const Field& mu, const Vec& edge,
+          const Vec& beta, const Vec& accel, Vec& rhs) {
+  if constexpr (is_active(Mask, 0)) rate_axis<S, Mask, 0>(g, p, u, mu, edge, beta, accel, rhs);
+  if constexpr (is_active(Mask, 1)) rate_axis<S, Mask, 1>(g, p, u, mu, edge, beta, accel, rhs);
+  if constexpr (is_active(Mask, 2)) rate_axis<S, Mask, 2>(g, p, u, mu, edge, beta, accel, rhs);
+}
+
+template <MomentumScheme S>
+void rate(const BlockGeometry& g, const Params& p, const Vec& u, const Field& mu, const Vec& edge,
+          const Vec& beta, const Vec& accel, Vec& rhs) {
+  const int mask = (g.active[0] ? 1 : 0) | (g.active[1] ? 2 : 0) | (g.active[2] ? 4 : 0);
+  switch (mask) {
+    case 1:
+      return rate<S, 1>(g, p, u, mu, edge, beta, accel, rhs);
+    case 2:
+      return rate<S, 2>(g, p, u, mu, edge, beta, accel, rhs);
+    case 3:
+      return rate<S, 3>(g, p, u, mu, edge, beta, accel, rhs);
+    case 4:
+      return rate<S, 4>(g, p, u, mu, edge, beta, accel, rhs);
+    case 5:
+      return rate<S, 5>(g, p, u, mu, edge, beta, accel, rhs);
+    case 6:
+      return rate<S, 6>(g, p, u, mu, edge, beta, accel, rhs);
+    case 7:
+      return rate<S, 7>(g, p, u, mu, edge, beta, accel, rhs);
+    default:
+      return;
+  }
 }
 
 }  // namespace
 
-void add_advection(const BlockGeometry& g, MomentumScheme scheme, const Vec& u, Vec& rhs) {
-  for (int a = 0; a < 3; ++a) {
-    if (!g.active[a]) continue;
-    const Field& ua = u[a];
-    const std::ptrdiff_t sa = ua.stride(a);
-    for_each(ua, g.face_lo(a), g.face_hi(a), [&](int, int, int, std::ptrdiff_t c) {
-      double sum = 0;
-      for (int b = 0; b < 3; ++b) {
-        if (!g.active[b]) continue;
-        const std::ptrdiff_t sb = ua.stride(b);
-        double hi, lo;
-        if (b == a) {  // fluxes at the cell centres either side of the face
-          const double vh = 0.5 * (ua[c] + ua[c + sa]), vl = 0.5 * (ua[c - sa] + ua[c]);
-          hi = vh * face_value(ua, c, sa, vh, scheme);
-          lo = vl * face_value(ua, c - sa, sa, vl, scheme);
-        } else {  // fluxes at the edges above and below along b
-          const Field& ub = u[b];
-          const double vh = 0.5 * (ub[c + sb] + ub[c + sb - sa]), vl = 0.5 * (ub[c] + ub[c - sa]);
-          hi = vh * face_value(ua, c, sb, vh, scheme);
-          lo = vl * face_value(ua, c - sb, sb, vl, scheme);
-        }
-        sum += (hi - lo) / g.grid.spacing[b];
-      }
-      rhs[a][c] -= sum;
-    });
+void momentum_rate(const BlockGeometry& g, const Params& p, const Vec& u, const Field& mu_eff,
+                   const Vec& edge, const Vec& beta, const Vec& accel, Vec& rhs) {
+  switch (p.momentum) {
+    case MomentumScheme::central:
+      return rate<MomentumScheme::central>(g, p, u, mu_eff, edge, beta, accel, rhs);
+    case MomentumScheme::quick:
+      return rate<MomentumScheme::quick>(g, p, u, mu_eff, edge, beta, accel, rhs);
+    case MomentumScheme::tvd:
+      return rate<MomentumScheme::tvd>(g, p, u, mu_eff, edge, beta, accel, rhs);
   }
 }
 
@@ -61,7 +170,7 @@ void edge_viscosity(const BlockGeometry& g, const Field& mu, Vec& edge) {
     const std::ptrdiff_t sa = mu.stride(a), sb = mu.stride(b);
     const int h = mu.halo();
     const Index3 lo{1 - h, 1 - h, 1 - h}, hi{g.n[0] + h, g.n[1] + h, g.n[2] + h};
-    for_each(mu, lo, hi, [&](int, int, int, std::ptrdiff_t e) {
+    for_each_parallel(mu, lo, hi, g.threads, [&](int, int, int, std::ptrdiff_t e) {
       // harmonic: a zero viscosity gives 0 (1/0 = inf), an air cell keeps the edge air-like
       edge[k][e] =
           4.0 / (1.0 / mu[e] + 1.0 / mu[e - sa] + 1.0 / mu[e - sb] + 1.0 / mu[e - sa - sb]);
@@ -69,47 +178,8 @@ void edge_viscosity(const BlockGeometry& g, const Field& mu, Vec& edge) {
   }
 }
 
-void add_viscous(const BlockGeometry& g, const Vec& u, const Field& mu, const Vec& edge,
-                 const Vec& beta, Vec& rhs) {
-  for (int a = 0; a < 3; ++a) {
-    if (!g.active[a]) continue;
-    const Field& ua = u[a];
-    const std::ptrdiff_t sa = ua.stride(a);
-    const double ha = g.grid.spacing[a];
-    for_each(ua, g.face_lo(a), g.face_hi(a), [&](int, int, int, std::ptrdiff_t c) {
-      // normal stress 2 mu du_a/dx_a at the cells either side
-      double sum = (2.0 * mu[c] * (ua[c + sa] - ua[c]) - 2.0 * mu[c - sa] * (ua[c] - ua[c - sa])) /
-                   (ha * ha);
-      for (int b = 0; b < 3; ++b) {
-        if (b == a || !g.active[b]) continue;
-        const Field& ub = u[b];
-        const Field& m = edge[3 - a - b];
-        const std::ptrdiff_t sb = ua.stride(b);
-        const double hb = g.grid.spacing[b];
-        // shear stress mu (du_a/dx_b + du_b/dx_a) on the edge at offset e (c or c + sb)
-        auto tau = [&](std::ptrdiff_t e) {
-          return m[e] * ((ua[e] - ua[e - sb]) / hb + (ub[e] - ub[e - sa]) / ha);
-        };
-        sum += (tau(c + sb) - tau(c)) / hb;
-      }
-      rhs[a][c] += beta[a][c] * sum;
-    });
-  }
-}
-
-void add_body_force(const BlockGeometry& g, const Real3& gravity, const Real3& pressure_gradient,
-                    const Vec& beta, const Vec& accel, Vec& rhs) {
-  for (int a = 0; a < 3; ++a) {
-    if (!g.active[a]) continue;
-    const double ga = gravity[a], pa = pressure_gradient[a];
-    for_each(rhs[a], g.face_lo(a), g.face_hi(a), [&](int, int, int, std::ptrdiff_t c) {
-      rhs[a][c] += ga - beta[a][c] * pa + accel[a][c];
-    });
-  }
-}
-
 void divergence(const BlockGeometry& g, const Vec& u, Field& div) {
-  for_each(div, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) {
+  for_each_parallel(div, {0, 0, 0}, g.n, g.threads, [&](int, int, int, std::ptrdiff_t c) {
     double d = 0;
     for (int a = 0; a < 3; ++a)
       if (g.active[a]) d += (u[a][c + u[a].stride(a)] - u[a][c]) / g.grid.spacing[a];
@@ -123,7 +193,7 @@ void subtract_gradient(const BlockGeometry& g, const Field& phi, const Vec& beta
     if (!g.active[a]) continue;
     const std::ptrdiff_t sa = phi.stride(a);
     const double inv_h = 1.0 / g.grid.spacing[a];
-    for_each(u[a], lo[a], hi[a], [&](int, int, int, std::ptrdiff_t c) {
+    for_each_parallel(u[a], lo[a], hi[a], g.threads, [&](int, int, int, std::ptrdiff_t c) {
       u[a][c] -= beta[a][c] * (phi[c] - phi[c - sa]) * inv_h;
     });
   }

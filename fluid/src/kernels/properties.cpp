@@ -7,8 +7,9 @@
 namespace movbed::fluid::kernels {
 
 void mixture(const Params& p, const Field& f, const Field& nu_t, Field& rho, Field& mu_eff) {
-  const std::size_t n = f.size();
-  for (std::size_t c = 0; c < n; ++c) {
+  const long n = static_cast<long>(f.size());
+#pragma omp parallel for schedule(static) num_threads(p.threads) if (p.threads > 1)
+  for (long c = 0; c < n; ++c) {
     const double fw = f.data()[c], fa = 1.0 - fw;
     const double r = fw * p.water.rho + fa * p.air.rho;
     rho.data()[c] = r;
@@ -21,8 +22,9 @@ void face_beta(const BlockGeometry& g, const Field& rho, Vec& beta) {
     const std::ptrdiff_t s = rho.stride(a);
     Index3 hi = g.n;
     hi[a] += 1;
-    for_each(rho, {0, 0, 0}, hi,
-             [&](int, int, int, std::ptrdiff_t c) { beta[a][c] = 2.0 / (rho[c] + rho[c - s]); });
+    for_each_parallel(rho, {0, 0, 0}, hi, g.threads, [&](int, int, int, std::ptrdiff_t c) {
+      beta[a][c] = 2.0 / (rho[c] + rho[c - s]);
+    });
   }
 }
 

@@ -146,8 +146,14 @@ void PressureSolver::create_solver() {
     // PCG stalls (tests fluid.periodic_axes); weighted Jacobi (1) converges there in as many
     // iterations and costs about 1.4x per iteration, so it is used only with a periodic axis.
     HYPRE_StructPFMGSetRelaxType(m.pre, jacobi_ ? 1 : 2);
-    HYPRE_StructPFMGSetNumPreRelax(m.pre, 1);
-    HYPRE_StructPFMGSetNumPostRelax(m.pre, 1);
+    // NOTE: two sweeps before and after the coarse-grid correction, measured on the 64^3 box of
+    // bench/fluid_vs_openfoam (in.box3d): 7.9 PCG iterations per solve against 11.4 with one,
+    // 12 % less solve time (three sweeps: 7.2 iterations, slower again); the 144^2 dam break:
+    // 9.3 against 13.5 iterations, 4 % less fluid time. Weighted Jacobi keeps one (its periodic
+    // cases were measured with it).
+    const int sweeps = jacobi_ ? 1 : 2;
+    HYPRE_StructPFMGSetNumPreRelax(m.pre, sweeps);
+    HYPRE_StructPFMGSetNumPostRelax(m.pre, sweeps);
     HYPRE_StructPCGSetPrecond(m.pcg, HYPRE_StructPFMGSolve, HYPRE_StructPFMGSetup, m.pre);
   } else {
     HYPRE_StructSMGCreate(m.comm, &m.pre);

@@ -185,12 +185,8 @@ void Solver::save_pressure_acceleration() {
 }
 
 void Solver::momentum_rhs(std::array<Field, 3>& u, std::array<Field, 3>& rhs) {
-  for (int a = 0; a < 3; ++a)
-    if (geometry_.active[a]) rhs[a].fill(0.0);
-  kernels::add_advection(geometry_, params_.momentum, u, rhs);
-  kernels::add_viscous(geometry_, u, work_->mu_eff, work_->mu_edge, work_->beta, rhs);
-  kernels::add_body_force(geometry_, params_.gravity, params_.pressure_gradient, work_->beta,
-                          state_.accel, rhs);
+  kernels::momentum_rate(geometry_, params_, u, work_->mu_eff, work_->mu_edge, work_->beta,
+                         state_.accel, rhs);
 }
 
 int Solver::advect_vof(double dt, double& clipped) {
@@ -359,17 +355,16 @@ StepReport Solver::step(double dt) {
     const bool projected = s == 2 || params_.projections == 3;
     for (int a = 0; a < 3; ++a) {
       if (!geometry_.active[a]) continue;
+      const Index3 lo = geometry_.face_lo(a), hi = geometry_.face_hi(a);
       if (projected) {
-        for_each(u[a], geometry_.face_lo(a), geometry_.face_hi(a),
-                 [&](int, int, int, std::ptrdiff_t c) {
-                   u[a][c] = kOld[s] * w.u0[a][c] + kNew[s] * (u[a][c] + dt * w.rhs[a][c]);
-                 });
+        for_each_parallel(u[a], lo, hi, geometry_.threads, [&](int, int, int, std::ptrdiff_t c) {
+          u[a][c] = kOld[s] * w.u0[a][c] + kNew[s] * (u[a][c] + dt * w.rhs[a][c]);
+        });
       } else {
-        for_each(
-            u[a], geometry_.face_lo(a), geometry_.face_hi(a), [&](int, int, int, std::ptrdiff_t c) {
-              u[a][c] =
-                  kOld[s] * w.u0[a][c] + kNew[s] * (u[a][c] + dt * (w.rhs[a][c] + w.p_accel[a][c]));
-            });
+        for_each_parallel(u[a], lo, hi, geometry_.threads, [&](int, int, int, std::ptrdiff_t c) {
+          u[a][c] =
+              kOld[s] * w.u0[a][c] + kNew[s] * (u[a][c] + dt * (w.rhs[a][c] + w.p_accel[a][c]));
+        });
       }
     }
     fill_velocity(u);

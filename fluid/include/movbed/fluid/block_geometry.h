@@ -16,9 +16,11 @@ struct BlockGeometry {
   Index3 n{};                                     // local cell counts
   std::array<bool, 3> active{};                   // axis has more than one global cell
   std::array<std::array<bool, 2>, 3> physical{};  // block face on a non-periodic boundary
+  int threads = 1;                                // OpenMP threads of the kernels (Params)
 
   BlockGeometry() = default;
-  BlockGeometry(const Grid& g, const Block& b, const Params& params) : grid(g), block(b) {
+  BlockGeometry(const Grid& g, const Block& b, const Params& params)
+      : grid(g), block(b), threads(params.threads) {
     for (int a = 0; a < 3; ++a) {
       n[a] = b.cells(a);
       active[a] = g.cells[a] > 1;

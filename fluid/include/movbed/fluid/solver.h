@@ -11,7 +11,9 @@
 //   4b. forcing   last stage, with particles (set_solids): direct forcing of the covered faces
 //                 towards the rigid particle velocity (immersed.h): the only place where
 //                 particles act on the fluid;
-//   5. project    each stage: div(beta grad phi) = div u*,  u = u* - beta grad phi,
+//   5. project    each stage (projections 3) or the last (projections 1; the first two add
+//                 dt times the pressure acceleration -beta^n grad p^n of the step's start):
+//                 div(beta grad phi) = div u*,  u = u* - beta grad phi,
 //                 p = phi / (c_s dt) with c_s the stage weight (hypre PCG, pressure.h)
 //   6. check      a NaN (also looked for in u* before each projection, where it still marks
 //                 its cell, and in the pressure right-hand side), a Courant number above
