@@ -142,19 +142,31 @@ def main():
         emit("## Speed against error: both codes at %s cells" % ", ".join("%d^2" % r for r in a.res))
         emit()
         emit("One run each (movbed: vof thinc, momentum tvd, projections 1, cfl %g). The plot "
-             "speed_vs_error.png shows the front deviation (T+0.175) against wall time." % a.cfl)
+             "speed_vs_error.png shows both errors below against wall time." % a.cfl)
         emit()
-        emit("| cells | interFoam wall s | interFoam deviation (T+0.175 / no offset) | movbed wall "
-             "s | movbed deviation (T+0.175 / no offset) | wall ratio |")
-        emit("|---|---|---|---|---|---|")
+        emit("| cells | interFoam wall s | interFoam deviation (T+0.175 / no offset) | interFoam "
+             "difference from its %d^2 | movbed wall s | movbed deviation (T+0.175 / no offset) "
+             "| movbed difference from its %d^2 | wall ratio |" % (a.res[-1], a.res[-1]))
+        emit("|---|---|---|---|---|---|---|---|")
         sweep = []
         for nr in a.res:
             f = foam_run(os.path.join(w, "res", "interfoam_%d" % nr))
             m = movbed_run(os.path.join(w, "res", "movbed_%d" % nr))
             sweep.append((nr, f, m))
-            emit("| %d^2 | %.2f | %.2f %% / %.2f %% | %.2f | %.2f %% / %.2f %% | %.2f |"
-                 % (nr, f["wall"], 100 * f["d1"], 100 * f["d0"], m["wall"], 100 * m["d1"],
-                    100 * m["d0"], f["wall"] / m["wall"]))
+        fine = {code: os.path.join(w, "res", "%s_%d" % (code, a.res[-1], ))
+                for code in ("interfoam", "movbed")}
+        for nr, f, m in sweep:
+            f["self"] = front_difference(os.path.join(w, "res", "interfoam_%d" % nr),
+                                         fine["interfoam"])
+            m["self"] = front_difference(os.path.join(w, "res", "movbed_%d" % nr), fine["movbed"])
+            emit("| %d^2 | %.2f | %.2f %% / %.2f %% | %s | %.2f | %.2f %% / %.2f %% | %s | %.2f |"
+                 % (nr, f["wall"], 100 * f["d1"], 100 * f["d0"], percent(f["self"]), m["wall"],
+                    100 * m["d1"], 100 * m["d0"], percent(m["self"]), f["wall"] / m["wall"]))
+        emit()
+        emit("The deviation from Martin & Moyce does not fall with the grid for either code: it is "
+             "set by the experiment and the gate-removal offset, not by resolution. The "
+             "difference from the same code's finest run (mean |Z - Z_fine| / Z_fine over the "
+             "outputs every 0.005 s) shows each code converging.")
         if a.plot:
             plot(sweep, a.plot)
             emit()
@@ -206,11 +218,26 @@ def main():
             f.write("\n".join(lines) + "\n")
 
 
+def front_difference(run, fine):
+    """Mean relative difference of the front history of `run` from that of `fine`."""
+    a = np.genfromtxt(os.path.join(run, "front.csv"), delimiter=",", names=True)
+    b = np.genfromtxt(os.path.join(fine, "front.csv"), delimiter=",", names=True)
+    if os.path.samefile(run, fine):
+        return None
+    z = np.interp(a["T"], b["T"], b["Z"])
+    keep = a["T"] <= b["T"][-1]
+    return float(np.mean(np.abs(a["Z"][keep] - z[keep]) / z[keep]))
+
+
+def percent(x):
+    return "-" if x is None else "%.2f %%" % (100 * x)
+
+
 def plot(sweep, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(6, 4.2))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2))
     for name, idx, style in (("interFoam (OpenFOAM 1912)", 1, "s-"), ("movbed", 2, "o-")):
         x = [row[idx]["wall"] for row in sweep]
         y = [100 * row[idx]["d1"] for row in sweep]
@@ -218,12 +245,22 @@ def plot(sweep, path):
         for row, xi, yi in zip(sweep, x, y):
             ax.annotate("%d^2" % row[0], (xi, yi), textcoords="offset points", xytext=(4, 4),
                         fontsize=8)
-    ax.set_xscale("log")
-    ax.set_xlabel("wall time, s (serial, this machine)")
+        rows = [row for row in sweep if row[idx]["self"] is not None]
+        bx.plot([row[idx]["wall"] for row in rows], [100 * row[idx]["self"] for row in rows],
+                style, label=name)
+        for row in rows:
+            bx.annotate("%d^2" % row[0], (row[idx]["wall"], 100 * row[idx]["self"]),
+                        textcoords="offset points", xytext=(4, 4), fontsize=8)
+    for axis in (ax, bx):
+        axis.set_xscale("log")
+        axis.set_xlabel("wall time, s (serial, this machine)")
+        axis.grid(True, which="both", alpha=0.3)
+        axis.legend()
     ax.set_ylabel("front deviation from Martin & Moyce, % (T + 0.175)")
-    ax.set_title("Dam break: error against cost")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
+    ax.set_title("Dam break: error against the experiment")
+    bx.set_yscale("log")
+    bx.set_ylabel("front difference from the code's %d^2 run, %%" % sweep[-1][0])
+    bx.set_title("Dam break: grid convergence against cost")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     print("wrote %s" % path)
