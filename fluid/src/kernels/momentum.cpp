@@ -1,8 +1,11 @@
 // Momentum kernels on the MAC grid (see kernels.h): advection, viscous stresses, body force,
 // divergence and the projection's gradient correction.
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <type_traits>
+#include <utility>
 
 #include "kernels.h"
 
@@ -125,28 +128,22 @@ void rate(const BlockGeometry& g, const Params& p, const Vec& u, const Field& mu
   if constexpr (is_active(Mask, 2)) rate_axis<S, Mask, 2>(g, p, u, mu, edge, beta, accel, rhs);
 }
 
+using RateKernel = void (*)(const BlockGeometry&, const Params&, const Vec&, const Field&,
+                            const Vec&, const Vec&, const Vec&, Vec&);
+
+// rate<S, mask> for every mask of active axes (0: none, nothing to do).
+template <MomentumScheme S, std::size_t... Mask>
+constexpr std::array<RateKernel, sizeof...(Mask)> rate_kernels(std::index_sequence<Mask...>) {
+  return {&rate<S, static_cast<int>(Mask)>...};
+}
+
 template <MomentumScheme S>
 void rate(const BlockGeometry& g, const Params& p, const Vec& u, const Field& mu, const Vec& edge,
           const Vec& beta, const Vec& accel, Vec& rhs) {
+  static constexpr std::array<RateKernel, 8> kernels =
+      rate_kernels<S>(std::make_index_sequence<8>{});
   const int mask = (g.active[0] ? 1 : 0) | (g.active[1] ? 2 : 0) | (g.active[2] ? 4 : 0);
-  switch (mask) {
-    case 1:
-      return rate<S, 1>(g, p, u, mu, edge, beta, accel, rhs);
-    case 2:
-      return rate<S, 2>(g, p, u, mu, edge, beta, accel, rhs);
-    case 3:
-      return rate<S, 3>(g, p, u, mu, edge, beta, accel, rhs);
-    case 4:
-      return rate<S, 4>(g, p, u, mu, edge, beta, accel, rhs);
-    case 5:
-      return rate<S, 5>(g, p, u, mu, edge, beta, accel, rhs);
-    case 6:
-      return rate<S, 6>(g, p, u, mu, edge, beta, accel, rhs);
-    case 7:
-      return rate<S, 7>(g, p, u, mu, edge, beta, accel, rhs);
-    default:
-      return;
-  }
+  kernels[mask](g, p, u, mu, edge, beta, accel, rhs);
 }
 
 }  // namespace
