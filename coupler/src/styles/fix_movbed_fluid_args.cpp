@@ -206,9 +206,8 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
           "unknown keyword '" + key +
           "' (allowed: every, cells, dx, zrange, water, initial_flow, rho_water, mu_water, "
           "rho_air, mu_air, gravity, pressure_gradient, boundary, vof, thinc_beta, les, cs, "
-          "van_driest, momentum, cfl, dt_max, dt_min, tolerance, stage_tolerance, "
-          "projections, threads, max_iterations, preconditioner, output, restart, read_restart, "
-          "progress, "
+          "van_driest, momentum, cfl, dt_max, dt_min, tolerance, stage_tolerance, projections, "
+          "threads, max_iterations, preconditioner, output, restart, read_restart, progress, "
           "couple)");
   }
   for (const auto& [key, n] : {std::pair<const char*, int>{"output", s.output_every},

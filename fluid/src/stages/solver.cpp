@@ -390,9 +390,9 @@ StepReport Solver::step(double dt) {
     report.iterations += stats.iterations;
     ++solve_counts_.solves;
     solve_counts_.iterations += stats.iterations;
-    if (s == 2)
-      ++solve_counts_.last_stage_solves, solve_counts_.last_stage_iterations += stats.iterations;
     if (s == 2) {  // the solve that sets div u
+      ++solve_counts_.last_stage_solves;
+      solve_counts_.last_stage_iterations += stats.iterations;
       report.residual = stats.residual;
       check_pressure(stats);
     }
