@@ -1,7 +1,7 @@
 // The fluid kernels' OpenMP threads (Params::threads) change nothing: a 3-D water column
 // collapsing under air (THINC VOF, Smagorinsky, open top, 1000:1) and a single-phase periodic
-// flow run 12 steps at 1, 2 and 3 threads, with each projection scheme; u, p and f are equal to
-// the bit. Oracle: the 1-thread run.
+// flow run 12 steps at 1, 2 and 3 threads, with each projection scheme; u, p, f, nu_t and the
+// clipped water volume are equal to the bit. Oracle: the 1-thread run.
 #include <gtest/gtest.h>
 #include <mpi.h>
 
@@ -31,8 +31,9 @@ std::vector<double> run(Params p, bool column, int threads) {
   solver.initialise();
   for (int step = 0; step < 12; ++step) solver.step(0.5 * solver.stable_dt());
   std::vector<double> out;
-  for (const Field* q : {&s.u[0], &s.u[1], &s.u[2], &s.p, &s.f})
+  for (const Field* q : {&s.u[0], &s.u[1], &s.u[2], &s.p, &s.f, &s.nu_t})
     out.insert(out.end(), q->data(), q->data() + q->size());
+  out.push_back(solver.water_budget().clipped);
   return out;
 }
 

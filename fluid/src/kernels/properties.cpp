@@ -50,7 +50,7 @@ void smagorinsky(const BlockGeometry& g, const Params& p, const Vec& u, Field& n
     if (g.active[a]) volume *= g.grid.spacing[a], ++dims;
   const double delta = std::pow(volume, 1.0 / std::max(dims, 1));
   const double nu = p.water.mu / p.water.rho;
-  for_each(nu_t, {0, 0, 0}, g.n, [&](int i, int j, int k, std::ptrdiff_t c) {
+  for_each_parallel(nu_t, {0, 0, 0}, g.n, g.threads, [&](int i, int j, int k, std::ptrdiff_t c) {
     double s2 = 0;  // S:S
     for (int a = 0; a < 3; ++a) {
       if (!g.active[a]) continue;

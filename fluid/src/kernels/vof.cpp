@@ -9,6 +9,7 @@
 // upwind value, so interfaces parallel to the sweep are not smeared by the 1-D reconstruction.
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "kernels.h"
 
@@ -63,7 +64,7 @@ VofVolumes vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta, int 
   const double dt_h = dt / g.grid.spacing[a];
   Index3 hi = g.n;
   hi[a] += 1;
-  for_each(f, {0, 0, 0}, hi, [&](int, int, int, std::ptrdiff_t c) {
+  for_each_parallel(f, {0, 0, 0}, hi, g.threads, [&](int, int, int, std::ptrdiff_t c) {
     flux[c] = face_flux(g, scheme, beta, a, c, u_a[c] * dt_h, f);
   });
   VofVolumes volumes;
@@ -78,13 +79,17 @@ VofVolumes vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta, int 
       (in > 0 ? volumes.inflow : volumes.outflow) += std::fabs(in);
     });
   }
-  for_each(f, {0, 0, 0}, g.n, [&](int, int, int, std::ptrdiff_t c) {
+  // the clipped volume summed per x row, then over the rows in order: the same at any thread
+  // count
+  std::vector<double> clipped(static_cast<std::size_t>(g.n[1]) * g.n[2], 0.0);
+  for_each_parallel(f, {0, 0, 0}, g.n, g.threads, [&](int, int j, int k, std::ptrdiff_t c) {
     const double dilation = f_c[c] * (u_a[c + sa] - u_a[c]) * dt_h;
     double value = f[c] - (flux[c + sa] - flux[c]) + dilation;
     const double bounded = std::clamp(value, 0.0, 1.0);
-    volumes.clipped += std::fabs(bounded - value);
+    clipped[static_cast<std::size_t>(k) * g.n[1] + j] += std::fabs(bounded - value);
     f[c] = bounded;
   });
+  for (double r : clipped) volumes.clipped += r;
   return volumes;
 }
 
