@@ -176,27 +176,32 @@ def main():
         emit()
         emit("## 3-D box, 40 fixed steps of 1e-4 s (in.box3d)")
         emit()
-        emit("| cells | ranks | threads | us per cell-step | PCG iterations per solve | pressure "
-             "solve | pressure setup | momentum | vof | projection | checks | halo exchange | "
-             "reductions |")
-        emit("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        emit("| cells | ranks | threads | repeat | us per cell-step | PCG iterations per solve | "
+             "pressure solve | pressure setup | momentum | vof | projection | checks | halo "
+             "exchange | reductions |")
+        emit("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
         big = a.box[-1]
-        boxes = [(nb, 1, 1) for nb in a.box] + [(big, 2, 1), (big, 1, 2)]
+        boxes = [(nb, 1, 1, 1) for nb in a.box[:-1]] + [
+            (big, ranks, threads, r) for r in repeats for ranks, threads in ((1, 1), (2, 1), (1, 2))]
         cost = {}
-        for nb, ranks, threads in boxes:
-            s = movbed_summary(os.path.join(w, "box_%d_np%d_t%d" % (nb, ranks, threads),
+        for nb, ranks, threads, r in boxes:
+            s = movbed_summary(os.path.join(w, "box_%d_np%d_t%d_r%d" % (nb, ranks, threads, r),
                                             "stdout.txt"))
             sh = s["shares"]
-            cost[(nb, ranks, threads)] = s["us_per_cell_step"]
-            emit("| %d^3 | %d | %d | %.3f | %.1f | %s |" % (
-                nb, ranks, threads, s["us_per_cell_step"], s["iterations"], " | ".join(
+            cost[(nb, ranks, threads, r)] = s["us_per_cell_step"]
+            emit("| %d^3 | %d | %d | %d | %.3f | %.1f | %s |" % (
+                nb, ranks, threads, r, s["us_per_cell_step"], s["iterations"], " | ".join(
                     "%.1f %%" % sh.get(k, 0) for k in (
                         "pressure solve", "pressure setup", "momentum", "vof", "projection",
                         "checks", "halo exchange", "reductions"))))
         emit()
-        emit("At %d^3 (cost per cell-step is wall time in the fluid per cell-step): 2 ranks / 1 "
-             "rank %.2f x, 2 threads / 1 thread %.2f x." % (
-                 big, cost[(big, 1, 1)] / cost[(big, 2, 1)], cost[(big, 1, 1)] / cost[(big, 1, 2)]))
+        ranks_ratio = [cost[(big, 1, 1, r)] / cost[(big, 2, 1, r)] for r in repeats]
+        threads_ratio = [cost[(big, 1, 1, r)] / cost[(big, 1, 2, r)] for r in repeats]
+        emit("At %d^3 (cost per cell-step is wall time in the fluid per cell-step; each repeat "
+             "runs 1 rank, 2 ranks, 2 threads in turn), median (range) over %d repeats: 2 ranks / "
+             "1 rank %s x, 2 threads / 1 thread %s x." % (
+                 big, a.repeats, fmt(*median_range(ranks_ratio)),
+                 fmt(*median_range(threads_ratio))))
     emit()
     if qualified:
         best = min(qualified, key=lambda k: np.median([r["wall"] for r in runs[k]]))

@@ -10,9 +10,9 @@
 #   2. the speed-against-error map: both codes once at each of the resolutions RES (interFoam,
 #      movbed's default THINC run): wall time against front deviation, plotted to
 #      docs/benchmarks/speed_vs_error.png;
-#   3. movbed on a 3-D box at 32^3, 64^3, 128^3 (in.box3d, 40 fixed steps), serial, and the
-#      largest box again at 2 ranks and at 2 threads (`threads` from OMP_NUM_THREADS): cost per
-#      cell-step, stage shares, PCG iterations;
+#   3. movbed on a 3-D box at 32^3, 64^3, 128^3 (in.box3d, 40 fixed steps), serial; the largest
+#      box REPEATS times serial, at 2 ranks and at 2 threads (`threads` from OMP_NUM_THREADS),
+#      alternating: cost per cell-step, stage shares, PCG iterations, the scaling ratios;
 #   4. report.py: the tables, written to docs/benchmarks/fluid.md; the last line is
 #      `speedup_vs_interfoam: X`: interFoam's wall time over that of the fastest movbed run at
 #      equal or better front error, median over the repeats (report.py).
@@ -68,12 +68,13 @@ done
 
 largest=${box##* }
 specs=()
-for nb in $box; do specs+=("$nb:1:1"); done
-specs+=("$largest:2:1" "$largest:1:2")  # the largest box at 2 ranks and at 2 threads
+for nb in $box; do [[ "$nb" == "$largest" ]] || specs+=("$nb:1:1:1"); done
+# the largest box serial, at 2 ranks and at 2 threads, REPEATS times alternating
+for ((r = 1; r <= repeats; ++r)); do specs+=("$largest:1:1:$r" "$largest:2:1:$r" "$largest:1:2:$r"); done
 for spec in "${specs[@]}"; do
-  IFS=: read -r cells ranks threads <<< "$spec"
-  echo "== movbed 3-D box $cells^3, $ranks rank(s), $threads thread(s)"
-  dir="$work/box_${cells}_np${ranks}_t$threads"
+  IFS=: read -r cells ranks threads r <<< "$spec"
+  echo "== movbed 3-D box $cells^3, $ranks rank(s), $threads thread(s), repeat $r"
+  dir="$work/box_${cells}_np${ranks}_t${threads}_r$r"
   rm -rf "$dir" && mkdir -p "$dir"
   launch=()
   ((ranks > 1)) && launch=(mpiexec -np "$ranks")
