@@ -44,20 +44,6 @@ constexpr bool is_active(int mask, int axis) {
   return ((mask >> axis) & 1) != 0;
 }
 
-// Calls body(c, end) for each x row [c, end) of linear indices of the box [lo, hi) of `f`, the
-// rows shared among `threads` OpenMP threads (a body writes only its own row).
-template <class Body>
-void for_each_row(const Field& f, const Index3& lo, const Index3& hi, int threads, Body&& body) {
-  const int rows_j = hi[1] - lo[1];
-  const long rows = rows_j > 0 && hi[2] > lo[2] ? static_cast<long>(rows_j) * (hi[2] - lo[2]) : 0;
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && rows > 1)
-  for (long r = 0; r < rows; ++r) {
-    const std::ptrdiff_t c =
-        f.index(lo[0], lo[1] + static_cast<int>(r % rows_j), lo[2] + static_cast<int>(r / rows_j));
-    body(c, c + (hi[0] - lo[0]));
-  }
-}
-
 // The momentum rate on the faces of axis A, active axes known at compile time (Mask):
 //   rhs_a = -div(u u_a) + beta_a div(mu_eff (grad u + grad u^T))_a + g_a - beta_a G_a + accel_a,
 // advection in flux form with transport velocities averaged to the control-volume faces;
@@ -79,9 +65,10 @@ void rate_axis(const BlockGeometry& g, const Params& p, const Vec& u, const Fiel
   const double inv_ha2 = inv_h[A] * inv_h[A];
   const double ga = p.gravity[A], pa = p.pressure_gradient[A];
   double* out = rhs[A].data();
-  for_each_row(
-      ua, g.face_lo(A), g.face_hi(A), g.threads, [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
-        for (std::ptrdiff_t c = begin; c < end; ++c) {
+  const std::ptrdiff_t row_length = g.face_hi(A)[0] - g.face_lo(A)[0];
+  for_each_row_parallel(
+      ua, g.face_lo(A), g.face_hi(A), g.threads, [&](int, int, std::ptrdiff_t begin) {
+        for (std::ptrdiff_t c = begin; c < begin + row_length; ++c) {
           double advection = 0, viscous = 0;
           auto add = [&](auto axis) {
             constexpr int b = decltype(axis)::value;

@@ -57,19 +57,28 @@ void for_each(const Field& f, const Index3& lo, const Index3& hi, Body&& body) {
     }
 }
 
-// The same over `threads` OpenMP threads, split by x rows: for kernels whose body writes only
-// entry c and reads nothing another row writes, so that any thread count gives the same result.
-template <class Body>
-void for_each_parallel(const Field& f, const Index3& lo, const Index3& hi, int threads,
-                       Body&& body) {
+// Calls row(j, k, c) for each x row of the box [lo, hi), c the linear index of (lo[0], j, k),
+// the rows shared among `threads` OpenMP threads: for kernels whose row writes only its own
+// entries and reads nothing another row writes, so that any thread count gives the same result.
+template <class Row>
+void for_each_row_parallel(const Field& f, const Index3& lo, const Index3& hi, int threads,
+                           Row&& row) {
   const int rows_j = hi[1] - lo[1];
   const long rows = rows_j > 0 && hi[2] > lo[2] ? static_cast<long>(rows_j) * (hi[2] - lo[2]) : 0;
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && rows > 1)
   for (long r = 0; r < rows; ++r) {
     const int j = lo[1] + static_cast<int>(r % rows_j), k = lo[2] + static_cast<int>(r / rows_j);
-    std::ptrdiff_t c = f.index(lo[0], j, k);
-    for (int i = lo[0]; i < hi[0]; ++i, ++c) body(i, j, k, c);
+    row(j, k, f.index(lo[0], j, k));
   }
+}
+
+// for_each over the rows of for_each_row_parallel.
+template <class Body>
+void for_each_parallel(const Field& f, const Index3& lo, const Index3& hi, int threads,
+                       Body&& body) {
+  for_each_row_parallel(f, lo, hi, threads, [&](int j, int k, std::ptrdiff_t c) {
+    for (int i = lo[0]; i < hi[0]; ++i, ++c) body(i, j, k, c);
+  });
 }
 
 }  // namespace movbed::fluid
