@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Install every dependency of movbed from Debian 12 packages (idempotent; run as root or with sudo).
+# Install every dependency of movbed from Debian 12 packages (idempotent; run as root or with sudo),
+# then hypre with OpenMP from Debian's source package (scripts/build-hypre.sh).
 # Usage: scripts/install-deps.sh [--bench]   (--bench also installs OpenFOAM for bench/)
 set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 
 packages=(
   liggghts libliggghts-dev liggghts-doc
@@ -23,13 +25,13 @@ done
 
 if [[ ${#missing[@]} -eq 0 ]]; then
   echo "install-deps: all ${#packages[@]} packages already installed"
-  exit 0
+else
+  sudo_cmd=()
+  if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -q
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
-
-sudo_cmd=()
-if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
-echo "install-deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -q
-"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+"$here/build-hypre.sh"
 echo "install-deps: done"

@@ -89,6 +89,7 @@ def main():
     ap.add_argument("--box", type=int, nargs="*", default=[])
     ap.add_argument("--markdown")
     ap.add_argument("--plot")
+    ap.add_argument("--hypre", default="not recorded", help="the hypre library movbed loaded")
     a = ap.parse_args()
     w = a.work
     lines = []
@@ -175,6 +176,8 @@ def main():
     if a.box:
         emit()
         emit("## 3-D box, 40 fixed steps of 1e-4 s (in.box3d)")
+        emit()
+        emit("hypre: %s." % a.hypre)
         emit()
         emit("| cells | ranks | threads | repeat | us per cell-step | PCG iterations per solve | "
              "pressure solve | pressure setup | momentum | vof | projection | checks | halo "

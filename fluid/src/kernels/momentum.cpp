@@ -184,15 +184,20 @@ void subtract_gradient(const BlockGeometry& g, const Field& phi, const Vec& beta
 }
 
 double advective_rate(const BlockGeometry& g, const Vec& u, Index3* where) {
-  double best = 0;
-  for_each(u[0], {0, 0, 0}, g.n, [&](int i, int j, int k, std::ptrdiff_t c) {
+  auto rate = [&](int, int, int, std::ptrdiff_t c) {
     double r = 0;
     for (int a = 0; a < 3; ++a)
       if (g.active[a])
         r += 0.5 * (std::fabs(u[a][c]) + std::fabs(u[a][c + u[a].stride(a)])) / g.grid.spacing[a];
+    return r;
+  };
+  if (!where) return max_parallel(u[0], {0, 0, 0}, g.n, g.threads, rate);
+  double best = 0;  // the fastest cell too (a diagnosis): serial, the first in storage order
+  for_each(u[0], {0, 0, 0}, g.n, [&](int i, int j, int k, std::ptrdiff_t c) {
+    const double r = rate(i, j, k, c);
     if (!(r <= best)) {  // also catches NaN
       best = r;
-      if (where) *where = {i, j, k};
+      *where = {i, j, k};
     }
   });
   return best;
@@ -206,16 +211,18 @@ double viscous_rate(const BlockGeometry& g, const Field& mu, const Vec& edge, co
   for (int a = 0; a < 3; ++a) {
     if (!g.active[a]) continue;
     const std::ptrdiff_t sa = mu.stride(a);
-    for_each(mu, g.face_lo(a), g.face_hi(a), [&](int, int, int, std::ptrdiff_t c) {
-      // the largest viscosity the face's momentum equation sees, over the face density
-      double m = std::max(mu[c], mu[c - sa]);
-      for (int b = 0; b < 3; ++b)
-        if (b != a && g.active[b]) {
-          const Field& e = edge[3 - a - b];
-          m = std::max({m, e[c], e[c + mu.stride(b)]});
-        }
-      best = std::max(best, beta[a][c] * m * sum_inv_h2);
-    });
+    best = std::max(best, max_parallel(mu, g.face_lo(a), g.face_hi(a), g.threads,
+                                       [&](int, int, int, std::ptrdiff_t c) {
+                                         // the largest viscosity the face's momentum equation sees,
+                                         // over the face density
+                                         double m = std::max(mu[c], mu[c - sa]);
+                                         for (int b = 0; b < 3; ++b)
+                                           if (b != a && g.active[b]) {
+                                             const Field& e = edge[3 - a - b];
+                                             m = std::max({m, e[c], e[c + mu.stride(b)]});
+                                           }
+                                         return beta[a][c] * m * sum_inv_h2;
+                                       }));
   }
   return best;
 }
@@ -226,9 +233,10 @@ double max_axis_courant(const BlockGeometry& g, const Vec& u, double dt) {
     if (!g.active[a]) continue;
     Index3 hi = g.n;
     hi[a] += 1;
-    for_each(u[a], {0, 0, 0}, hi, [&](int, int, int, std::ptrdiff_t c) {
-      best = std::max(best, std::fabs(u[a][c]) * dt / g.grid.spacing[a]);
-    });
+    best = std::max(
+        best, max_parallel(u[a], {0, 0, 0}, hi, g.threads, [&](int, int, int, std::ptrdiff_t c) {
+          return std::fabs(u[a][c]) * dt / g.grid.spacing[a];
+        }));
   }
   return best;
 }

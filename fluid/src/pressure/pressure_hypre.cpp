@@ -5,7 +5,11 @@
 
 #include <HYPRE_struct_ls.h>
 #include <HYPRE_utilities.h>
+#include <_hypre_struct_ls.h>
+#include <malloc.h>
+#include <omp.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <vector>
 
@@ -33,6 +37,72 @@ struct PressureSolver::Impl {
 };
 
 namespace {
+// hypre's OpenMP loops (when hypre is built with OpenMP) run on omp_get_max_threads() threads:
+// every hypre call runs under this guard, with the fluid's `threads`, and the caller's setting
+// (LIGGGHTS') is restored after it.
+class HypreThreads {
+ public:
+  explicit HypreThreads(int threads) : saved_(omp_get_max_threads()) {
+    omp_set_num_threads(threads);
+  }
+  ~HypreThreads() { omp_set_num_threads(saved_); }
+  HypreThreads(const HypreThreads&) = delete;
+  HypreThreads& operator=(const HypreThreads&) = delete;
+
+ private:
+  int saved_;
+};
+
+// PCG's inner products, summed in an order that does not depend on the thread count: each
+// (j, k) row of a box serially, then the rows in order, then the ranks. hypre's own OpenMP
+// reduction splits the sum by thread, so its last bits (and with them the pressure) would change
+// with `threads`. Same signature as hypre_StructKrylovInnerProd.
+HYPRE_Real row_ordered_inner_product(void* vx, void* vy) {
+  auto* x = static_cast<hypre_StructVector*>(vx);
+  auto* y = static_cast<hypre_StructVector*>(vy);
+  thread_local std::vector<double> rows;
+  double local = 0;
+  hypre_BoxArray* boxes = hypre_StructGridBoxes(hypre_StructVectorGrid(y));
+  for (HYPRE_Int b = 0; b < hypre_BoxArraySize(boxes); ++b) {
+    hypre_Box* box = hypre_BoxArrayBox(boxes, b);
+    hypre_Box* xd = hypre_BoxArrayBox(hypre_StructVectorDataSpace(x), b);
+    hypre_Box* yd = hypre_BoxArrayBox(hypre_StructVectorDataSpace(y), b);
+    const double* xp = hypre_StructVectorBoxData(x, b) + hypre_BoxIndexRank(xd, hypre_BoxIMin(box));
+    const double* yp = hypre_StructVectorBoxData(y, b) + hypre_BoxIndexRank(yd, hypre_BoxIMin(box));
+    const int nx = hypre_BoxSizeD(box, 0), ny = hypre_BoxSizeD(box, 1);
+    const int rows_count = ny * hypre_BoxSizeD(box, 2);
+    const std::ptrdiff_t xj = hypre_BoxSizeD(xd, 0), xk = xj * hypre_BoxSizeD(xd, 1);
+    const std::ptrdiff_t yj = hypre_BoxSizeD(yd, 0), yk = yj * hypre_BoxSizeD(yd, 1);
+    rows.resize(static_cast<std::size_t>(rows_count));
+    double* row_sum = rows.data();  // thread_local: the workers must not name `rows` themselves
+#pragma omp parallel for schedule(static) if (rows_count > 1)
+    for (int r = 0; r < rows_count; ++r) {
+      const int j = r % ny, k = r / ny;
+      const double* xr = xp + j * xj + k * xk;
+      const double* yr = yp + j * yj + k * yk;
+      double sum = 0;
+      for (int i = 0; i < nx; ++i) sum += xr[i] * yr[i];
+      row_sum[r] = sum;
+    }
+    for (double sum : rows) local += sum;
+  }
+  double global = 0;
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, hypre_StructVectorComm(x));
+  return global;
+}
+
+// hypre's Struct PCG (HYPRE_StructPCGCreate) with the row-ordered inner product.
+HYPRE_StructSolver create_pcg() {
+  hypre_PCGFunctions* functions = hypre_PCGFunctionsCreate(
+      hypre_StructKrylovCAlloc, hypre_StructKrylovFree, hypre_StructKrylovCommInfo,
+      hypre_StructKrylovCreateVector, hypre_StructKrylovDestroyVector,
+      hypre_StructKrylovMatvecCreate, hypre_StructKrylovMatvec, hypre_StructKrylovMatvecDestroy,
+      row_ordered_inner_product, hypre_StructKrylovCopyVector, hypre_StructKrylovClearVector,
+      hypre_StructKrylovScaleVector, hypre_StructKrylovAxpy, hypre_StructKrylovIdentitySetup,
+      hypre_StructKrylovIdentity);
+  return static_cast<HYPRE_StructSolver>(hypre_PCGCreate(functions));
+}
+
 // Stencil entries: centre, then -x, +x, -y, +y, -z, +z.
 constexpr int kOffsets[7][3] = {{0, 0, 0}, {-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
                                 {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
@@ -41,8 +111,18 @@ constexpr int kOffsets[7][3] = {{0, 0, 0}, {-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
 PressureSolver::PressureSolver(MPI_Comm cart, const Grid& grid, const Block& block,
                                const Params& params)
     : impl_(std::make_unique<Impl>()) {
-  static const bool initialised = [] { return HYPRE_Init() == 0; }();
+  // NOTE: each set-up (every step with VOF) frees and allocates PFMG's coarse levels, tens of MB
+  // each at 128^3. glibc serves blocks that large from fresh mappings, whose pages fault in again
+  // at every set-up; from the heap they are reused. On in.box3d at 128^3 (bench/fluid_vs_openfoam,
+  // 20 steps, hypre with OpenMP) this took 0.83 to 0.60 us per cell-step at 1 thread and 0.51 to
+  // 0.34 at 2. It is process-wide: the heap then keeps its peak size until exit.
+  static const bool initialised = [] {
+    mallopt(M_MMAP_MAX, 0);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    return HYPRE_Init() == 0;
+  }();
   (void)initialised;
+  const HypreThreads threads(params.threads);
   Impl& m = *impl_;
   m.comm = cart;
   m.grid = grid;
@@ -77,6 +157,7 @@ PressureSolver::PressureSolver(MPI_Comm cart, const Grid& grid, const Block& blo
 
 PressureSolver::~PressureSolver() {
   Impl& m = *impl_;
+  const HypreThreads threads(m.params.threads);
   m.destroy_solver();
   HYPRE_StructVectorDestroy(m.x);
   HYPRE_StructVectorDestroy(m.b);
@@ -89,33 +170,34 @@ PressureSolver::~PressureSolver() {
 void PressureSolver::assemble(const std::array<Field, 3>& beta) {
   Impl& m = *impl_;
   const Index3 n = beta[0].n();
-  m.values.assign(static_cast<std::size_t>(m.block.count()) * 7, 0.0);
-  std::size_t q = 0;
-  for (int k = 0; k < n[2]; ++k)
-    for (int j = 0; j < n[1]; ++j)
-      for (int i = 0; i < n[0]; ++i, q += 7) {
-        const int idx[3] = {i, j, k};
-        for (int a = 0; a < 3; ++a) {
-          const double inv_h2 = 1.0 / (m.grid.spacing[a] * m.grid.spacing[a]);
-          const bool coupled = m.grid.cells[a] > 1 || !m.params.periodic(a);
-          for (int s = 0; s < 2; ++s) {
-            int fi = i, fj = j, fk = k;  // the face between the cell and its neighbour
-            if (s == 1) (a == 0 ? fi : a == 1 ? fj : fk) += 1;
-            const double w = beta[a](fi, fj, fk) * inv_h2;
-            const int global = m.block.lo[a] + idx[a] + (s == 0 ? -1 : 1);
-            const bool outside = global < 0 || global >= m.grid.cells[a];
-            if (outside && !m.params.periodic(a)) {
-              // boundary face: Neumann adds nothing; phi = 0 on the face doubles the weight
-              if (m.params.boundary[face_id(a, s)].kind == BoundaryKind::atmosphere)
-                m.values[q] += 2.0 * w;
-              continue;
-            }
-            if (!coupled) continue;
-            m.values[q] += w;
-            m.values[q + 1 + 2 * a + s] = -w;
+  m.values.resize(static_cast<std::size_t>(m.block.count()) * 7);
+  // every entry of a cell is written by the cell's own row: rows run on the fluid's threads
+  for_each_row_parallel(beta[0], {0, 0, 0}, n, m.params.threads, [&](int j, int k, std::ptrdiff_t) {
+    double* q = m.values.data() + 7 * (static_cast<std::size_t>(k * n[1] + j) * n[0]);
+    for (int i = 0; i < n[0]; ++i, q += 7) {
+      std::fill(q, q + 7, 0.0);
+      const int idx[3] = {i, j, k};
+      for (int a = 0; a < 3; ++a) {
+        const double inv_h2 = 1.0 / (m.grid.spacing[a] * m.grid.spacing[a]);
+        const bool coupled = m.grid.cells[a] > 1 || !m.params.periodic(a);
+        for (int s = 0; s < 2; ++s) {
+          int fi = i, fj = j, fk = k;  // the face between the cell and its neighbour
+          if (s == 1) (a == 0 ? fi : a == 1 ? fj : fk) += 1;
+          const double w = beta[a](fi, fj, fk) * inv_h2;
+          const int global = m.block.lo[a] + idx[a] + (s == 0 ? -1 : 1);
+          const bool outside = global < 0 || global >= m.grid.cells[a];
+          if (outside && !m.params.periodic(a)) {
+            // boundary face: Neumann adds nothing; phi = 0 on the face doubles the weight
+            if (m.params.boundary[face_id(a, s)].kind == BoundaryKind::atmosphere) q[0] += 2.0 * w;
+            continue;
           }
+          if (!coupled) continue;
+          q[0] += w;
+          q[1 + 2 * a + s] = -w;
         }
       }
+    }
+  });
   // NOTE: without a Dirichlet face the operator is singular and PFMG's cycle breaks PCG down
   // (hypre reports "did not converge" with gamma = 0). Adding the diagonal once more in global
   // cell (0, 0, 0) makes it regular; for a zero-sum rhs the solution is then phi_000 = 0 and
@@ -131,7 +213,7 @@ void PressureSolver::assemble(const std::array<Field, 3>& beta) {
 void PressureSolver::create_solver() {
   Impl& m = *impl_;
   m.destroy_solver();
-  HYPRE_StructPCGCreate(m.comm, &m.pcg);
+  m.pcg = create_pcg();
   HYPRE_StructPCGSetTol(m.pcg, m.params.tolerance);
   HYPRE_StructPCGSetMaxIter(m.pcg, m.params.max_iterations);
   HYPRE_StructPCGSetTwoNorm(m.pcg, 1);
@@ -175,6 +257,7 @@ const char* PressureSolver::description() const {
 }
 
 void PressureSolver::set_coefficients(const std::array<Field, 3>& beta) {
+  const HypreThreads threads(impl_->params.threads);
   assemble(beta);
   create_solver();
 }
@@ -182,12 +265,18 @@ void PressureSolver::set_coefficients(const std::array<Field, 3>& beta) {
 SolveStats PressureSolver::solve(const Field& rhs, Field& phi, double tolerance) {
   Impl& m = *impl_;
   if (!m.pcg) throw std::logic_error("PressureSolver::solve before set_coefficients");
+  const HypreThreads hypre_threads(m.params.threads);
   HYPRE_StructPCGSetTol(m.pcg, tolerance > 0 ? tolerance : m.params.tolerance);
   const Index3 n = rhs.n();
+  const int threads = m.params.threads;
+  auto row_start = [&](int j, int k) {
+    return m.cells.data() + static_cast<std::size_t>(k * n[1] + j) * n[0];
+  };
   auto copy_in = [&](const Field& src, double sign, HYPRE_StructVector v) {
-    std::size_t q = 0;
-    for_each(src, {0, 0, 0}, n,
-             [&](int, int, int, std::ptrdiff_t c) { m.cells[q++] = sign * src[c]; });
+    for_each_row_parallel(src, {0, 0, 0}, n, threads, [&](int j, int k, std::ptrdiff_t c) {
+      double* q = row_start(j, k);
+      for (int i = 0; i < n[0]; ++i) q[i] = sign * src[c + i];
+    });
     HYPRE_StructVectorSetBoxValues(v, m.lower, m.upper, m.cells.data());
     HYPRE_StructVectorAssemble(v);
   };
@@ -196,8 +285,10 @@ SolveStats PressureSolver::solve(const Field& rhs, Field& phi, double tolerance)
   HYPRE_StructPCGSolve(m.pcg, m.A, m.b, m.x);
   HYPRE_ClearAllErrors();  // not converging is reported through stats, not hypre's flag
   HYPRE_StructVectorGetBoxValues(m.x, m.lower, m.upper, m.cells.data());
-  std::size_t q = 0;
-  for_each(phi, {0, 0, 0}, n, [&](int, int, int, std::ptrdiff_t c) { phi[c] = m.cells[q++]; });
+  for_each_row_parallel(phi, {0, 0, 0}, n, threads, [&](int j, int k, std::ptrdiff_t c) {
+    const double* q = row_start(j, k);
+    for (int i = 0; i < n[0]; ++i) phi[c + i] = q[i];
+  });
   SolveStats stats;
   HYPRE_Int iterations = 0;
   HYPRE_StructPCGGetNumIterations(m.pcg, &iterations);

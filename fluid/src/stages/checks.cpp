@@ -23,7 +23,9 @@ bool Solver::find_non_finite(int fields, const char* when, std::ostringstream& m
   static const char* const kNames[5] = {"u_x", "u_y", "u_z", "p", "f"};
   const Field* all[5] = {&state_.u[0], &state_.u[1], &state_.u[2], &state_.p, &state_.f};
   bool bad = false;
-  for (int q = 0; q < fields && !bad; ++q)
+  for (int q = 0; q < fields && !bad; ++q) {
+    // the threaded scan finds whether; the serial one below, only then, where
+    if (!any_non_finite(*all[q], {0, 0, 0}, geometry_.n, geometry_.threads)) continue;
     for_each(*all[q], {0, 0, 0}, geometry_.n, [&](int i, int j, int k, std::ptrdiff_t c) {
       if (bad || std::isfinite((*all[q])[c])) return;
       const Real3 x = geometry_.centre(i, j, k);
@@ -33,6 +35,7 @@ bool Solver::find_non_finite(int fields, const char* when, std::ostringstream& m
               << ", " << x[1] << ", " << x[2] << ") m";
       bad = true;
     });
+  }
   return bad;
 }
 
@@ -65,16 +68,18 @@ void Solver::check_divergence(const Field& div) {
   StageClock::Scope timer(&clock_, times_.check);
   std::ostringstream message;
   bool bad = false;
-  for_each(div, {0, 0, 0}, geometry_.n, [&](int i, int j, int k, std::ptrdiff_t c) {
-    if (bad || std::isfinite(div[c])) return;
-    const Real3 x = geometry_.centre(i, j, k);
-    message << "fluid: non-finite right-hand side of the pressure solve (div u* = " << div[c]
-            << ") in step " << state_.step + 1 << " (t = " << state_.time << " s) in cell ("
-            << geometry_.block.lo[0] + i << ", " << geometry_.block.lo[1] + j << ", "
-            << geometry_.block.lo[2] + k << ") at (" << x[0] << ", " << x[1] << ", " << x[2]
-            << ") m, field u: the velocity overflowed; the flow is blowing up";
-    bad = true;
-  });
+  // the threaded scan finds whether; the serial one below, only then, where
+  if (any_non_finite(div, {0, 0, 0}, geometry_.n, geometry_.threads))
+    for_each(div, {0, 0, 0}, geometry_.n, [&](int i, int j, int k, std::ptrdiff_t c) {
+      if (bad || std::isfinite(div[c])) return;
+      const Real3 x = geometry_.centre(i, j, k);
+      message << "fluid: non-finite right-hand side of the pressure solve (div u* = " << div[c]
+              << ") in step " << state_.step + 1 << " (t = " << state_.time << " s) in cell ("
+              << geometry_.block.lo[0] + i << ", " << geometry_.block.lo[1] + j << ", "
+              << geometry_.block.lo[2] + k << ") at (" << x[0] << ", " << x[1] << ", " << x[2]
+              << ") m, field u: the velocity overflowed; the flow is blowing up";
+      bad = true;
+    });
   stop_if(bad, message);
 }
 
@@ -82,12 +87,13 @@ void Solver::check_state(StepReport& report) {
   std::ostringstream message;
   bool bad = find_non_finite(5, "at the end of", message);
   if (!bad) {
-    Index3 where{};
-    const double courant = report.dt * kernels::advective_rate(geometry_, state_.u, &where);
+    const double courant = report.dt * kernels::advective_rate(geometry_, state_.u);
     // NOTE: the step was taken at Courant number cfl with u^n; an explosion is u growing so
     // fast that the same step would now exceed twice that (and 1).
     const double limit = std::max(1.0, 2.0 * params_.cfl);
     if (!(courant <= limit)) {
+      Index3 where{};
+      kernels::advective_rate(geometry_, state_.u, &where);
       const Real3 x = geometry_.centre(where[0], where[1], where[2]);
       message << "fluid: Courant number " << courant << " > " << limit << " after step "
               << state_.step << " (dt = " << report.dt << " s) in cell ("

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "movbed/fluid/grid.h"
@@ -70,6 +71,39 @@ void for_each_row_parallel(const Field& f, const Index3& lo, const Index3& hi, i
     const int j = lo[1] + static_cast<int>(r % rows_j), k = lo[2] + static_cast<int>(r / rows_j);
     row(j, k, f.index(lo[0], j, k));
   }
+}
+
+// The largest value(i, j, k, c) over the box [lo, hi) and 0, the rows shared among `threads`
+// threads (a maximum does not depend on the order of the cells); NaN if any value is NaN.
+template <class Value>
+double max_parallel(const Field& f, const Index3& lo, const Index3& hi, int threads,
+                    Value&& value) {
+  const int rows_j = hi[1] - lo[1];
+  const long rows = rows_j > 0 && hi[2] > lo[2] ? static_cast<long>(rows_j) * (hi[2] - lo[2]) : 0;
+  double best = 0;
+  bool nan = false;
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && rows > 1) \
+    reduction(max                                                                           \
+              : best) reduction(||                                                          \
+                                : nan)
+  for (long r = 0; r < rows; ++r) {
+    const int j = lo[1] + static_cast<int>(r % rows_j), k = lo[2] + static_cast<int>(r / rows_j);
+    std::ptrdiff_t c = f.index(lo[0], j, k);
+    for (int i = lo[0]; i < hi[0]; ++i, ++c) {
+      const double v = value(i, j, k, c);
+      best = v > best ? v : best;
+      nan = nan || v != v;
+    }
+  }
+  return nan ? std::numeric_limits<double>::quiet_NaN() : best;
+}
+
+// Whether any cell of the box [lo, hi) of `f` is NaN or infinite (threaded as max_parallel).
+inline bool any_non_finite(const Field& f, const Index3& lo, const Index3& hi, int threads) {
+  const double m = max_parallel(f, lo, hi, threads, [&](int, int, int, std::ptrdiff_t c) {
+    return f[c] - f[c];  // 0 for a finite value, NaN for NaN and +-inf
+  });
+  return m != 0;
 }
 
 // for_each over the rows of for_each_row_parallel.

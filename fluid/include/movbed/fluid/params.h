@@ -64,8 +64,8 @@ struct Params {
   // subtracting the gradient of the step's starting pressure instead (docs/theory/fluid.md)
   int projections = 1;
   int max_iterations = 200;
-  // OpenMP threads of the fluid kernels (momentum, projection, mixture, SGS, VOF); the pressure
-  // solve is hypre's (serial in Debian's build). Any count gives the same result.
+  // OpenMP threads of the fluid kernels (momentum, projection, mixture, SGS, VOF, assembly,
+  // checks) and of hypre's solve when hypre has OpenMP. Any count gives the same result.
   int threads = 1;
   Preconditioner preconditioner = Preconditioner::pfmg;
 
