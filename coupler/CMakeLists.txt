@@ -37,9 +37,6 @@ movbed_target_warnings(movbed_style_table)
 
 add_executable(movbed app/movbed.cpp)
 target_link_libraries(movbed PRIVATE movbed::style_table)
-# the installed launcher keeps the path of hypre's OpenMP build (scripts/build-hypre.sh), whose
-# library has the same soname as Debian's serial one
-set_target_properties(movbed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin
-                                        INSTALL_RPATH_USE_LINK_PATH ON)
+set_target_properties(movbed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 movbed_target_warnings(movbed)
 install(TARGETS movbed RUNTIME DESTINATION bin)

@@ -3,13 +3,20 @@
 # libhypre-dev, into ${MOVBED_PREFIX:-/opt/movbed}/hypre-<version>-openmp (idempotent; called by
 # scripts/install-deps.sh). Debian's binary libhypre is built without OpenMP, so with it the
 # pressure solve, more than half of the fluid's time, runs on one thread whatever `threads` says.
-# CMake (cmake/FindHYPRE.cmake) takes this build when it exists and Debian's otherwise.
+#
+# movbed links both: Debian's shared library for one thread (hypre's OpenMP loops cost about
+# 1 us each even on one thread, more than a small grid's coarse levels take to compute), and
+# this one for more. To let both live in one binary this build is a static archive whose every
+# global symbol is renamed with the prefix movbed_omp_ (objcopy --redefine-syms), with
+# include/movbed_omp_names.h, the #defines that rename hypre's names in the one source file
+# that includes hypre (fluid/src/pressure/pressure_hypre.cpp, compiled once per build).
+# CMake (cmake/FindHYPRE.cmake) takes it when it exists.
 #
 # The source comes from the Debian archive (a deb-src entry for the system's suite is added to
 # /etc/apt/sources.list.d/movbed-deb-src.sources when apt has none). Only the upstream tarball is
 # built: Debian's patches concern BLAS/LAPACK, SuperLU and library names, not the Struct solvers.
 # Without network or on failure this prints a warning and exits 0: movbed then builds against
-# Debian's serial hypre and says so at configure time.
+# Debian's serial hypre alone and says so at configure time.
 set -euo pipefail
 
 prefix_root=${MOVBED_PREFIX:-/opt/movbed}
@@ -53,9 +60,8 @@ echo "build-hypre: building hypre $upstream with OpenMP into $dest (about 2 minu
 log=$work/build.log
 (
   cd "$src"
-  ./configure --prefix="$dest" --with-openmp --enable-shared --disable-fortran \
-    --without-fei --without-mli CC=mpicc CXX=mpicxx \
-    CFLAGS="-O3 -fopenmp" CXXFLAGS="-O3 -fopenmp" LDFLAGS=-fopenmp
+  ./configure --prefix="$dest" --with-openmp --disable-fortran --without-fei --without-mli \
+    CC=mpicc CXX=mpicxx CFLAGS="-O3 -fPIC -fopenmp" CXXFLAGS="-O3 -fPIC -fopenmp" LDFLAGS=-fopenmp
   make -j"$(nproc)"
   "${sudo_cmd[@]}" make install
 ) >"$log" 2>&1 || {
@@ -64,5 +70,20 @@ log=$work/build.log
 }
 grep -q "define HYPRE_USING_OPENMP 1" "$dest/include/HYPRE_config.h" ||
   warn "the build in $dest has no OpenMP"
+
+# every global symbol the archive defines gets the prefix movbed_omp_
+archive=$dest/lib/libHYPRE.a
+nm -g --defined-only "$archive" 2>/dev/null |
+  awk 'NF == 3 && $2 ~ /^[A-Z]$/ && $2 != "U" {print $3}' | sort -u >"$work/symbols"
+[[ -s "$work/symbols" ]] || warn "no symbols in $archive"
+awk '{print $1 " movbed_omp_" $1}' "$work/symbols" >"$work/rename"
+"${sudo_cmd[@]}" objcopy --redefine-syms="$work/rename" "$archive" \
+  "$dest/lib/libHYPRE_movbed_omp.a" || warn "objcopy could not rename the symbols"
+"${sudo_cmd[@]}" rm -f "$archive"  # nothing may link the copy with the original names
+{
+  echo "// Written by scripts/build-hypre.sh: hypre's names, as renamed in libHYPRE_movbed_omp.a."
+  echo "// Include before any hypre header (gcc -include)."
+  grep -i '^_*hypre_' "$work/symbols" | awk '{print "#define " $1 " movbed_omp_" $1}'
+} | "${sudo_cmd[@]}" tee "$dest/include/movbed_omp_names.h" >/dev/null
 "${sudo_cmd[@]}" touch "$dest/.movbed-built"
-echo "build-hypre: done ($dest)"
+echo "build-hypre: done ($dest: lib/libHYPRE_movbed_omp.a, $(wc -l <"$work/symbols") symbols renamed)"

@@ -78,6 +78,15 @@ def movbed_run(d):
         "width": dam_break_front.interface_width(os.path.join(d, "dam"))}
 
 
+def pressure_line(path):
+    """The solver's description from the fluid's set-up line ("...; pressure: X")."""
+    with open(path) as f:
+        for line in f:
+            if "; pressure: " in line:
+                return line.split("; pressure: ", 1)[1].strip()
+    return "not found in " + path
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("work")
@@ -89,7 +98,6 @@ def main():
     ap.add_argument("--box", type=int, nargs="*", default=[])
     ap.add_argument("--markdown")
     ap.add_argument("--plot")
-    ap.add_argument("--hypre", default="not recorded", help="the hypre library movbed loaded")
     a = ap.parse_args()
     w = a.work
     lines = []
@@ -177,7 +185,9 @@ def main():
         emit()
         emit("## 3-D box, 40 fixed steps of 1e-4 s (in.box3d)")
         emit()
-        emit("hypre: %s." % a.hypre)
+        for t in (1, 2):  # the solver as each thread count's run set it up
+            emit("Pressure solver at %d thread(s): %s." % (t, pressure_line(os.path.join(
+                w, "box_%d_np1_t%d_r1" % (a.box[-1], t), "stdout.txt"))))
         emit()
         emit("| cells | ranks | threads | repeat | us per cell-step | PCG iterations per solve | "
              "pressure solve | pressure setup | momentum | vof | projection | checks | halo "

@@ -83,13 +83,6 @@ for spec in "${specs[@]}"; do
   grep "fix movbed/fluid: [0-9]" "$dir/stdout.txt"
 done
 
-# which hypre the launcher loads: the threads row means little with a serial one
-hypre_lib=$(ldd "$movbed" | awk '/libHYPRE/ {print $3; exit}')
-hypre="$hypre_lib, without OpenMP"
-if grep -qs "define HYPRE_USING_OPENMP 1" "$(dirname "$hypre_lib")/../include/HYPRE_config.h"; then
-  hypre="$hypre_lib, with OpenMP"
-fi
-
-/usr/bin/python3 "$here/report.py" "$work" --hypre "$hypre" --cells "$n" --time "$t_end" --cfl "$cfl" \
+/usr/bin/python3 "$here/report.py" "$work" --cells "$n" --time "$t_end" --cfl "$cfl" \
   --repeats "$repeats" --res $res --box $box --markdown "$root/docs/benchmarks/fluid.md" \
   --plot "$root/docs/benchmarks/speed_vs_error.png"

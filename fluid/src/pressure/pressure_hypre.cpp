@@ -1,7 +1,10 @@
 // hypre Struct life-cycle for the pressure Poisson solve (see pressure.h): grid and 7-point
 // stencil once; matrix values, solver and preconditioner set up whenever beta changes.
 // The assembled operator is the SPD form  A phi = -rhs,  A = -div(beta grad).
-#include "movbed/fluid/pressure.h"
+// Compiled once per hypre build (pressure_backend.h): MOVBED_HYPRE_NS names the backend
+// (hypre_serial, hypre_openmp); the OpenMP build's renamed symbols come in through the header
+// scripts/build-hypre.sh writes, included first on the command line.
+#include "pressure_backend.h"
 
 #include <HYPRE_struct_ls.h>
 #include <HYPRE_utilities.h>
@@ -13,9 +16,18 @@
 #include <stdexcept>
 #include <vector>
 
-namespace movbed::fluid {
+#ifndef MOVBED_HYPRE_NS
+#error "MOVBED_HYPRE_NS (hypre_serial or hypre_openmp) must be defined"
+#endif
+#ifdef HYPRE_USING_OPENMP
+#define MOVBED_HYPRE_LABEL ", hypre with OpenMP"
+#else
+#define MOVBED_HYPRE_LABEL ""
+#endif
 
-struct PressureSolver::Impl {
+namespace movbed::fluid::detail::MOVBED_HYPRE_NS {
+
+struct Impl {
   MPI_Comm comm = MPI_COMM_NULL;
   Grid grid;
   Block block;
@@ -106,16 +118,42 @@ HYPRE_StructSolver create_pcg() {
 // Stencil entries: centre, then -x, +x, -y, +y, -z, +z.
 constexpr int kOffsets[7][3] = {{0, 0, 0}, {-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
                                 {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+class HyprePressure final : public PressureBackend {
+ public:
+  HyprePressure(MPI_Comm cart, const Grid& grid, const Block& block, const Params& params);
+  ~HyprePressure() override;
+  HyprePressure(const HyprePressure&) = delete;
+  HyprePressure& operator=(const HyprePressure&) = delete;
+  void set_coefficients(const std::array<Field, 3>& beta) override;
+  SolveStats solve(const Field& rhs, Field& phi, double tolerance) override;
+  bool singular() const override { return singular_; }
+  const char* description() const override;
+
+ private:
+  void assemble(const std::array<Field, 3>& beta);
+  void create_solver();
+  std::unique_ptr<Impl> impl_;
+  bool singular_ = true;
+  bool jacobi_ = false;  // PFMG relaxation: weighted Jacobi with a periodic axis
+};
+
 }  // namespace
 
-PressureSolver::PressureSolver(MPI_Comm cart, const Grid& grid, const Block& block,
-                               const Params& params)
+std::unique_ptr<PressureBackend> make(MPI_Comm cart, const Grid& grid, const Block& block,
+                                      const Params& params) {
+  return std::make_unique<HyprePressure>(cart, grid, block, params);
+}
+
+HyprePressure::HyprePressure(MPI_Comm cart, const Grid& grid, const Block& block,
+                             const Params& params)
     : impl_(std::make_unique<Impl>()) {
   // NOTE: each set-up (every step with VOF) frees and allocates PFMG's coarse levels, tens of MB
   // each at 128^3. glibc serves blocks that large from fresh mappings, whose pages fault in again
   // at every set-up; from the heap they are reused. On in.box3d at 128^3 (bench/fluid_vs_openfoam,
-  // 20 steps, hypre with OpenMP) this took 0.83 to 0.60 us per cell-step at 1 thread and 0.51 to
-  // 0.34 at 2. It is process-wide: the heap then keeps its peak size until exit.
+  // 20 steps, hypre with OpenMP, the same settings given through glibc's MALLOC_MMAP_MAX_ and
+  // MALLOC_TRIM_THRESHOLD_) this took 0.83 to 0.60-0.63 us per cell-step at 1 thread and 0.51
+  // to 0.34-0.37 at 2; Debian's serial hypre was not slowed by the mappings (0.57-0.59 either
+  // way). It is process-wide: the heap then keeps its peak size until exit.
   static const bool initialised = [] {
     mallopt(M_MMAP_MAX, 0);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
@@ -155,7 +193,7 @@ PressureSolver::PressureSolver(MPI_Comm cart, const Grid& grid, const Block& blo
   m.cells.resize(static_cast<std::size_t>(block.count()));
 }
 
-PressureSolver::~PressureSolver() {
+HyprePressure::~HyprePressure() {
   Impl& m = *impl_;
   const HypreThreads threads(m.params.threads);
   m.destroy_solver();
@@ -167,7 +205,7 @@ PressureSolver::~PressureSolver() {
 }
 
 // Stencil values of A = -div(beta grad) on the block, boundary faces folded into the diagonal.
-void PressureSolver::assemble(const std::array<Field, 3>& beta) {
+void HyprePressure::assemble(const std::array<Field, 3>& beta) {
   Impl& m = *impl_;
   const Index3 n = beta[0].n();
   m.values.resize(static_cast<std::size_t>(m.block.count()) * 7);
@@ -210,7 +248,7 @@ void PressureSolver::assemble(const std::array<Field, 3>& beta) {
 }
 
 // PCG with one PFMG or SMG cycle as preconditioner, set up on the assembled matrix.
-void PressureSolver::create_solver() {
+void HyprePressure::create_solver() {
   Impl& m = *impl_;
   m.destroy_solver();
   m.pcg = create_pcg();
@@ -250,19 +288,20 @@ void PressureSolver::create_solver() {
   HYPRE_StructPCGSetup(m.pcg, m.A, m.b, m.x);
 }
 
-const char* PressureSolver::description() const {
-  if (impl_->params.preconditioner == Preconditioner::smg) return "PCG + SMG";
-  return jacobi_ ? "PCG + PFMG (weighted Jacobi relaxation: a periodic axis breaks red-black)"
-                 : "PCG + PFMG (red-black Gauss-Seidel relaxation)";
+const char* HyprePressure::description() const {
+  if (impl_->params.preconditioner == Preconditioner::smg) return "PCG + SMG" MOVBED_HYPRE_LABEL;
+  return jacobi_ ? "PCG + PFMG (weighted Jacobi relaxation: a periodic axis breaks "
+                   "red-black)" MOVBED_HYPRE_LABEL
+                 : "PCG + PFMG (red-black Gauss-Seidel relaxation)" MOVBED_HYPRE_LABEL;
 }
 
-void PressureSolver::set_coefficients(const std::array<Field, 3>& beta) {
+void HyprePressure::set_coefficients(const std::array<Field, 3>& beta) {
   const HypreThreads threads(impl_->params.threads);
   assemble(beta);
   create_solver();
 }
 
-SolveStats PressureSolver::solve(const Field& rhs, Field& phi, double tolerance) {
+SolveStats HyprePressure::solve(const Field& rhs, Field& phi, double tolerance) {
   Impl& m = *impl_;
   if (!m.pcg) throw std::logic_error("PressureSolver::solve before set_coefficients");
   const HypreThreads hypre_threads(m.params.threads);
@@ -297,4 +336,4 @@ SolveStats PressureSolver::solve(const Field& rhs, Field& phi, double tolerance)
   return stats;
 }
 
-}  // namespace movbed::fluid
+}  // namespace movbed::fluid::detail::MOVBED_HYPRE_NS

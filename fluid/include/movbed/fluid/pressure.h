@@ -2,7 +2,8 @@
 //   div(beta grad phi) = rhs,   beta = 1/rho on faces,
 // on the rank's block, with hypre Struct PCG preconditioned by PFMG or SMG. Homogeneous
 // Neumann on walls, inflow and outflow, phi = 0 on an atmosphere face, periodic images.
-// hypre is hidden behind this class; pressure_hypre.cpp is the only file that includes it.
+// hypre is hidden behind this class: pressure_hypre.cpp, compiled once per hypre build
+// (pressure_backend.h), is the only file that includes it.
 #pragma once
 
 #include <mpi.h>
@@ -15,6 +16,10 @@
 #include "movbed/fluid/params.h"
 
 namespace movbed::fluid {
+
+namespace detail {
+class PressureBackend;
+}
 
 struct SolveStats {
   int iterations = 0;
@@ -35,17 +40,12 @@ class PressureSolver {
   // Without a Dirichlet face the system is singular: rhs must then sum to zero.
   // `tolerance` (relative residual) overrides Params::tolerance when > 0.
   SolveStats solve(const Field& rhs, Field& phi, double tolerance = 0);
-  bool singular() const { return singular_; }
+  bool singular() const;
   // The preconditioner as set up, e.g. "PFMG (weighted Jacobi: periodic axis)".
   const char* description() const;
 
  private:
-  void assemble(const std::array<Field, 3>& beta);
-  void create_solver();
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-  bool singular_ = true;
-  bool jacobi_ = false;  // PFMG relaxation: weighted Jacobi with a periodic axis
+  std::unique_ptr<detail::PressureBackend> backend_;
 };
 
 }  // namespace movbed::fluid
