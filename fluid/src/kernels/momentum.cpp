@@ -211,18 +211,17 @@ double viscous_rate(const BlockGeometry& g, const Field& mu, const Vec& edge, co
   for (int a = 0; a < 3; ++a) {
     if (!g.active[a]) continue;
     const std::ptrdiff_t sa = mu.stride(a);
-    best = std::max(best, max_parallel(mu, g.face_lo(a), g.face_hi(a), g.threads,
-                                       [&](int, int, int, std::ptrdiff_t c) {
-                                         // the largest viscosity the face's momentum equation sees,
-                                         // over the face density
-                                         double m = std::max(mu[c], mu[c - sa]);
-                                         for (int b = 0; b < 3; ++b)
-                                           if (b != a && g.active[b]) {
-                                             const Field& e = edge[3 - a - b];
-                                             m = std::max({m, e[c], e[c + mu.stride(b)]});
-                                           }
-                                         return beta[a][c] * m * sum_inv_h2;
-                                       }));
+    // the largest viscosity the face's momentum equation sees, over the face density
+    auto rate = [&](int, int, int, std::ptrdiff_t c) {
+      double m = std::max(mu[c], mu[c - sa]);
+      for (int b = 0; b < 3; ++b)
+        if (b != a && g.active[b]) {
+          const Field& e = edge[3 - a - b];
+          m = std::max({m, e[c], e[c + mu.stride(b)]});
+        }
+      return beta[a][c] * m * sum_inv_h2;
+    };
+    best = std::max(best, max_parallel(mu, g.face_lo(a), g.face_hi(a), g.threads, rate));
   }
   return best;
 }
@@ -233,10 +232,10 @@ double max_axis_courant(const BlockGeometry& g, const Vec& u, double dt) {
     if (!g.active[a]) continue;
     Index3 hi = g.n;
     hi[a] += 1;
-    best = std::max(
-        best, max_parallel(u[a], {0, 0, 0}, hi, g.threads, [&](int, int, int, std::ptrdiff_t c) {
-          return std::fabs(u[a][c]) * dt / g.grid.spacing[a];
-        }));
+    auto courant = [&](int, int, int, std::ptrdiff_t c) {
+      return std::fabs(u[a][c]) * dt / g.grid.spacing[a];
+    };
+    best = std::max(best, max_parallel(u[a], {0, 0, 0}, hi, g.threads, courant));
   }
   return best;
 }

@@ -82,10 +82,10 @@ double max_parallel(const Field& f, const Index3& lo, const Index3& hi, int thre
   const long rows = rows_j > 0 && hi[2] > lo[2] ? static_cast<long>(rows_j) * (hi[2] - lo[2]) : 0;
   double best = 0;
   bool nan = false;
+  // clang-format off
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && rows > 1) \
-    reduction(max                                                                           \
-              : best) reduction(||                                                          \
-                                : nan)
+    reduction(max : best) reduction(|| : nan)
+  // clang-format on
   for (long r = 0; r < rows; ++r) {
     const int j = lo[1] + static_cast<int>(r % rows_j), k = lo[2] + static_cast<int>(r / rows_j);
     std::ptrdiff_t c = f.index(lo[0], j, k);
