@@ -143,11 +143,15 @@ void HaloExchange::exchange_axis(Field* const* fields, int count, int axis, Comm
   }
 }
 
+double sum_over_ranks(MPI_Comm comm, double x) {
+  double r = 0;
+  MPI_Allreduce(&x, &r, 1, MPI_DOUBLE, MPI_SUM, comm);
+  return r;
+}
+
 double HaloExchange::sum(double x) const {
   StageClock::Scope timer(clock_, reduction_seconds_, true);
-  double r = 0;
-  MPI_Allreduce(&x, &r, 1, MPI_DOUBLE, MPI_SUM, cart_);
-  return r;
+  return sum_over_ranks(cart_, x);
 }
 double HaloExchange::max(double x) const {
   StageClock::Scope timer(clock_, reduction_seconds_, true);

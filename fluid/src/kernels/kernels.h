@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include "movbed/fluid/block_geometry.h"
 #include "movbed/fluid/field.h"
@@ -75,9 +76,10 @@ struct VofVolumes {
 // F the volume (in cell units) crossing a face: donor-cell upwind f_D C, or THINC/WLIC
 // (Xiao et al. 2005, Yokoi 2007). f_c = 1 where f > 1/2 at the start of the step. f is
 // bounded by [0, 1]. Precondition: ghosts of f filled for transport (what enters through a
-// physical face is its ghost's water).
+// physical face is its ghost's water). scratch and row_sums: work space.
 VofVolumes vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta_thinc, int a,
-                     const Field& u_a, double dt, const Field& f_c, Field& f, Field& scratch);
+                     const Field& u_a, double dt, const Field& f_c, Field& f, Field& scratch,
+                     std::vector<double>& row_sums);
 
 // Immersed solids (immersed.h). The face density is rho_q = 1/beta_q; dV the cell volume.
 // M_q += sign rho_q alpha_q u_q dV (the solid part's momentum at the start, sign -1, and the

@@ -9,7 +9,6 @@
 // upwind value, so interfaces parallel to the sweep are not smeared by the 1-D reconstruction.
 #include <algorithm>
 #include <cmath>
-#include <vector>
 
 #include "kernels.h"
 
@@ -59,7 +58,8 @@ inline double face_flux(const BlockGeometry& g, VofScheme scheme, double beta, i
 }  // namespace
 
 VofVolumes vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta, int a, const Field& u_a,
-                     double dt, const Field& f_c, Field& f, Field& flux) {
+                     double dt, const Field& f_c, Field& f, Field& flux,
+                     std::vector<double>& row_sums) {
   const std::ptrdiff_t sa = f.stride(a);
   const double dt_h = dt / g.grid.spacing[a];
   Index3 hi = g.n;
@@ -81,15 +81,14 @@ VofVolumes vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta, int 
   }
   // the clipped volume summed per x row, then over the rows in order: the same at any thread
   // count
-  std::vector<double> clipped(static_cast<std::size_t>(g.n[1]) * g.n[2], 0.0);
-  for_each_parallel(f, {0, 0, 0}, g.n, g.threads, [&](int, int j, int k, std::ptrdiff_t c) {
-    const double dilation = f_c[c] * (u_a[c + sa] - u_a[c]) * dt_h;
-    double value = f[c] - (flux[c + sa] - flux[c]) + dilation;
-    const double bounded = std::clamp(value, 0.0, 1.0);
-    clipped[static_cast<std::size_t>(k) * g.n[1] + j] += std::fabs(bounded - value);
-    f[c] = bounded;
-  });
-  for (double r : clipped) volumes.clipped += r;
+  volumes.clipped = sum_rows_parallel(
+      f, {0, 0, 0}, g.n, g.threads, row_sums, [&](int, int, int, std::ptrdiff_t c) {
+        const double dilation = f_c[c] * (u_a[c + sa] - u_a[c]) * dt_h;
+        const double value = f[c] - (flux[c + sa] - flux[c]) + dilation;
+        const double bounded = std::clamp(value, 0.0, 1.0);
+        f[c] = bounded;
+        return std::fabs(bounded - value);
+      });
   return volumes;
 }
 

@@ -9,9 +9,10 @@ namespace movbed::fluid {
 namespace {
 // NOTE: with the OpenMP build on one thread the 144^2 dam break of bench/fluid_vs_openfoam took
 // 0.73 against 0.55 us per cell-step (its PCG iterations and results unchanged): about 1 us per
-// parallel region (a 1-thread region still ends in a futex call, measured apart) times thousands
-// of loops per solve on the coarse levels. At 128^3 (in.box3d) the two builds were equal on one
-// thread (0.585-0.588 against 0.574-0.596 us).
+// parallel region times thousands of loops per solve on the coarse levels. Measured apart, a
+// million empty `omp parallel for` regions cost 1.1 us each on 1 thread (with or without an
+// `if` clause; strace counts one futex call per region) and 2.8 us on 2. At 128^3 (in.box3d) the
+// two builds were equal on one thread (0.585-0.588 against 0.574-0.596 us).
 detail::MakePressureBackend backend_for(const Params& params) {
 #ifdef MOVBED_HYPRE_OPENMP
   if (params.threads > 1) return detail::hypre_openmp::make;

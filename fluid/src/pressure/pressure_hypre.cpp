@@ -4,6 +4,7 @@
 // Compiled once per hypre build (pressure_backend.h): MOVBED_HYPRE_NS names the backend
 // (hypre_serial, hypre_openmp); the OpenMP build's renamed symbols come in through the header
 // scripts/build-hypre.sh writes, included first on the command line.
+#include "movbed/fluid/halo.h"
 #include "pressure_backend.h"
 
 #include <HYPRE_struct_ls.h>
@@ -98,9 +99,7 @@ HYPRE_Real row_ordered_inner_product(void* vx, void* vy) {
     }
     for (double sum : rows) local += sum;
   }
-  double global = 0;
-  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, hypre_StructVectorComm(x));
-  return global;
+  return sum_over_ranks(hypre_StructVectorComm(x), local);
 }
 
 // hypre's Struct PCG (HYPRE_StructPCGCreate) with the row-ordered inner product.
@@ -132,7 +131,7 @@ class HyprePressure final : public PressureBackend {
  private:
   void assemble(const std::array<Field, 3>& beta);
   void create_solver();
-  std::unique_ptr<Impl> impl_;
+  Impl impl_;
   bool singular_ = true;
   bool jacobi_ = false;  // PFMG relaxation: weighted Jacobi with a periodic axis
 };
@@ -145,8 +144,7 @@ std::unique_ptr<PressureBackend> make(MPI_Comm cart, const Grid& grid, const Blo
 }
 
 HyprePressure::HyprePressure(MPI_Comm cart, const Grid& grid, const Block& block,
-                             const Params& params)
-    : impl_(std::make_unique<Impl>()) {
+                             const Params& params) {
   // NOTE: each set-up (every step with VOF) frees and allocates PFMG's coarse levels, tens of MB
   // each at 128^3. glibc serves blocks that large from fresh mappings, whose pages fault in again
   // at every set-up; from the heap they are reused. On in.box3d at 128^3 (bench/fluid_vs_openfoam,
@@ -161,7 +159,7 @@ HyprePressure::HyprePressure(MPI_Comm cart, const Grid& grid, const Block& block
   }();
   (void)initialised;
   const HypreThreads threads(params.threads);
-  Impl& m = *impl_;
+  Impl& m = impl_;
   m.comm = cart;
   m.grid = grid;
   m.block = block;
@@ -194,7 +192,7 @@ HyprePressure::HyprePressure(MPI_Comm cart, const Grid& grid, const Block& block
 }
 
 HyprePressure::~HyprePressure() {
-  Impl& m = *impl_;
+  Impl& m = impl_;
   const HypreThreads threads(m.params.threads);
   m.destroy_solver();
   HYPRE_StructVectorDestroy(m.x);
@@ -206,7 +204,7 @@ HyprePressure::~HyprePressure() {
 
 // Stencil values of A = -div(beta grad) on the block, boundary faces folded into the diagonal.
 void HyprePressure::assemble(const std::array<Field, 3>& beta) {
-  Impl& m = *impl_;
+  Impl& m = impl_;
   const Index3 n = beta[0].n();
   m.values.resize(static_cast<std::size_t>(m.block.count()) * 7);
   // every entry of a cell is written by the cell's own row: rows run on the fluid's threads
@@ -249,7 +247,7 @@ void HyprePressure::assemble(const std::array<Field, 3>& beta) {
 
 // PCG with one PFMG or SMG cycle as preconditioner, set up on the assembled matrix.
 void HyprePressure::create_solver() {
-  Impl& m = *impl_;
+  Impl& m = impl_;
   m.destroy_solver();
   m.pcg = create_pcg();
   HYPRE_StructPCGSetTol(m.pcg, m.params.tolerance);
@@ -289,20 +287,20 @@ void HyprePressure::create_solver() {
 }
 
 const char* HyprePressure::description() const {
-  if (impl_->params.preconditioner == Preconditioner::smg) return "PCG + SMG" MOVBED_HYPRE_LABEL;
+  if (impl_.params.preconditioner == Preconditioner::smg) return "PCG + SMG" MOVBED_HYPRE_LABEL;
   return jacobi_ ? "PCG + PFMG (weighted Jacobi relaxation: a periodic axis breaks "
                    "red-black)" MOVBED_HYPRE_LABEL
                  : "PCG + PFMG (red-black Gauss-Seidel relaxation)" MOVBED_HYPRE_LABEL;
 }
 
 void HyprePressure::set_coefficients(const std::array<Field, 3>& beta) {
-  const HypreThreads threads(impl_->params.threads);
+  const HypreThreads threads(impl_.params.threads);
   assemble(beta);
   create_solver();
 }
 
 SolveStats HyprePressure::solve(const Field& rhs, Field& phi, double tolerance) {
-  Impl& m = *impl_;
+  Impl& m = impl_;
   if (!m.pcg) throw std::logic_error("PressureSolver::solve before set_coefficients");
   const HypreThreads hypre_threads(m.params.threads);
   HYPRE_StructPCGSetTol(m.pcg, tolerance > 0 ? tolerance : m.params.tolerance);

@@ -16,6 +16,7 @@ struct Solver::Work {
   Field rho, mu_eff, div, phi, f_c, flux;
   std::array<Field, 3> beta, mu_edge, u0, rhs;
   std::array<Field, 3> p_accel;  // -beta grad p of the step's start (projections 1)
+  std::vector<double> row_sums;  // per-row partial sums (the VOF's clipped volume)
   explicit Work(const Index3& n)
       : rho(n, kHalo),
         mu_eff(n, kHalo),
@@ -205,7 +206,7 @@ int Solver::advect_vof(double dt, double& clipped) {
       const int a = forward ? q : 2 - q;
       if (!geometry_.active[a]) continue;
       local += kernels::vof_sweep(geometry_, params_.vof, params_.thinc_beta, a, state_.u[a], h,
-                                  w.f_c, state_.f, w.flux);
+                                  w.f_c, state_.f, w.flux, w.row_sums);
       halo_->exchange("vof", state_.f);
       bc::apply_scalar(geometry_, params_, state_.f, bc::ScalarGhosts::transport);
     }

@@ -58,19 +58,50 @@ void for_each(const Field& f, const Index3& lo, const Index3& hi, Body&& body) {
     }
 }
 
+// The x rows of the box [lo, hi), numbered r = (j - lo[1]) + (k - lo[2]) * (hi[1] - lo[1]).
+struct XRows {
+  XRows(const Index3& lo, const Index3& hi)
+      : lo_j(lo[1]),
+        lo_k(lo[2]),
+        per_k(hi[1] - lo[1]),
+        count(per_k > 0 && hi[2] > lo[2] ? static_cast<long>(per_k) * (hi[2] - lo[2]) : 0) {}
+  int j(long r) const { return lo_j + static_cast<int>(r % per_k); }
+  int k(long r) const { return lo_k + static_cast<int>(r / per_k); }
+  int lo_j, lo_k, per_k;
+  long count;
+};
+
 // Calls row(j, k, c) for each x row of the box [lo, hi), c the linear index of (lo[0], j, k),
 // the rows shared among `threads` OpenMP threads: for kernels whose row writes only its own
 // entries and reads nothing another row writes, so that any thread count gives the same result.
 template <class Row>
 void for_each_row_parallel(const Field& f, const Index3& lo, const Index3& hi, int threads,
                            Row&& row) {
-  const int rows_j = hi[1] - lo[1];
-  const long rows = rows_j > 0 && hi[2] > lo[2] ? static_cast<long>(rows_j) * (hi[2] - lo[2]) : 0;
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && rows > 1)
-  for (long r = 0; r < rows; ++r) {
-    const int j = lo[1] + static_cast<int>(r % rows_j), k = lo[2] + static_cast<int>(r / rows_j);
+  const XRows rows(lo, hi);
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && rows.count > 1)
+  for (long r = 0; r < rows.count; ++r) {
+    const int j = rows.j(r), k = rows.k(r);
     row(j, k, f.index(lo[0], j, k));
   }
+}
+
+// The sum of value(i, j, k, c) over the box [lo, hi) as for_each_row_parallel runs it: each x
+// row summed in order, then the rows in order, so the same at any thread count. `row_sums` is
+// scratch (it keeps its storage between calls).
+template <class Value>
+double sum_rows_parallel(const Field& f, const Index3& lo, const Index3& hi, int threads,
+                         std::vector<double>& row_sums, Value&& value) {
+  const XRows rows(lo, hi);
+  row_sums.resize(static_cast<std::size_t>(rows.count));
+  double* out = row_sums.data();
+  for_each_row_parallel(f, lo, hi, threads, [&](int j, int k, std::ptrdiff_t c) {
+    double sum = 0;
+    for (int i = lo[0]; i < hi[0]; ++i, ++c) sum += value(i, j, k, c);
+    out[(j - rows.lo_j) + static_cast<long>(k - rows.lo_k) * rows.per_k] = sum;
+  });
+  double total = 0;
+  for (double sum : row_sums) total += sum;
+  return total;
 }
 
 // The largest value(i, j, k, c) over the box [lo, hi) and 0, the rows shared among `threads`
@@ -78,16 +109,15 @@ void for_each_row_parallel(const Field& f, const Index3& lo, const Index3& hi, i
 template <class Value>
 double max_parallel(const Field& f, const Index3& lo, const Index3& hi, int threads,
                     Value&& value) {
-  const int rows_j = hi[1] - lo[1];
-  const long rows = rows_j > 0 && hi[2] > lo[2] ? static_cast<long>(rows_j) * (hi[2] - lo[2]) : 0;
+  const XRows rows(lo, hi);
   double best = 0;
   bool nan = false;
   // clang-format off
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && rows > 1) \
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && rows.count > 1) \
     reduction(max : best) reduction(|| : nan)
   // clang-format on
-  for (long r = 0; r < rows; ++r) {
-    const int j = lo[1] + static_cast<int>(r % rows_j), k = lo[2] + static_cast<int>(r / rows_j);
+  for (long r = 0; r < rows.count; ++r) {
+    const int j = rows.j(r), k = rows.k(r);
     std::ptrdiff_t c = f.index(lo[0], j, k);
     for (int i = lo[0]; i < hi[0]; ++i, ++c) {
       const double v = value(i, j, k, c);

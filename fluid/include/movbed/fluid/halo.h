@@ -20,6 +20,10 @@ struct CommCounter {
   std::int64_t calls = 0, messages = 0, bytes = 0;
 };
 
+// x summed over the ranks of `comm`, untimed: for code that holds a communicator but no
+// HaloExchange (the pressure solver's inner product, called back by hypre).
+double sum_over_ranks(MPI_Comm comm, double x);
+
 class HaloExchange {
  public:
   // Ranks of `comm` are laid out as MPI_Cart_create(procs, periods, reorder = 0) does, the
