@@ -81,6 +81,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   clump::BodySet stock_bodies();
   void index_placement();
   clump::Members placement();
+  bool end_state_read() const;
 
   clump::HistoryMode history_mode_ = clump::HistoryMode::reset;
   LostPolicy lost_policy_ = LostPolicy::error;

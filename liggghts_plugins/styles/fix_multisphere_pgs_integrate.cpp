@@ -11,9 +11,11 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_multisphere_pgs.h"
+#include "liggghts_access.h"
 #include "modify.h"
 #include "movbed/clump/counting_sort.h"
 #include "multisphere.h"
+#include "output.h"
 #include "update.h"
 
 namespace movbed::styles {
@@ -119,6 +121,17 @@ void FixMultispherePgs::initial_integrate(int vflag) {
   reverse_comm();
 }
 
+// Whether anything can read the spheres' end-of-step velocities before the next step's
+// initial_integrate: an end-of-step fix that Modify calls at this step (averages, prints, the
+// fluid coupling, time-step checks), output at this step (thermo computes, dumps, restart
+// files), the run's last step (the commands after the run, the next run's set-up), or any fix
+// with a pre_initial_integrate hook (none in LIGGGHTS 3.8, but it would run first).
+bool FixMultispherePgs::end_state_read() const {
+  const LAMMPS_NS::bigint step = update->ntimestep;
+  return step >= update->laststep || step == output->next || modify->n_pre_initial_integrate > 0 ||
+         end_of_step_fires(*modify, step);
+}
+
 void FixMultispherePgs::final_integrate() {
   if (integrator_ == Integrator::stock) {
     FixMultisphere::final_integrate();
@@ -127,6 +140,12 @@ void FixMultispherePgs::final_integrate() {
   calc_force(false);
   const clump::BodySet bodies = stock_bodies();
   clump::second_half_step(bodies, step_constants(), threads_);
+  // The spheres' end-of-step velocities are read only by what runs between this step and the
+  // next one's initial_integrate, which places every sphere again from its body (x, v and
+  // omega, before any force, wall or insertion reads them). Stock sets them at every step;
+  // here only where something can read them (end_state_read), and with them their two
+  // exchanges between ranks.
+  if (!end_state_read()) return;
   if (bodies.n > 0)
     clump::place_spheres(bodies, placement(), false, atom->x[0], atom->v[0], atom->omega[0],
                          threads_);

@@ -52,6 +52,7 @@ using CharPtrPtr = char**;
 using IntPtr = int*;
 MOVBED_EXPOSE(IdRestartPeratom, LAMMPS_NS::Modify, CharPtrPtr, id_restart_peratom);
 MOVBED_EXPOSE(IndexRestartPeratom, LAMMPS_NS::Modify, IntPtr, index_restart_peratom);
+MOVBED_EXPOSE(EndOfStepEvery, LAMMPS_NS::Modify, IntPtr, end_of_step_every);
 #undef MOVBED_EXPOSE
 
 }  // namespace
@@ -70,6 +71,13 @@ int restart_peratom_index(LAMMPS_NS::Modify& modify, const char* id) {
   for (int k = 0; k < modify.nfix_restart_peratom; ++k)
     if (ids != nullptr && std::strcmp(ids[k], id) == 0) return index[k];
   return -1;
+}
+
+bool end_of_step_fires(LAMMPS_NS::Modify& modify, long long step) {
+  const int* every = modify.*member_of(EndOfStepEvery{});
+  for (int k = 0; k < modify.n_end_of_step; ++k)
+    if (every[k] > 0 && step % every[k] == 0) return true;
+  return false;
 }
 
 }  // namespace movbed::styles

@@ -37,4 +37,8 @@ TemplateView template_view(LAMMPS_NS::FixTemplateMultisphere& fix);
 // read_restart, or -1 if there are none (or they were already consumed by a first run).
 int restart_peratom_index(LAMMPS_NS::Modify& modify, const char* id);
 
+// Whether Modify::end_of_step calls any fix at `step` (the same test: a fix on its list whose
+// cached nevery divides the step).
+bool end_of_step_fires(LAMMPS_NS::Modify& modify, long long step);
+
 }  // namespace movbed::styles
