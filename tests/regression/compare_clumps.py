@@ -11,7 +11,9 @@ set up by one serial run that writes a restart, since parallel insertion differs
 Checks (each may be repeated):
   --agree A=B:RTOL[:LAST_STEP]   every clump and snapshot (up to LAST_STEP): for each vector
         (xcm, vcm, omega, ...), max |a - b| over clumps <= RTOL * max(|a|, |b|) over clumps
-        (values below 1e-9 SI, e.g. a spin that should be zero, count as 1e-9)
+        (values below 1e-9 SI, e.g. a spin that should be zero, count as 1e-9); where both
+        cases wrote sphere_ke_NAME.txt (fix print rows: step, then values computed from the
+        spheres' own v and omega), every row agrees within RTOL too
   --conserve A:RTOL              rotational energy 1/2 w.L and |L| of every clump (columns
         omega, angmom) stay within RTOL of their first value
   --restitution A:E:RTOL[:EPS]   clump 1 approaching a wall along z: |v_z after / v_z before|
@@ -77,7 +79,14 @@ def run_case(args, name, np_, settings):
     return proc.stdout
 
 
-def check_agree(spec, data, columns):
+def read_rows(path):
+    """The numeric rows of a fix print file (comments skipped), or None if it is absent."""
+    if not os.path.exists(path):
+        return None
+    return np.loadtxt(path, comments="#", ndmin=2)
+
+
+def check_agree(spec, data, columns, workdir):
     pair, rest = spec.split(":", 1)
     a, b = pair.split("=")
     parts = rest.split(":")
@@ -96,6 +105,13 @@ def check_agree(spec, data, columns):
             vb = np.array([B[s][i][n] for i in sorted(A[s])])
             scale = max(np.abs(va).max(), np.abs(vb).max(), 1e-9)
             worst[n] = max(worst[n], np.abs(va - vb).max() / scale)
+    rows_a, rows_b = (read_rows(os.path.join(workdir, "sphere_ke_%s.txt" % n)) for n in (a, b))
+    if rows_a is not None and rows_b is not None:
+        if rows_a.shape != rows_b.shape or not np.array_equal(rows_a[:, 0], rows_b[:, 0]):
+            return False, "%s: sphere_ke files have different rows" % spec
+        scale = np.maximum(np.maximum(np.abs(rows_a[:, 1:]), np.abs(rows_b[:, 1:])), 1e-9)
+        worst["sphere energies (%d rows)" % len(rows_a)] = float(
+            (np.abs(rows_a[:, 1:] - rows_b[:, 1:]) / scale).max())
     ok = all(w <= rtol for w in worst.values())
     text = ", ".join("%s %.1e" % (n, w) for n, w in worst.items())
     return ok, "agree %s over %d snapshots (steps %d..%d, %d clumps): %s (tolerance %.0e)" % (
@@ -213,7 +229,7 @@ def main():
             data[name] = read_clumps(path, columns)
 
     results = []
-    results += [check_agree(s, data, columns) for s in args.agree]
+    results += [check_agree(s, data, columns, args.workdir) for s in args.agree]
     results += [check_conserve(s, data) for s in args.conserve]
     results += [check_restitution(s, data) for s in args.restitution]
     if args.bulk or args.report:
