@@ -18,7 +18,12 @@ movbed_target_warnings(movbed_clump)
 # kernels reproduce stock LIGGGHTS' arithmetic to the bit, and the Debian library is built
 # without FMA. No errno from sqrt and no floating-point traps (neither changes a value): without
 # them GCC keeps sqrt and division out of vectorised loops with selects.
-target_compile_options(movbed_clump PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math)
+# NOTE: functions start at a cache line (-falign-functions=64): the vectorised body loop of
+# rigid_body.cpp (first_half_range, AVX-512 clone) took twice the time when an unrelated change
+# elsewhere moved its start from a 64-byte to a 16-byte boundary (perf, bed scene, 1000 steps:
+# 611-692 samples against 1368-1369, the same binary otherwise; 674-701 with this flag).
+target_compile_options(movbed_clump PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math
+                                            -falign-functions=64)
 
 add_library(movbed_styles STATIC
   styles/compute_clump_local.cpp

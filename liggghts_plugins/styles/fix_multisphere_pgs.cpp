@@ -352,7 +352,7 @@ void FixMultispherePgs::rebuild_contacts() {
   set.n_owned = s.n_owned;
   grid_.build(set, neighbor->skin);
   candidates_.clear();
-  grid_.find_pairs(candidates_);
+  grid_.find_pairs(candidates_, threads_);
   // Spheres and pairs in Morton order, so that both ends of a pair sit in nearby memory.
   const std::vector<int>& morton = grid_.locality_order();
   rank_.resize(s.n);

@@ -97,6 +97,26 @@ TEST(SortedGrid, MatchesBruteForceSizeRatio100) {
   expect_same_pairs(make_spheres(2500, 0.001, 100.0, 4), 2500, 0.0002, "ratio 100");
 }
 
+// Threads: the same pairs in the same order as one thread (the pair table's order, and so the
+// order in which each sphere's forces are added, depends on it), on every level structure.
+TEST(SortedGrid, ThreadsFindTheSamePairsInTheSameOrder) {
+  const RandomSpheres sets[] = {make_spheres(2000, 0.005, 5.0, 8),
+                                make_spheres(2500, 0.001, 100.0, 9)};
+  for (const RandomSpheres& spheres : sets) {
+    SortedGrid grid;
+    grid.build(spheres.view(1500), 0.001);
+    std::vector<int> serial;
+    grid.find_pairs(serial, 1);
+    ASSERT_GT(grid.level_count(), 1);
+    ASSERT_GT(serial.size(), 0u);
+    for (int threads : {2, 3, 7}) {
+      std::vector<int> threaded;
+      grid.find_pairs(threaded, threads);
+      EXPECT_EQ(threaded, serial) << threads << " threads, " << grid.level_count() << " levels";
+    }
+  }
+}
+
 TEST(SortedGrid, LevelsKeepCellsSmallForFineSpheres) {
   const RandomSpheres s = make_spheres(3000, 0.001, 64.0, 5);
   SortedGrid grid;

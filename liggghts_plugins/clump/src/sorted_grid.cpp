@@ -7,6 +7,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "movbed/clump/thread_range.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace movbed::clump {
 namespace {
 
@@ -205,8 +211,9 @@ inline void SortedGrid::reach_box(const Level& level, const double* x, double re
 
 // On one level: candidates lie within r_p + r_max(level) + skin <= h of the sphere, so in the
 // at most 2 x 2 x 2 cells of its reach box; later sorted positions only, so each pair once.
-void SortedGrid::search_own_level(const Level& L, std::vector<int>& pairs) const {
-  for (int p = L.begin; p < L.end; ++p) {
+void SortedGrid::search_own_level(const Level& L, int begin, int end,
+                                  std::vector<int>& pairs) const {
+  for (int p = begin; p < end; ++p) {
     const double* xp = &xs_[3 * static_cast<std::size_t>(p)];
     int lo[3], hi[3];
     reach_box(L, xp, rs_[p] + L.r_max + skin_, lo, hi);
@@ -221,9 +228,9 @@ void SortedGrid::search_own_level(const Level& L, std::vector<int>& pairs) const
 
 // From each finer sphere to each coarser level: candidates within r_p + r_max(coarse) + skin,
 // at most 2 x 2 x 2 coarse cells; every cross-level pair is found from its finer sphere only.
-void SortedGrid::search_coarser_levels(int fine, std::vector<int>& pairs) const {
-  const Level& F = levels_[fine];
-  for (int p = F.begin; p < F.end; ++p) {
+void SortedGrid::search_coarser_levels(int fine, int begin, int end,
+                                       std::vector<int>& pairs) const {
+  for (int p = begin; p < end; ++p) {
     const double* xp = &xs_[3 * static_cast<std::size_t>(p)];
     for (int m = 0; m < fine; ++m) {
       const Level& C = levels_[m];
@@ -237,9 +244,52 @@ void SortedGrid::search_coarser_levels(int fine, std::vector<int>& pairs) const 
   }
 }
 
-void SortedGrid::find_pairs(std::vector<int>& pairs) const {
-  for (const Level& level : levels_) search_own_level(level, pairs);
-  for (int l = 1; l < level_count(); ++l) search_coarser_levels(l, pairs);
+// The searches in a fixed order of phases (each level on its own, then each level against the
+// coarser ones), each phase over its spheres in sorted order. With threads, each thread takes
+// a contiguous part of every phase's spheres into its own list, and the parts are joined phase
+// by phase in thread order: the same pairs in the same order as one thread finds them.
+void SortedGrid::find_pairs(std::vector<int>& pairs, int threads) const {
+  const int levels = level_count();
+  const int phases = 2 * levels - 1;  // own levels 0..L-1, then coarser searches from 1..L-1
+  const auto search = [&](int phase, int begin, int end, std::vector<int>& out) {
+    if (phase < levels)
+      search_own_level(levels_[phase], begin, end, out);
+    else
+      search_coarser_levels(phase - levels + 1, begin, end, out);
+  };
+  const auto phase_level = [&](int phase) -> const Level& {
+    return levels_[phase < levels ? phase : phase - levels + 1];
+  };
+  if (threads <= 1) {
+    for (int k = 0; k < phases; ++k) search(k, phase_level(k).begin, phase_level(k).end, pairs);
+    return;
+  }
+  if (static_cast<int>(thread_pairs_.size()) < threads) thread_pairs_.resize(threads);
+  std::vector<std::size_t> ends(static_cast<std::size_t>(threads) * phases, 0);
+  int team = 1;
+#pragma omp parallel num_threads(threads)
+  {
+    int me = 0;
+#ifdef _OPENMP
+    me = omp_get_thread_num();
+#pragma omp single
+    team = omp_get_num_threads();
+#endif
+    std::vector<int>& mine = thread_pairs_[me];
+    mine.clear();
+    for (int k = 0; k < phases; ++k) {
+      const Level& L = phase_level(k);
+      const auto [lo, hi] = thread_range(L.end - L.begin);
+      search(k, L.begin + lo, L.begin + hi, mine);
+      ends[static_cast<std::size_t>(me) * phases + k] = mine.size();
+    }
+  }
+  for (int k = 0; k < phases; ++k)
+    for (int t = 0; t < team; ++t) {
+      const std::size_t from = k == 0 ? 0 : ends[static_cast<std::size_t>(t) * phases + k - 1];
+      const std::size_t to = ends[static_cast<std::size_t>(t) * phases + k];
+      pairs.insert(pairs.end(), thread_pairs_[t].begin() + from, thread_pairs_[t].begin() + to);
+    }
 }
 
 }  // namespace movbed::clump

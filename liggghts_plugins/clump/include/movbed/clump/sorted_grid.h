@@ -43,7 +43,8 @@ class SortedGrid {
   // Appends each pair of spheres of different bodies, at least one owned, with
   // |x_i - x_j| < r_i + r_j + skin to `pairs` exactly once, as two positions in sorted order
   // (order()[position] is the sphere index). Uses the spheres given to the last build().
-  void find_pairs(std::vector<int>& pairs) const;
+  // The pairs and their order do not depend on the number of OpenMP threads.
+  void find_pairs(std::vector<int>& pairs, int threads = 1) const;
 
   // Sphere indices in sorted order (level by level, cell by cell).
   const std::vector<int>& order() const { return order_; }
@@ -77,8 +78,9 @@ class SortedGrid {
   bool candidate(int p, int q) const;
   void test_range(int p, std::pair<int, int> range, std::vector<int>& pairs) const;
   void reach_box(const Level& level, const double* x, double reach, int lo[3], int hi[3]) const;
-  void search_own_level(const Level& level, std::vector<int>& pairs) const;
-  void search_coarser_levels(int fine, std::vector<int>& pairs) const;
+  // The searches from sorted positions [begin, end) of the level (of level `fine`).
+  void search_own_level(const Level& level, int begin, int end, std::vector<int>& pairs) const;
+  void search_coarser_levels(int fine, int begin, int end, std::vector<int>& pairs) const;
 
   double skin_ = 0;
   double lo_[3] = {0, 0, 0}, extent_[3] = {0, 0, 0};
@@ -89,6 +91,7 @@ class SortedGrid {
   std::vector<double> xs_, rs_;        // positions (3 per sphere) and radii, sorted
   std::vector<int> bodies_;            // body ids, sorted
   std::vector<char> owned_;            // 1 if owned, sorted
+  mutable std::vector<std::vector<int>> thread_pairs_;  // find_pairs' per-thread lists
 };
 
 }  // namespace movbed::clump
