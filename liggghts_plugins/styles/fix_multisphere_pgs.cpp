@@ -361,7 +361,7 @@ void FixMultispherePgs::rebuild_contacts() {
   sort_pairs_by_first(candidates_, s.n);
   sorted_.reorder(morton, s.radius, s.mass, s.type, s.tag, s.n_owned);
   if (s.n > 0) sorted_.gather(s.x, s.v, s.omega, threads_);
-  pairs_.rebuild(candidates_, sorted_.view(), history_, history_mode_);
+  pairs_.rebuild(candidates_, sorted_.view(), history_, history_mode_, threads_);
   index_bodies();
   table_valid_ = true;
   ++rebuilds_;

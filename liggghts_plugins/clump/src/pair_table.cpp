@@ -15,20 +15,27 @@
 namespace movbed::clump {
 
 void PairTable::rebuild(const std::vector<int>& candidates, const SphereData& s,
-                        const ContactHistory& history, HistoryMode mode) {
-  const std::size_t n = candidates.size() / 2;
+                        const ContactHistory& history, HistoryMode mode, int threads) {
+  const int n = static_cast<int>(candidates.size() / 2);
   i_.resize(n);
   j_.resize(n);
-  shear_.assign(3 * n, 0.0);
-  touching_.assign(n, 0);
-  touched_.assign(n, 0);
-  wake_.assign(n, 0.0);
+  shear_.resize(3 * static_cast<std::size_t>(n));
+  touching_.resize(n);
+  touched_.resize(n);
+  wake_.resize(n);
   travel_ = 0.0;
-  for (std::size_t p = 0; p < n; ++p) {
-    int a = candidates[2 * p], b = candidates[2 * p + 1];
+  // Every pair on its own (the history is only read): threaded, each entry written once.
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int p = 0; p < n; ++p) {
+    int a = candidates[2 * static_cast<std::size_t>(p)];
+    int b = candidates[2 * static_cast<std::size_t>(p) + 1];
     if (s.tag[a] > s.tag[b]) std::swap(a, b);
     i_[p] = a;
     j_[p] = b;
+    wake_[p] = 0.0;
+    double* shear = &shear_[3 * static_cast<std::size_t>(p)];
+    shear[0] = shear[1] = shear[2] = 0.0;
+    touching_[p] = touched_[p] = 0;
     const HistoryRecord* r = s.is_owned(a) ? history.find(s.atom_index(a), s.tag[b])
                                            : history.find(s.atom_index(b), s.tag[a]);
     if (r == nullptr) continue;
@@ -39,7 +46,7 @@ void PairTable::rebuild(const std::vector<int>& candidates, const SphereData& s,
       const double radsum = s.radius_of(a) + s.radius_of(b);
       if (!(rsq < radsum * radsum)) continue;
     }
-    for (int k = 0; k < 3; ++k) shear_[3 * p + k] = r->shear[k];
+    for (int k = 0; k < 3; ++k) shear[k] = r->shear[k];
     touching_[p] = touched_[p] = 1;
   }
 }

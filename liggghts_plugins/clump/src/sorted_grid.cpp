@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -125,8 +124,14 @@ std::uint64_t spread_bits(std::uint64_t v) {
 }  // namespace
 
 // Morton order of the sphere centres on a 2^21 grid over the bounding box.
+// Ties (equal codes) in index order. The codes sit beside their indices, so the sort compares
+// values in its own array instead of looking each code up.
 void SortedGrid::sort_by_morton(const SphereSet& s) {
-  std::vector<std::uint64_t> code(s.n);
+  struct Keyed {
+    std::uint64_t code;
+    int index;
+  };
+  std::vector<Keyed> keyed(s.n);
   for (int i = 0; i < s.n; ++i) {
     std::uint64_t c = 0;
     for (int a = 0; a < 3; ++a) {
@@ -134,12 +139,13 @@ void SortedGrid::sort_by_morton(const SphereSet& s) {
       const auto q = static_cast<std::uint64_t>(std::clamp(u, 0.0, 1.0) * 2097151.0);
       c |= spread_bits(q) << a;
     }
-    code[i] = c;
+    keyed[i] = {c, i};
   }
+  std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) {
+    return a.code < b.code || (a.code == b.code && a.index < b.index);
+  });
   locality_.resize(s.n);
-  std::iota(locality_.begin(), locality_.end(), 0);
-  std::sort(locality_.begin(), locality_.end(),
-            [&](int a, int b) { return code[a] < code[b] || (code[a] == code[b] && a < b); });
+  for (int k = 0; k < s.n; ++k) locality_[k] = keyed[k].index;
 }
 
 // Sorts order_[L.begin, L.end) by cell and fills the level's cell offsets.

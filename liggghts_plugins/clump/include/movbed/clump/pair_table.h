@@ -76,8 +76,9 @@ class PairTable {
   // New table from candidate pairs (i, j interleaved): each pair oriented lower tag first,
   // shear taken from the owned sphere's history record (zero if none). HistoryMode::liggghts
   // restores a record only if the pair touches at the rebuild positions, as stock does.
+  // Threaded over pairs.
   void rebuild(const std::vector<int>& candidates, const SphereData& s,
-               const ContactHistory& history, HistoryMode mode);
+               const ContactHistory& history, HistoryMode mode, int threads = 1);
 
   // Hertz-Mindlin forces of all pairs at the current positions and velocities, added to each
   // owned sphere's force and torque in `out` (at s.atom_index). A pair that does not touch gets
