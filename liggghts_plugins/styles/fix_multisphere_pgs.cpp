@@ -360,7 +360,7 @@ void FixMultispherePgs::rebuild_contacts() {
   for (int& c : candidates_) c = rank_[grid_.order()[c]];
   sort_pairs_by_first(candidates_, s.n);
   sorted_.reorder(morton, s.radius, s.mass, s.type, s.tag, s.n_owned);
-  if (s.n > 0) sorted_.gather(s.x, s.v, s.omega, threads_);
+  if (s.n > 0) sorted_.gather(s.x, threads_);
   pairs_.rebuild(candidates_, sorted_.view(), history_, history_mode_, threads_);
   index_bodies();
   table_valid_ = true;
@@ -399,8 +399,8 @@ void FixMultispherePgs::pre_force(int vflag) {
   FixMultisphere::pre_force(vflag);  // clears body forces
   if (neighbor->ago == 0 || !table_valid_) rebuild_contacts();
   if (sorted_.size() == 0) return;
-  const double moved = sorted_.gather(atom->x[0], atom->v[0], atom->omega[0], threads_);
-  const clump::SphereData s = sorted_.view();
+  const double moved = sorted_.gather(atom->x[0], threads_);
+  const clump::SphereData s = sorted_.view(atom->v[0], atom->omega[0]);
   const bool update_history = !update->setupflag;
   last_stats_ = pairs_.compute_forces(s, coefficients_, update->dt, update_history, history_mode_,
                                       threads_, {atom->f[0], atom->torque[0]}, moved);

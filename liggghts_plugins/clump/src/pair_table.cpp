@@ -131,7 +131,7 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
     };
     // Locals, not members: the byte-wide flag stores below may alias any memory, and would
     // make the compiler reload every pointer at every pair.
-    const int *pi = i_.data(), *pj = j_.data(), *type = s.type;
+    const int *pi = i_.data(), *pj = j_.data(), *type = s.type, *atom = s.atom;
     char *on = touching_.data(), *ever = touched_.data();
     double* shear_all = shear_.data();
     double* wake = wake_.data();
@@ -158,7 +158,9 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
       }
       const int l = batch.n++;
       lane_pair[l] = p;
-      const double *vi = v + i * vs, *vj = v + j * vs, *wi = omega + i * vs, *wj = omega + j * vs;
+      const std::size_t ai = atom ? atom[i] : i, aj = atom ? atom[j] : j;  // v, omega: per atom
+      const double *vi = v + ai * vs, *vj = v + aj * vs, *wi = omega + ai * vs,
+                   *wj = omega + aj * vs;
       for (int a = 0; a < 3; ++a) {
         batch.delta[a][l] = delta[a];
         batch.vr[a][l] = vi[a] - vj[a];

@@ -25,48 +25,46 @@ void SortedSpheres::reorder(const std::vector<int>& order, const double* radius,
   type_.resize(n);
   tag_.resize(n);
   owned_.resize(n);
+  mass_.resize(n);
   position_base_ = cache_aligned(position_, kPosition * n);
-  motion_base_ = cache_aligned(motion_, kMotion * n);
   for (std::size_t k = 0; k < n; ++k) {
     const int a = order[k];
     type_[k] = type[a];
     tag_[k] = tag[a];
     owned_[k] = a < n_owned;
     position_base_[kPosition * k + 3] = radius[a];
-    motion_base_[kMotion * k + 3] = mass[a];
+    mass_[k] = mass[a];
   }
 }
 
-double SortedSpheres::gather(const double* x, const double* v, const double* omega, int threads) {
+double SortedSpheres::gather(const double* x, int threads) {
   const int n = size();
   double moved_sq = 0.0;
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(max : moved_sq)
   for (int k = 0; k < n; ++k) {
     const std::size_t a = 3 * static_cast<std::size_t>(atom_[k]);
     double* p = position_base_ + kPosition * static_cast<std::size_t>(k);
-    double* m = motion_base_ + kMotion * static_cast<std::size_t>(k);
     double d2 = 0.0;
     for (int d = 0; d < 3; ++d) {
       d2 += (x[a + d] - p[d]) * (x[a + d] - p[d]);
       p[d] = x[a + d];
-      m[d] = v[a + d];
-      m[4 + d] = omega[a + d];
     }
     moved_sq = std::max(moved_sq, d2);
   }
   return std::sqrt(moved_sq);
 }
 
-SphereData SortedSpheres::view() const {
+SphereData SortedSpheres::view(const double* v, const double* omega) const {
   SphereData s;
   s.n = size();
   s.x = position_base_;
   s.radius = position_base_ + 3;
-  s.v = motion_base_;
-  s.mass = motion_base_ + 3;
-  s.omega = motion_base_ + 4;
+  s.v = v;
+  s.omega = omega;
+  s.mass = mass_.data();
   s.xstride = s.rstride = kPosition;
-  s.vstride = s.mstride = kMotion;
+  s.vstride = 3;
+  s.mstride = 1;
   s.type = type_.data();
   s.tag = tag_.data();
   s.owned = owned_.data();

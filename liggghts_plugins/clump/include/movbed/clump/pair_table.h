@@ -19,13 +19,14 @@ namespace movbed::clump {
 
 // Views of a rank's per-sphere arrays: either in LIGGGHTS layout (owned spheres first, the
 // first n_owned) or in locality order (SortedSpheres: `owned` flags and the `atom` index of each,
-// position and radius in one record per sphere, motion and mass in another). Sphere i's
-// position is x + i*xstride (3 values), its radius radius[i*rstride], its v and omega
-// v + i*vstride and omega + i*vstride, its mass mass[i*mstride].
+// position and radius in one record per sphere). Sphere i's position is x + i*xstride
+// (3 values), its radius radius[i*rstride], its mass mass[i*mstride]; its v and omega are
+// read where the atom arrays hold them, v + a*vstride and omega + a*vstride with
+// a = atom_index(i) (only pairs that touch read them).
 struct SphereData {
   const double* x = nullptr;       // m
-  const double* v = nullptr;       // m/s
-  const double* omega = nullptr;   // 1/s
+  const double* v = nullptr;       // m/s, per atom index
+  const double* omega = nullptr;   // 1/s, per atom index
   const double* radius = nullptr;  // m
   const double* mass = nullptr;    // kg (rmass: the body mass for clump members)
   int xstride = 3, rstride = 1;    // doubles between consecutive spheres
@@ -37,8 +38,10 @@ struct SphereData {
   int n = 0, n_owned = 0;
   bool is_owned(int i) const { return owned ? owned[i] != 0 : i < n_owned; }
   const double* x_of(int i) const { return x + static_cast<std::size_t>(i) * xstride; }
-  const double* v_of(int i) const { return v + static_cast<std::size_t>(i) * vstride; }
-  const double* omega_of(int i) const { return omega + static_cast<std::size_t>(i) * vstride; }
+  const double* v_of(int i) const { return v + static_cast<std::size_t>(atom_index(i)) * vstride; }
+  const double* omega_of(int i) const {
+    return omega + static_cast<std::size_t>(atom_index(i)) * vstride;
+  }
   double radius_of(int i) const { return radius[static_cast<std::size_t>(i) * rstride]; }
   double mass_of(int i) const { return mass[static_cast<std::size_t>(i) * mstride]; }
   int atom_index(int i) const { return atom ? atom[i] : i; }
