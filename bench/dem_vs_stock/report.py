@@ -25,7 +25,9 @@ RUNS = [("stock", "stock fix multisphere + pair gran", "1 x 1"),
         ("pgs_np2", "multisphere/pgs, history liggghts", "2 x 1"),
         ("pgs_threads2", "multisphere/pgs, history liggghts", "1 x 2"),
         ("pgs_reset", "multisphere/pgs, history reset", "1 x 1"),
-        ("pgs_stockint", "multisphere/pgs, history liggghts, integrator stock", "1 x 1")]
+        ("pgs_stockint", "multisphere/pgs, history liggghts, integrator stock", "1 x 1"),
+        ("pgs_core0", "multisphere/pgs, history liggghts, pinned to core 0", "1 x 1"),
+        ("pgs_core1", "multisphere/pgs, history liggghts, pinned to core 1", "1 x 1")]
 SCENES = {"bed": "the settled bed (bed.restart)",
           "rain": "a cloud of clumps falling at 2 m/s onto the settled bed (rain.restart)"}
 
@@ -137,6 +139,15 @@ def scene_table(tools, workdir, scene, repeats):
         base = stock["times"] if name == "stock_np2" else pgs
         scaling.append("%s: %s" % (label, spread([a / t if name != "pgs_stockint" else t / a
                                                    for a, t in zip(base, runs[name]["times"])])))
+    if "pgs_core0" in runs and "pgs_core1" in runs:
+        # An even split over both cores finishes when the slower half does: at most
+        # 2 x fast / slow over the fast core's serial time, per repeat.
+        c0, c1 = runs["pgs_core0"]["times"], runs["pgs_core1"]["times"]
+        ceiling = [2.0 * min(a, b) / max(a, b) for a, b in zip(c0, c1)]
+        scaling.append("the cores at the time: serial multisphere/pgs pinned to core 0 / core 1 "
+                       "%s s; two equal halves on them gain at most %s over the faster core "
+                       "(2 x fast / slow)" % (" / ".join("%.2f" % float(np.median(c))
+                                                         for c in (c0, c1)), spread(ceiling)))
     speedup = [a / t for a, t in zip(stock["times"], pgs)]
     b0 = stock["bulk"]
     head = ("%s: %d clumps, %d spheres, %d steps of 5e-5 s, %d repeats"

@@ -48,7 +48,9 @@ if [[ ! -f rain.restart || "$(cat rain.stamp 2>/dev/null)" != "$rain_stamp" ]]; 
   echo "$rain_stamp" > rain.stamp
 fi
 
-# name ranks clumpfix pairstyle options (stock and movbed alternate)
+# name ranks clumpfix pairstyle options [core] (stock and movbed alternate). The last two
+# pin the serial multisphere/pgs run to one core each (taskset): on a shared virtual machine
+# the cores are not always equally fast, and a run split evenly over two waits for the slower.
 runs=(
   "stock          1 multisphere     gran -"
   "pgs            1 multisphere/pgs none history_liggghts"
@@ -58,17 +60,23 @@ runs=(
   "pgs_reset      1 multisphere/pgs none -"
   "pgs_stockint   1 multisphere/pgs none history_liggghts_integrator_stock"
 )
+if command -v taskset > /dev/null && [[ $(nproc) -ge 2 ]]; then
+  runs+=("pgs_core0      1 multisphere/pgs none history_liggghts 0"
+         "pgs_core1      1 multisphere/pgs none history_liggghts 1")
+fi
 for scene in $scenes; do
   for ((rep = 1; rep <= repeats; rep++)); do
     for run in "${runs[@]}"; do
-      read -r name np fix pair options <<< "$run"
+      read -r name np fix pair options core <<< "$run"
       options=${options//_/ }
+      pin=()
+      [[ -n "${core:-}" ]] && pin=(taskset -c "$core")
       [[ "$options" == "-" ]] && options=""
       tag="${scene}_${name}_${rep}"
       extra=""  # multisphere/pgs: candidate, touching and tested pairs in the thermo output
       [[ "$fix" == multisphere/pgs ]] && extra="f_clumps[2] f_clumps[3] f_clumps[7]"
       echo "$scene, repeat $rep: timing $name ($np rank(s), fix $fix $options) ..."
-      mpirun --bind-to none -np "$np" "$movbed" -in in.time -var restart "$scene.restart" \
+      "${pin[@]}" mpirun --bind-to none -np "$np" "$movbed" -in in.time -var restart "$scene.restart" \
         -var clumpfix "$fix" -var pairstyle "$pair" -var options "$options" \
         -var nsteps "$nsteps" -var tag "$tag" -var extra "$extra" -log "log.$tag" > /dev/null
     done

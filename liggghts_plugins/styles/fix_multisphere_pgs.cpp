@@ -474,8 +474,10 @@ void FixMultispherePgs::calc_force(bool) {
   const int nlocal = atom->nlocal;
   // Without periodic axes unmap() is the identity and minimum_image() does nothing.
   const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
-  // Each clump's sums in registers, members added in atom order as stock does.
-#pragma omp parallel for schedule(dynamic, 64) num_threads(threads_)
+  // Each clump's sums in registers, members added in atom order as stock does. The clumps
+  // split over threads as in the placement (static, same count), so each thread reads the
+  // sphere positions it wrote itself.
+#pragma omp parallel for schedule(static) num_threads(threads_)
   for (int b = 0; b < nbody; ++b) {
     double F[3] = {fcm[b][0], fcm[b][1], fcm[b][2]};
     double T[3] = {torquecm[b][0], torquecm[b][1], torquecm[b][2]};
