@@ -60,7 +60,7 @@ runs=(
   "pgs_reset      1 multisphere/pgs none -"
   "pgs_stockint   1 multisphere/pgs none history_liggghts_integrator_stock"
 )
-if command -v taskset > /dev/null && [[ $(nproc) -ge 2 ]]; then
+if command -v taskset > /dev/null && [[ $(getconf _NPROCESSORS_ONLN) -ge 2 ]]; then
   runs+=("pgs_core0      1 multisphere/pgs none history_liggghts 0"
          "pgs_core1      1 multisphere/pgs none history_liggghts 1")
 fi

@@ -161,10 +161,28 @@ TEST(PairTable, ThreadedBitIdenticalToSerial) {
   history.resize(n);
   PairTable serial, threaded;
   serial.rebuild(cand, s.view(), history, HistoryMode::liggghts);
-  threaded.rebuild(cand, s.view(), history, HistoryMode::liggghts);
+  threaded.rebuild(cand, s.view(), history, HistoryMode::liggghts, 3);
   std::mt19937 rng(99);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int step = 0; step < 20; ++step) {
+    if (step == 10) {  // a rebuild from the stored shear (the threaded one on 3 threads)
+      ContactHistory hs, ht;
+      hs.resize(n);
+      ht.resize(n);
+      serial.store_history(s.view(), HistoryMode::liggghts, hs);
+      threaded.store_history(s.view(), HistoryMode::liggghts, ht);
+      const std::vector<int> now = candidates(s, kSkin);
+      serial.rebuild(now, s.view(), hs, HistoryMode::liggghts);
+      threaded.rebuild(now, s.view(), ht, HistoryMode::liggghts, 3);
+      ASSERT_EQ(serial.size(), threaded.size());
+      int restored = 0;
+      for (int p = 0; p < serial.size(); ++p) {
+        ASSERT_EQ(serial.touching(p), threaded.touching(p)) << "pair " << p;
+        for (int k = 0; k < 3; ++k) ASSERT_EQ(serial.shear(p)[k], threaded.shear(p)[k]);
+        restored += serial.touching(p);
+      }
+      EXPECT_GT(restored, 0) << "no shear restored: the rebuild check checks nothing";
+    }
     Sums a(n), b(n);
     if (step % 2 == 1)  // forces already on the spheres (other fixes): the pairs add to them
       for (int k = 0; k < 3 * n; ++k) {
