@@ -397,15 +397,66 @@ void FixMultispherePgs::index_bodies() {
 
 void FixMultispherePgs::pre_force(int vflag) {
   FixMultisphere::pre_force(vflag);  // clears body forces
-  if (neighbor->ago == 0 || !table_valid_) rebuild_contacts();
+  if (neighbor->ago == 0 || !table_valid_) {
+    StageTimer stage(stage_seconds_[kRebuild]);
+    rebuild_contacts();
+  }
   if (sorted_.size() == 0) return;
-  const double moved = sorted_.gather(atom->x[0], threads_);
+  double moved = 0;
+  {
+    StageTimer stage(stage_seconds_[kGather]);
+    moved = sorted_.gather(atom->x[0], threads_);
+  }
   const clump::SphereData s = sorted_.view(atom->v[0], atom->omega[0]);
   const bool update_history = !update->setupflag;
-  last_stats_ = pairs_.compute_forces(s, coefficients_, update->dt, update_history, history_mode_,
-                                      threads_, {atom->f[0], atom->torque[0]}, moved);
+  {
+    StageTimer stage(stage_seconds_[kContacts]);
+    last_stats_ = pairs_.compute_forces(s, coefficients_, update->dt, update_history, history_mode_,
+                                        threads_, {atom->f[0], atom->torque[0]}, moved);
+  }
   check_contacts(last_stats_);
   check_overlap(last_stats_);
+}
+
+// Stock forwards the spheres' forces to their ghost images (for the clump sums).
+void FixMultispherePgs::pre_final_integrate() {
+  StageTimer stage(stage_seconds_[kBodyExchange]);
+  FixMultisphere::pre_final_integrate();
+}
+
+FixMultispherePgs::StageTimer::StageTimer(double& slot) : slot_(slot), start_(MPI_Wtime()) {}
+
+FixMultispherePgs::StageTimer::~StageTimer() {
+  slot_ += MPI_Wtime() - start_;
+}
+
+void FixMultispherePgs::post_run() {
+  FixMultisphere::post_run();
+  print_stage_times();
+}
+
+// One line per run: each stage's seconds, largest over ranks and mean, so that a user sees
+// where the fix's time goes and how far the ranks are apart (the body exchange includes the
+// wait for the slowest rank).
+void FixMultispherePgs::print_stage_times() {
+  double largest[kStages], sum[kStages];
+  MPI_Allreduce(stage_seconds_, largest, kStages, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(stage_seconds_, sum, kStages, MPI_DOUBLE, MPI_SUM, world);
+  for (double& t : stage_seconds_) t = 0;
+  if (comm->me != 0) return;
+  static const char* const names[kStages] = {"integrate",    "place spheres", "body exchange",
+                                             "pair rebuild", "gather",        "contacts",
+                                             "clump sums"};
+  std::string line = "fix multisphere/pgs: seconds per stage (largest over ranks / mean):";
+  for (int k = 0; k < kStages; ++k) {
+    char item[96];
+    std::snprintf(item, sizeof item, "%s %s %.3g / %.3g", k == 0 ? "" : ",", names[k], largest[k],
+                  sum[k] / comm->nprocs);
+    line += item;
+  }
+  line += "\n";
+  if (screen) std::fputs(line.c_str(), screen);
+  if (logfile) std::fputs(line.c_str(), logfile);
 }
 
 // A NaN or infinite contact force stops the run, naming the spheres and clumps.

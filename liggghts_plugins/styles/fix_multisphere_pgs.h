@@ -35,6 +35,8 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void pre_exchange() override;
   void pre_neighbor() override;
   void pre_force(int vflag) override;
+  void pre_final_integrate() override;
+  void post_run() override;
   // The clump integrator (fix_multisphere_pgs_integrate.cpp): movbed's, or stock's hooks.
   void initial_integrate(int vflag) override;
   void final_integrate() override;
@@ -111,6 +113,33 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   std::vector<int> place_image_;  // per atom: periodic image box counts (3)
   int place_nall_ = -1;           // atoms (owned + ghost) when the placement was indexed
   std::vector<std::string> corrected_templates_;
+
+  // Wall-clock seconds per stage of the step on this rank, since the run's set-up; printed
+  // (largest and mean over ranks) at the end of each run. A stage that waits for other ranks
+  // (body exchange) includes the wait.
+  enum Stage {
+    kIntegrate,
+    kPlace,
+    kBodyExchange,
+    kRebuild,
+    kGather,
+    kContacts,
+    kClumpSums,
+    kStages
+  };
+  double stage_seconds_[kStages] = {};
+  class StageTimer {  // adds the seconds of its own scope to one stage
+   public:
+    StageTimer(double& slot);
+    ~StageTimer();
+    StageTimer(const StageTimer&) = delete;
+    StageTimer& operator=(const StageTimer&) = delete;
+
+   private:
+    double& slot_;
+    double start_;
+  };
+  void print_stage_times();
 
   // Totals for thermo output (f_ID[1..7]).
   double bodies_removed_ = 0;

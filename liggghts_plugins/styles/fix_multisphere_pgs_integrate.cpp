@@ -108,15 +108,21 @@ void FixMultispherePgs::initial_integrate(int vflag) {
     return;
   }
   const clump::BodySet bodies = stock_bodies();
-  clump::first_half_step(bodies, step_constants(), threads_);
+  {
+    StageTimer stage(stage_seconds_[kIntegrate]);
+    clump::first_half_step(bodies, step_constants(), threads_);
+  }
   // stock's virial of the placement (v_tally) is never read: FixMultisphere has no virial_flag
   if (vflag)
     v_setup(vflag);
   else
     evflag = 0;
-  if (bodies.n > 0)
+  if (bodies.n > 0) {
+    StageTimer stage(stage_seconds_[kPlace]);
     clump::place_spheres(bodies, placement(), true, atom->x[0], atom->v[0], atom->omega[0],
                          threads_);
+  }
+  StageTimer stage(stage_seconds_[kBodyExchange]);
   rev_comm_flag_ = LAMMPS_NS::MS_COMM_REV_X_V_OMEGA;
   reverse_comm();
 }
@@ -137,18 +143,27 @@ void FixMultispherePgs::final_integrate() {
     FixMultisphere::final_integrate();
     return;
   }
-  calc_force(false);
+  {
+    StageTimer stage(stage_seconds_[kClumpSums]);
+    calc_force(false);
+  }
   const clump::BodySet bodies = stock_bodies();
-  clump::second_half_step(bodies, step_constants(), threads_);
+  {
+    StageTimer stage(stage_seconds_[kIntegrate]);
+    clump::second_half_step(bodies, step_constants(), threads_);
+  }
   // The spheres' end-of-step velocities are read only by what runs between this step and the
   // next one's initial_integrate, which places every sphere again from its body (x, v and
   // omega, before any force, wall or insertion reads them). Stock sets them at every step;
   // here only where something can read them (end_state_read), and with them their two
   // exchanges between ranks.
   if (!end_state_read()) return;
-  if (bodies.n > 0)
+  if (bodies.n > 0) {
+    StageTimer stage(stage_seconds_[kPlace]);
     clump::place_spheres(bodies, placement(), false, atom->x[0], atom->v[0], atom->omega[0],
                          threads_);
+  }
+  StageTimer stage(stage_seconds_[kBodyExchange]);
   rev_comm_flag_ = LAMMPS_NS::MS_COMM_REV_V_OMEGA;
   reverse_comm();
   fw_comm_flag_ = LAMMPS_NS::MS_COMM_FW_V_OMEGA;

@@ -85,7 +85,8 @@ foreach(scene drop collide)
     --case "setup:1:script=in.${scene}.setup,pairstyle=gran"
     --case "stock:1:${_stock}" --case "pgs:1:${_pgs_l}" --case "pgs_np2:2:${_pgs_l}"
     --case "pgs_threads2:1:${_pgs_l} threads 2"
-    --agree "pgs=stock:1e-10" --agree "pgs_np2=pgs:1e-10" --agree "pgs_threads2=pgs:1e-10")
+    --agree "pgs=stock:1e-10" --agree "pgs_np2=pgs:1e-10" --agree "pgs_threads2=pgs:1e-10"
+    --expect "pgs_np2:seconds per stage \\(largest over ranks / mean\\): integrate [0-9]")
 endforeach()
 
 # The drop onto an STL mesh ramp (fix mesh/surface + fix wall/gran mesh) instead of a primitive.
