@@ -33,12 +33,15 @@ std::int64_t SortedGrid::Level::key(int cx, int cy, int cz) const {
   return (static_cast<std::int64_t>(cz) * n[1] + cy) * n[0] + cx;
 }
 
-std::pair<int, int> SortedGrid::Level::range(std::int64_t cell) const {
-  if (dense) return {cell_start[cell], cell_start[cell + 1]};
-  const auto it = std::lower_bound(keys.begin(), keys.end(), cell);
-  if (it == keys.end() || *it != cell) return {0, 0};
-  const std::size_t k = static_cast<std::size_t>(it - keys.begin());
-  return {cell_start[k], cell_start[k + 1]};
+// Cells (lo .. hi, cy, cz) of one row are consecutive keys, so their spheres are one range of
+// sorted positions, in the order the cells give them one by one.
+std::pair<int, int> SortedGrid::Level::row_range(int lo, int hi, int cy, int cz) const {
+  const std::int64_t first = key(lo, cy, cz), last = key(hi, cy, cz);
+  if (dense) return {cell_start[first], cell_start[last + 1]};
+  const auto a = std::lower_bound(keys.begin(), keys.end(), first);
+  const auto b = std::upper_bound(a, keys.end(), last);
+  return {cell_start[static_cast<std::size_t>(a - keys.begin())],
+          cell_start[static_cast<std::size_t>(b - keys.begin())]};
 }
 
 int SortedGrid::cell_coord(const Level& level, int axis, double x) const {
@@ -224,11 +227,10 @@ void SortedGrid::search_own_level(const Level& L, int begin, int end,
     int lo[3], hi[3];
     reach_box(L, xp, rs_[p] + L.r_max + skin_, lo, hi);
     for (int nz = lo[2]; nz <= hi[2]; ++nz)
-      for (int ny = lo[1]; ny <= hi[1]; ++ny)
-        for (int nx = lo[0]; nx <= hi[0]; ++nx) {
-          std::pair<int, int> r = L.range(L.key(nx, ny, nz));
-          test_range(p, {std::max(r.first, p + 1), r.second}, pairs);
-        }
+      for (int ny = lo[1]; ny <= hi[1]; ++ny) {
+        const std::pair<int, int> r = L.row_range(lo[0], hi[0], ny, nz);
+        test_range(p, {std::max(r.first, p + 1), r.second}, pairs);
+      }
   }
 }
 
@@ -245,7 +247,7 @@ void SortedGrid::search_coarser_levels(int fine, int begin, int end,
       reach_box(C, xp, rs_[p] + C.r_max + skin_, lo, hi);
       for (int nz = lo[2]; nz <= hi[2]; ++nz)
         for (int ny = lo[1]; ny <= hi[1]; ++ny)
-          for (int nx = lo[0]; nx <= hi[0]; ++nx) test_range(p, C.range(C.key(nx, ny, nz)), pairs);
+          test_range(p, C.row_range(lo[0], hi[0], ny, nz), pairs);
     }
   }
 }

@@ -68,7 +68,8 @@ class SortedGrid {
     std::vector<std::int64_t> keys;  // sparse: occupied cells, ascending
     std::int64_t cells() const { return static_cast<std::int64_t>(n[0]) * n[1] * n[2]; }
     std::int64_t key(int cx, int cy, int cz) const;
-    std::pair<int, int> range(std::int64_t cell) const;  // sorted positions in the cell
+    // sorted positions of the spheres in cells (lo .. hi, cy, cz) of one row
+    std::pair<int, int> row_range(int lo, int hi, int cy, int cz) const;
   };
   double set_bounds(const SphereSet& s, double skin);  // returns h_0
   void sort_level(Level& level, const std::vector<std::int64_t>& cell);
