@@ -76,9 +76,10 @@ for scene in $scenes; do
       extra=""  # multisphere/pgs: candidate, touching and tested pairs in the thermo output
       [[ "$fix" == multisphere/pgs ]] && extra="f_clumps[2] f_clumps[3] f_clumps[7]"
       echo "$scene, repeat $rep: timing $name ($np rank(s), fix $fix $options) ..."
-      "${pin[@]}" mpirun --bind-to none -np "$np" "$movbed" -in in.time -var restart "$scene.restart" \
-        -var clumpfix "$fix" -var pairstyle "$pair" -var options "$options" \
-        -var nsteps "$nsteps" -var tag "$tag" -var extra "$extra" -log "log.$tag" > /dev/null
+      "${pin[@]}" mpirun --bind-to none -np "$np" "$movbed" -in in.time \
+        -var restart "$scene.restart" -var clumpfix "$fix" -var pairstyle "$pair" \
+        -var options "$options" -var nsteps "$nsteps" -var tag "$tag" -var extra "$extra" \
+        -log "log.$tag" > /dev/null
     done
   done
   if [[ "${PROFILE:-0}" == 1 ]] && command -v perf > /dev/null; then
