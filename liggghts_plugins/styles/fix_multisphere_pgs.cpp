@@ -418,10 +418,16 @@ void FixMultispherePgs::pre_force(int vflag) {
   check_overlap(last_stats_);
 }
 
-// Stock forwards the spheres' forces to their ghost images (for the clump sums).
+// The spheres' forces go to their ghost images on the ranks of their clumps (for the clump
+// sums): stock's forward exchange, or (integrator movbed) the same values for flagged atoms only.
 void FixMultispherePgs::pre_final_integrate() {
   StageTimer stage(stage_seconds_[kBodyExchange]);
-  FixMultisphere::pre_final_integrate();
+  if (integrator_ == Integrator::stock) {
+    FixMultisphere::pre_final_integrate();
+    return;
+  }
+  forward_sphere_forces();
+  if (do_modify_body_forces_torques_) modify_body_forces_torques();  // as stock's hook does
 }
 
 FixMultispherePgs::StageTimer::StageTimer(double& slot) : slot_(slot), start_(MPI_Wtime()) {}

@@ -84,6 +84,10 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void index_placement();
   clump::Members placement();
   bool end_state_read() const;
+  // The clump exchanges between ranks of every step (fix_multisphere_pgs_comm.cpp).
+  void plan_clump_exchanges();
+  void reverse_sphere_motion();
+  void forward_sphere_forces();
 
   clump::HistoryMode history_mode_ = clump::HistoryMode::reset;
   LostPolicy lost_policy_ = LostPolicy::error;
@@ -113,6 +117,19 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   std::vector<int> place_image_;  // per atom: periodic image box counts (3)
   int place_nall_ = -1;           // atoms (owned + ghost) when the placement was indexed
   std::vector<std::string> corrected_templates_;
+
+  // Per ghost swap of Comm (liggghts_access.h, GhostSwaps): the atoms whose values stock's
+  // reverse x/v/omega and forward f/torque exchanges (fix_multisphere_comm.cpp) use, as
+  // pairs of lists: the atoms this rank packs and, in the same order, those the values it
+  // receives go to. Stock sends every ghost; only about 1 in 30 carries a value that is kept.
+  // Built on every reneighbouring step (plan_clump_exchanges), when the ghosts change.
+  struct SwapPlan {
+    std::vector<int> motion_pack, motion_unpack;  // reverse: ghost images -> their owners
+    std::vector<int> force_pack, force_unpack;    // forward: owners -> ghost images
+  };
+  std::vector<SwapPlan> swap_plan_;
+  int plan_nall_ = -1;  // atoms (owned + ghost) when the plan was made
+  std::vector<double> send_buf_, recv_buf_;
 
   // Wall-clock seconds per stage of the step on this rank, since the run's set-up; printed
   // (largest and mean over ranks) at the end of each run. A stage that waits for other ranks

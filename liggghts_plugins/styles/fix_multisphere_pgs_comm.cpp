@@ -1,6 +1,7 @@
-// fix multisphere/pgs: per-atom contact history across rebuilds, migration and restart, and the
-// lost-clump check. Stock fix multisphere's own per-atom payload (body id, displacement) comes
-// first in every buffer; the history record [n, (partner tag, shear[3]) x n] is appended.
+// fix multisphere/pgs: the clump exchanges of every step between ranks, per-atom contact history
+// across rebuilds, migration and restart, and the lost-clump check. Stock fix multisphere's own
+// per-atom payload (body id, displacement) comes first in every buffer; the history record
+// [n, (partner tag, shear[3]) x n] is appended.
 #include <mpi.h>
 
 #include <algorithm>
@@ -13,11 +14,181 @@
 #include "comm.h"
 #include "error.h"
 #include "fix_multisphere_pgs.h"
+#include "fix_property_atom.h"
 #include "liggghts_access.h"
 #include "modify.h"
+#include "multisphere.h"
 #include "update.h"
 
 namespace movbed::styles {
+
+// ---- The clump exchanges of every step ----
+// Stock fix multisphere moves sphere values between ranks at every step through Comm's ghost
+// swaps (fix_multisphere_comm.cpp), packing every ghost:
+//  - after the placement, a reverse exchange of [flag, x, v, omega]: a ghost image placed here,
+//    because its clump is local (or relaying a value from a corner neighbour: a corner mark),
+//    gives its values to the atom it images (flag 1); the receiver marks a ghost it so sets;
+//  - before the clump sums, a forward exchange of [flag, f, torque]: an atom whose clump lives
+//    on another rank (flag 1) gives its force and torque to its ghost images.
+// Few ghosts carry a flag (bench bed at 2 ranks: 110 of 3141), and the flags change only when
+// the ghosts do. So on each reneighbouring step the flags are evaluated once, swap by swap in
+// stock's order and with its corner marks, each rank tells the other end of every swap which
+// of its entries follow, and each step then sends only those values: the same values into the
+// same atoms in the same order as stock's exchanges (test: integrator stock agrees to the bit
+// at 2 and 4 ranks).
+namespace {
+constexpr int kPlanTag = 4410, kMotionTag = 4411, kForceTag = 4412;
+constexpr int kMotionValues = 9, kForceValues = 6;  // x v omega; f torque
+
+// One swap of the plan: send this side's entries `out` (positions in the swap) to `dest` if
+// this side has any atoms in the swap (`send`), and receive the other end's into `in`, at most
+// `most` (the atoms on this side of the swap; none: no message, as in stock's exchanges).
+void swap_positions(MPI_Comm world, int dest, bool send, int source, int most,
+                    const std::vector<int>& out, std::vector<int>& in) {
+  in.resize(most);
+  MPI_Request request;
+  if (most > 0) MPI_Irecv(in.data(), most, MPI_INT, source, kPlanTag, world, &request);
+  if (send) MPI_Send(out.data(), static_cast<int>(out.size()), MPI_INT, dest, kPlanTag, world);
+  int count = 0;
+  if (most > 0) {
+    MPI_Status status;
+    MPI_Wait(&request, &status);
+    MPI_Get_count(&status, MPI_INT, &count);
+  }
+  in.resize(count);
+}
+
+// Sends `out` (n values) to `dest` and receives `in_count` values from `source` into `in`;
+// an empty side sends or receives nothing (both ends know the counts from the plan).
+void swap_values(MPI_Comm world, int tag, int dest, const std::vector<double>& out, int source,
+                 std::vector<double>& in, std::size_t in_count) {
+  in.resize(in_count);
+  MPI_Request request;
+  if (in_count > 0)
+    MPI_Irecv(in.data(), static_cast<int>(in_count), MPI_DOUBLE, source, tag, world, &request);
+  if (!out.empty())
+    MPI_Send(out.data(), static_cast<int>(out.size()), MPI_DOUBLE, dest, tag, world);
+  if (in_count > 0) MPI_Wait(&request, MPI_STATUS_IGNORE);
+}
+}  // namespace
+
+void FixMultispherePgs::plan_clump_exchanges() {
+  const GhostSwaps sw = ghost_swaps(*comm);
+  const int nlocal = atom->nlocal;
+  double* corner = fix_corner_ghost_->vector_atom;
+  swap_plan_.assign(sw.nswap, SwapPlan{});
+  std::vector<int> out, in;
+  const auto bad_position = [&]() {
+    error->one(FLERR,
+               "fix multisphere/pgs: internal error: a clump exchange plan names an atom "
+               "outside its ghost swap (use integrator stock)");
+  };
+  // reverse x/v/omega: swaps last to first, stock's flag and corner marks
+  for (int s = sw.nswap - 1; s >= 0; --s) {
+    SwapPlan& p = swap_plan_[s];
+    out.clear();
+    for (int k = 0; k < sw.recvnum[s]; ++k) {
+      const int i = sw.firstrecv[s] + k;
+      if (body_[i] >= 0 && (multisphere_.map(body_[i]) >= 0 || corner[i] == 1.0)) {
+        out.push_back(k);
+        p.motion_pack.push_back(i);
+      }
+    }
+    if (sw.sendproc[s] == comm->me)
+      in = out;
+    else
+      swap_positions(world, sw.recvproc[s], sw.recvnum[s] > 0, sw.sendproc[s], sw.sendnum[s], out,
+                     in);
+    for (const int k : in) {
+      if (k < 0 || k >= sw.sendnum[s]) bad_position();
+      const int j = sw.sendlist[s][k];
+      p.motion_unpack.push_back(j);
+      if (j >= nlocal) corner[j] = 1.0;  // as stock's unpack marks it
+    }
+  }
+  // forward f/torque: swaps first to last, atoms whose clump is on another rank
+  for (int s = 0; s < sw.nswap; ++s) {
+    SwapPlan& p = swap_plan_[s];
+    out.clear();
+    for (int k = 0; k < sw.sendnum[s]; ++k) {
+      const int j = sw.sendlist[s][k];
+      if (body_[j] >= 0 && multisphere_.map(body_[j]) < 0) {
+        out.push_back(k);
+        p.force_pack.push_back(j);
+      }
+    }
+    if (sw.sendproc[s] == comm->me)
+      in = out;
+    else
+      swap_positions(world, sw.sendproc[s], sw.sendnum[s] > 0, sw.recvproc[s], sw.recvnum[s], out,
+                     in);
+    for (const int k : in) {
+      if (k < 0 || k >= sw.recvnum[s]) bad_position();
+      p.force_unpack.push_back(sw.firstrecv[s] + k);
+    }
+  }
+  plan_nall_ = atom->nlocal + atom->nghost;
+}
+
+// The ghost images placed here give x, v and omega to the atoms they image (stock's
+// MS_COMM_REV_X_V_OMEGA, planned entries only).
+void FixMultispherePgs::reverse_sphere_motion() {
+  if (plan_nall_ != atom->nlocal + atom->nghost)
+    error->one(FLERR,
+               "fix multisphere/pgs: internal error: atoms changed outside a "
+               "reneighbouring step, the clump exchange plan is out of date (use "
+               "integrator stock)");
+  const GhostSwaps sw = ghost_swaps(*comm);
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  for (int s = sw.nswap - 1; s >= 0; --s) {
+    const SwapPlan& p = swap_plan_[s];
+    send_buf_.resize(kMotionValues * p.motion_pack.size());
+    double* b = send_buf_.data();
+    for (const int i : p.motion_pack)
+      for (const double* from : {x[i], v[i], omega[i]})
+        for (int a = 0; a < 3; ++a) *b++ = from[a];
+    const std::vector<double>* in = &send_buf_;
+    if (sw.sendproc[s] != comm->me) {
+      swap_values(world, kMotionTag, sw.recvproc[s], send_buf_, sw.sendproc[s], recv_buf_,
+                  kMotionValues * p.motion_unpack.size());
+      in = &recv_buf_;
+    }
+    const double* r = in->data();
+    for (const int j : p.motion_unpack)
+      for (double* to : {x[j], v[j], omega[j]})
+        for (int a = 0; a < 3; ++a) to[a] = *r++;
+  }
+}
+
+// Atoms whose clump lives on another rank give f and torque to their ghost images there
+// (stock's MS_COMM_FW_F_TORQUE, planned entries only).
+void FixMultispherePgs::forward_sphere_forces() {
+  if (plan_nall_ != atom->nlocal + atom->nghost)
+    error->one(FLERR,
+               "fix multisphere/pgs: internal error: atoms changed outside a "
+               "reneighbouring step, the clump exchange plan is out of date (use "
+               "integrator stock)");
+  const GhostSwaps sw = ghost_swaps(*comm);
+  double **f = atom->f, **torque = atom->torque;
+  for (int s = 0; s < sw.nswap; ++s) {
+    const SwapPlan& p = swap_plan_[s];
+    send_buf_.resize(kForceValues * p.force_pack.size());
+    double* b = send_buf_.data();
+    for (const int j : p.force_pack)
+      for (const double* from : {f[j], torque[j]})
+        for (int a = 0; a < 3; ++a) *b++ = from[a];
+    const std::vector<double>* in = &send_buf_;
+    if (sw.sendproc[s] != comm->me) {
+      swap_values(world, kForceTag, sw.sendproc[s], send_buf_, sw.recvproc[s], recv_buf_,
+                  kForceValues * p.force_unpack.size());
+      in = &recv_buf_;
+    }
+    const double* r = in->data();
+    for (const int i : p.force_unpack)
+      for (double* to : {f[i], torque[i]})
+        for (int a = 0; a < 3; ++a) to[a] = *r++;
+  }
+}
 
 // Before atoms move (and before write_restart, which exchanges too): the pair table's touching
 // pairs become per-sphere records, which then travel with their spheres.
@@ -169,6 +340,7 @@ void FixMultispherePgs::pre_neighbor() {
   if (multisphere_.n_body_all() < before && fix_remove_.empty())
     check_lost_bodies(before, tags, xcm, speed);
   if (!update->setupflag) from_restart_ = false;
+  if (integrator_ == Integrator::movbed) plan_clump_exchanges();  // the ghosts are new
 }
 
 // Clumps lost within the last kLostWindow steps, this loss included (lost delete: more than

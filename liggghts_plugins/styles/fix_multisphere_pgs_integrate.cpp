@@ -123,8 +123,7 @@ void FixMultispherePgs::initial_integrate(int vflag) {
                          threads_);
   }
   StageTimer stage(stage_seconds_[kBodyExchange]);
-  rev_comm_flag_ = LAMMPS_NS::MS_COMM_REV_X_V_OMEGA;
-  reverse_comm();
+  reverse_sphere_motion();  // stock's reverse x/v/omega exchange, flagged ghosts only
 }
 
 // Whether anything can read the spheres' end-of-step velocities before the next step's

@@ -6,6 +6,7 @@
 
 #include <cstring>
 
+#include "comm.h"
 #include "fix_template_multisphere.h"
 #include "modify.h"
 
@@ -53,6 +54,14 @@ using IntPtr = int*;
 MOVBED_EXPOSE(IdRestartPeratom, LAMMPS_NS::Modify, CharPtrPtr, id_restart_peratom);
 MOVBED_EXPOSE(IndexRestartPeratom, LAMMPS_NS::Modify, IntPtr, index_restart_peratom);
 MOVBED_EXPOSE(EndOfStepEvery, LAMMPS_NS::Modify, IntPtr, end_of_step_every);
+using IntPtrPtr = int**;
+MOVBED_EXPOSE(NSwap, LAMMPS_NS::Comm, int, nswap);
+MOVBED_EXPOSE(SendProc, LAMMPS_NS::Comm, IntPtr, sendproc);
+MOVBED_EXPOSE(RecvProc, LAMMPS_NS::Comm, IntPtr, recvproc);
+MOVBED_EXPOSE(SendNum, LAMMPS_NS::Comm, IntPtr, sendnum);
+MOVBED_EXPOSE(RecvNum, LAMMPS_NS::Comm, IntPtr, recvnum);
+MOVBED_EXPOSE(FirstRecv, LAMMPS_NS::Comm, IntPtr, firstrecv);
+MOVBED_EXPOSE(SendList, LAMMPS_NS::Comm, IntPtrPtr, sendlist);
 #undef MOVBED_EXPOSE
 
 }  // namespace
@@ -78,6 +87,12 @@ bool end_of_step_fires(LAMMPS_NS::Modify& modify, long long step) {
   for (int k = 0; k < modify.n_end_of_step; ++k)
     if (every[k] > 0 && step % every[k] == 0) return true;
   return false;
+}
+
+GhostSwaps ghost_swaps(LAMMPS_NS::Comm& comm) {
+  return {comm.*member_of(NSwap{}),   comm.*member_of(SendProc{}), comm.*member_of(RecvProc{}),
+          comm.*member_of(SendNum{}), comm.*member_of(RecvNum{}),  comm.*member_of(FirstRecv{}),
+          comm.*member_of(SendList{})};
 }
 
 }  // namespace movbed::styles

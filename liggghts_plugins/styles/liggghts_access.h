@@ -1,11 +1,13 @@
 // Access to protected LIGGGHTS 3.8 members that fix multisphere/pgs needs: the computed
 // properties of a `fix particletemplate/multisphere` (to replace its Monte Carlo mass
 // properties by exact ones before any clump is inserted) and the per-atom restart records a
-// read_restart left for fixes not (yet) defined (to continue stock pair gran contact history).
+// read_restart left for fixes not (yet) defined (to continue stock pair gran contact history),
+// and the ghost swaps of Comm (for the fix's own clump exchanges between ranks).
 // The only file of movbed::styles that touches protected LIGGGHTS members (liggghts_access.cpp).
 #pragma once
 
 namespace LAMMPS_NS {
+class Comm;
 class FixTemplateMultisphere;
 class Modify;
 }  // namespace LAMMPS_NS
@@ -40,5 +42,20 @@ int restart_peratom_index(LAMMPS_NS::Modify& modify, const char* id);
 // Whether Modify::end_of_step calls any fix at `step` (the same test: a fix on its list whose
 // cached nevery divides the step).
 bool end_of_step_fires(LAMMPS_NS::Modify& modify, long long step);
+
+// Comm's ghost swaps since the last borders(): in swap s this rank sends the atoms
+// sendlist[s][0 .. sendnum[s]) to sendproc[s] and receives recvnum[s] ghosts, stored from
+// firstrecv[s] on, from recvproc[s] (forward direction; a reverse exchange runs the swaps
+// backwards with the roles swapped). A processor equal to this rank is a periodic self swap.
+struct GhostSwaps {
+  int nswap;
+  const int* sendproc;
+  const int* recvproc;
+  const int* sendnum;
+  const int* recvnum;
+  const int* firstrecv;
+  int* const* sendlist;
+};
+GhostSwaps ghost_swaps(LAMMPS_NS::Comm& comm);
 
 }  // namespace movbed::styles

@@ -111,6 +111,25 @@ movbed_clump_test(bed LABELS quick ARGS
   --agree "pgs=pgs_stockint:0" --agree "pgs_np2=pgs_stockint_np2:0"
   --agree "pgs_threads2=pgs_stockint_threads2:0")
 
+# The same scene with periodic side boundaries (clumps touch across them, and have ghost images
+# on their own rank) on 1, 2 and 4 ranks (2 x 2: ghosts of the corner neighbour come through
+# a second swap): movbed's clump exchanges between ranks (flagged ghosts only) give exactly
+# what stock's exchanges give (integrator stock), and stock's trajectories to 1e-10. At 4
+# ranks the oracle is stock at 4 ranks: there stock's own per-sphere velocities at two of the
+# printed steps differ from its 1-rank run (sphere energies 3.5e-7, clumps 1e-16), and
+# multisphere/pgs reproduces that to the bit.
+movbed_add_test(NAME styles.multisphere_pgs.bed_periodic NP 2 LABELS quick
+  DRIVER ${_clumps} --script in.bed --mpiexec-flags=--oversubscribe
+  --case "setup:1:script=in.bed.setup,pairstyle=gran,boundary=p p f"
+  --case "stock:1:${_stock}" --case "pgs:1:${_pgs_l}" --case "pgs_np2:2:${_pgs_l}"
+  --case "pgs_stockint_np2:2:${_pgs_l} integrator stock"
+  --case "stock_np4:4:${_stock},procs=2 2 1" --case "pgs_np4:4:${_pgs_l},procs=2 2 1"
+  --case "pgs_stockint_np4:4:${_pgs_l} integrator stock,procs=2 2 1"
+  --case "pgs_threads2:1:${_pgs_l} threads 2"
+  --agree "pgs=stock:1e-10" --agree "pgs_np2=pgs:1e-10" --agree "pgs_np4=stock_np4:1e-10"
+  --agree "pgs_threads2=pgs:1e-10"
+  --agree "pgs_np2=pgs_stockint_np2:0" --agree "pgs_np4=pgs_stockint_np4:0")
+
 # Settled bed (1500 clumps, 1 s, about 5 min): bulk measures of movbed (history liggghts)
 # against stock to 1 % (issue 3). Runs at 2 ranks, and history reset (a different contact
 # model), are printed, not checked: 1 and 2 ranks start to differ at round-off (1e-15) and
