@@ -52,29 +52,55 @@ void PairTable::rebuild(const std::vector<int>& candidates, const SphereData& s,
 }
 
 // Adds a touching pair's force and torques to the per-atom sums of its owned ends (a ghost's
-// are computed by its own rank) whose atom index is in [lo, hi).
+// are computed by its own rank).
 inline void PairTable::deposit(int p, const ContactForce& c, const SphereData& s,
-                               const SphereForces& out, int lo, int hi) const {
+                               const SphereForces& out) const {
   const int i = i_[p], j = j_[p];
-  const int ai = s.atom_index(i), aj = s.atom_index(j);
-  if (s.is_owned(i) && ai >= lo && ai < hi)
+  if (s.is_owned(i)) {
+    const std::size_t ai = s.atom_index(i);
     for (int a = 0; a < 3; ++a) {
-      out.f[3 * static_cast<std::size_t>(ai) + a] += c.F[a];
-      out.torque[3 * static_cast<std::size_t>(ai) + a] += c.torque_i[a];
+      out.f[3 * ai + a] += c.F[a];
+      out.torque[3 * ai + a] += c.torque_i[a];
     }
-  if (s.is_owned(j) && aj >= lo && aj < hi)
+  }
+  if (s.is_owned(j)) {
+    const std::size_t aj = s.atom_index(j);
     for (int a = 0; a < 3; ++a) {
-      out.f[3 * static_cast<std::size_t>(aj) + a] -= c.F[a];
-      out.torque[3 * static_cast<std::size_t>(aj) + a] += c.torque_j[a];
+      out.f[3 * aj + a] -= c.F[a];
+      out.torque[3 * aj + a] += c.torque_j[a];
     }
+  }
+}
+
+// Keeps what a touching pair adds to its owned ends, each in the list of the thread whose range
+// of atoms (from bounds[t] to bounds[t + 1]) holds that end. The j end keeps -F: adding it
+// gives the same bits as subtracting F.
+inline void PairTable::keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to,
+                            const std::vector<int>& bounds) const {
+  const auto owner = [&](int atom) {
+    int t = 0;
+    while (atom >= bounds[t + 1]) ++t;
+    return t;
+  };
+  const int i = i_[p], j = j_[p];
+  if (s.is_owned(i)) {
+    const int ai = s.atom_index(i);
+    to[owner(ai)].push_back(
+        {ai, {c.F[0], c.F[1], c.F[2]}, {c.torque_i[0], c.torque_i[1], c.torque_i[2]}});
+  }
+  if (s.is_owned(j)) {
+    const int aj = s.atom_index(j);
+    to[owner(aj)].push_back(
+        {aj, {-c.F[0], -c.F[1], -c.F[2]}, {c.torque_j[0], c.torque_j[1], c.torque_j[2]}});
+  }
 }
 
 // Each thread walks its pairs in order: the ones that touch go into a batch for the vectorised
 // kernel (contact_law.h). With one thread a full batch is deposited lane by lane; with several,
-// each thread keeps its pairs' forces (in increasing pair order, its pairs a contiguous range)
-// and after the loop each thread adds all kept forces, thread after thread, to its own range
-// of atoms: in both, every sphere gets its pairs' forces one by one in increasing pair order,
-// whatever the number of threads.
+// each thread keeps its pairs' contributions (in increasing pair order, its pairs a contiguous
+// range) in one list per thread that will add them, by atom range, and after the loop each
+// thread adds the lists for its range, thread after thread: in both, every sphere gets its
+// pairs' forces one by one in increasing pair order, whatever the number of threads.
 ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTable& coefficients,
                                        double dt, bool update_history, HistoryMode mode,
                                        int threads, const SphereForces& out, double moved) {
@@ -85,6 +111,7 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
   const int npairs = size();
   const bool threaded = threads > 1;
   if (threaded && static_cast<int>(kept_.size()) < threads) kept_.resize(threads);
+  if (threaded) bounds_.assign(threads + 1, s.n);
   // Two spheres approach each other by at most twice the largest motion (a margin of 1e-9
   // covers the rounding of the distances).
   travel_ += std::isfinite(moved) ? 2.0 * moved * (1.0 + 1e-9) : kUnknownMotion;
@@ -99,8 +126,13 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
     parts = omp_get_num_threads(), me = omp_get_thread_num();
 #endif
     const auto [begin, end] = thread_range(npairs);  // the threads' ranges in thread order
-    std::vector<KeptForce>* kept = threaded ? &kept_[me].forces : nullptr;
-    if (kept) kept->clear();
+    KeptLists* kept = threaded ? &kept_[me].to : nullptr;
+    if (kept) {
+      kept->resize(parts);
+      for (std::vector<KeptForce>& list : *kept) list.clear();
+      bounds_[me] = thread_range(s.n).first;  // the atoms this thread adds to
+#pragma omp barrier
+    }
     ContactBatch batch;
     int lane_pair[ContactBatch::kSize];
     const auto flush = [&]() {
@@ -115,9 +147,9 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
           c.torque_j[a] = batch.torque_j[a][l];
         }
         if (kept)
-          kept->push_back({p, c});
+          keep(p, c, s, *kept, bounds_);
         else
-          deposit(p, c, s, out, 0, s.n);
+          deposit(p, c, s, out);
         if (!std::isfinite(c.F[0] + c.F[1] + c.F[2])) {
 #pragma omp critical(movbed_nonfinite)
           if (nonfinite < 0 || p < nonfinite) nonfinite = p;
@@ -182,11 +214,16 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
       if (batch.n == ContactBatch::kSize) flush();
     }
     if (batch.n > 0) flush();
-    if (kept) {  // each thread adds the kept forces on its own range of atoms, in pair order
+    if (kept) {  // each thread adds what was kept for its range of atoms, in pair order
 #pragma omp barrier
-      const auto [lo, hi] = thread_range(s.n);
       for (int t = 0; t < parts; ++t)
-        for (const KeptForce& k : kept_[t].forces) deposit(k.pair, k.force, s, out, lo, hi);
+        for (const KeptForce& k : kept_[t].to[me]) {
+          const std::size_t a = k.atom;
+          for (int c = 0; c < 3; ++c) {
+            out.f[3 * a + c] += k.f[c];
+            out.torque[3 * a + c] += k.torque[c];
+          }
+        }
     }
 #pragma omp critical(movbed_overlap)
     {
@@ -211,8 +248,10 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
 double PairTable::memory_bytes() const {
   auto bytes = [](const auto& v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
   return bytes(i_) + bytes(j_) + bytes(shear_) + bytes(touching_) + bytes(touched_) + bytes(wake_) +
-         std::accumulate(kept_.begin(), kept_.end(), 0.0,
-                         [&](double sum, const Kept& k) { return sum + bytes(k.forces); });
+         std::accumulate(kept_.begin(), kept_.end(), 0.0, [&](double sum, const Kept& k) {
+           for (const std::vector<KeptForce>& list : k.to) sum += bytes(list);
+           return sum;
+         });
 }
 
 void PairTable::store_history(const SphereData& s, HistoryMode mode,

@@ -109,12 +109,14 @@ class PairTable {
   double memory_bytes() const;  // capacity of all tables
 
  private:
-  struct KeptForce {  // a touching pair's forces, kept by its thread until the loop ends
-    int pair;
-    ContactForce force;
+  struct KeptForce {  // one owned end of a touching pair: what it adds to its sphere's sums,
+    int atom;         // kept by the pair's thread until the loop ends
+    double f[3], torque[3];
   };
-  void deposit(int p, const ContactForce& c, const SphereData& s, const SphereForces& out, int lo,
-               int hi) const;
+  using KeptLists = std::vector<std::vector<KeptForce>>;  // per thread that adds them
+  void deposit(int p, const ContactForce& c, const SphereData& s, const SphereForces& out) const;
+  void keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to,
+            const std::vector<int>& bounds) const;
   std::vector<int> i_, j_;
   std::vector<double> shear_;   // 3 per pair
   std::vector<char> touching_;  // in contact at the last force evaluation
@@ -122,9 +124,10 @@ class PairTable {
   std::vector<double> wake_;    // a pair apart is tested again once travel_ reaches this
   double travel_ = 0;           // 2 x the largest motion per call, summed since the rebuild
   struct alignas(64) Kept {     // one cache line per thread's list header (no false sharing)
-    std::vector<KeptForce> forces;
+    KeptLists to;               // this thread's pairs' ends, by the thread whose atoms they hit
   };
-  std::vector<Kept> kept_;  // several threads: per thread, grow-only
+  std::vector<Kept> kept_;   // several threads: per thread, grow-only
+  std::vector<int> bounds_;  // several threads: the first atom of each thread's range
 };
 
 }  // namespace movbed::clump
