@@ -8,6 +8,7 @@
 #include "fix_multisphere_pgs.h"
 
 #include <mpi.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <cmath>
@@ -147,6 +148,28 @@ void FixMultispherePgs::init() {
   read_materials();
   if (exact_mass_properties_) correct_templates();
   check_time_step();
+  check_thread_cores();
+}
+
+// More threads than the cores a rank may run on (its CPU affinity: mpirun binds each rank to
+// one core by default) makes the threads take turns on one core: slower than one thread.
+void FixMultispherePgs::check_thread_cores() {
+  if (threads_ < 2) return;
+  int cores = threads_;
+  cpu_set_t allowed;
+  if (sched_getaffinity(0, sizeof allowed, &allowed) == 0) cores = CPU_COUNT(&allowed);
+  int fewest = cores;
+  MPI_Allreduce(&cores, &fewest, 1, MPI_INT, MPI_MIN, world);
+  if (fewest >= threads_ || comm->me != 0 || warned_cores_ == fewest) return;
+  warned_cores_ = fewest;
+  char msg[512];
+  std::snprintf(msg, sizeof msg,
+                "fix multisphere/pgs: threads %d, but a rank may run on only %d core(s) (its CPU "
+                "affinity; mpirun binds every rank to one core unless told otherwise): the "
+                "threads share the cores and run slower than fewer would. Give every rank %d "
+                "cores (mpirun --bind-to none, or --map-by slot:PE=%d) or lower threads",
+                threads_, fewest, threads_, threads_);
+  error->warning(FLERR, msg);
 }
 
 // Stock commands that read pair gran, which this fix replaces (pair_style none): stop with

@@ -73,6 +73,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void check_contacts(const clump::ContactStats& stats);
   void check_overlap(const clump::ContactStats& stats);
   void check_time_step();
+  void check_thread_cores();
   void check_commands_needing_pair();
   void store_history();
   void import_stock_history();
@@ -102,6 +103,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   double rayleigh_time_ = 0;              // s, smallest of the spheres and templates (0: none)
   double r_min_ = 0;                      // m, smallest sphere radius (spheres and templates)
   double warned_dt_ = -1;                 // the time step last warned about
+  int warned_cores_ = -1;                 // the core count last warned about (threads)
   bool from_restart_ = false;             // bodies read from a restart file, not yet run
   std::vector<std::pair<long, int>> recent_losses_;  // (step, clumps lost) within the window
 

@@ -277,6 +277,17 @@ movbed_add_test(NAME styles.multisphere_pgs.template_warning NP 1 LABELS quick
     --expect "WARNING: fix multisphere/pgs: template pts: exact volume [0-9.e+-]+ m\\^3 \\(template [0-9.e+-]+, [0-9.]+ %\\), principal moments"
     -- $<TARGET_FILE:movbed> -in in.lowntry -log none)
 
+# More threads than the cores a rank may run on (here: taskset to one core) is named, with what
+# to do; with as many cores as threads it is not.
+set(_threads_in "in.threads=${_ms}\\nneighbor 0.003 bin\\npair_style none\\nfix c all multisphere/pgs threads 2\\nrun 0")
+movbed_add_test(NAME styles.multisphere_pgs.threads_cores NP 1 LABELS quick
+  DRIVER ${_check} --input "${_threads_in}"
+    --expect "WARNING: fix multisphere/pgs: threads 2, but a rank may run on only 1 core\\(s\\).*Give every rank 2 cores"
+    -- taskset -c 0 $<TARGET_FILE:movbed> -in in.threads -log none)
+movbed_add_test(NAME styles.multisphere_pgs.threads_cores_enough NP 1 LABELS quick
+  DRIVER ${_check} --input "${_threads_in}" --reject "run on only"
+    -- taskset -c 0,1 $<TARGET_FILE:movbed> -in in.threads -log none)
+
 # The fluid (fix movbed/fluid) through input scripts: verification cases, decomposition, restart
 # (fluid_cases.py says what each checks), and its input errors.
 set(_fluid ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fluid_cases.py

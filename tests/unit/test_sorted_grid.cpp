@@ -143,13 +143,15 @@ TEST(SortedGrid, RejectsBadSpheres) {
 TEST(SortedGrid, EmptyAndSingle) {
   SortedGrid grid;
   std::vector<int> pairs;
-  grid.build(SphereSet{}, 0.001);
-  grid.find_pairs(pairs);
-  EXPECT_TRUE(pairs.empty());
-  const RandomSpheres s = make_spheres(1, 0.01, 1.0, 7);
-  grid.build(s.view(1), 0.001);
-  grid.find_pairs(pairs);
-  EXPECT_TRUE(pairs.empty());
+  for (int threads : {1, 2}) {  // (no spheres yet: a run before the first insertion)
+    grid.build(SphereSet{}, 0.001);
+    grid.find_pairs(pairs, threads);
+    EXPECT_TRUE(pairs.empty()) << threads << " threads";
+    const RandomSpheres s = make_spheres(1, 0.01, 1.0, 7);
+    grid.build(s.view(1), 0.001);
+    grid.find_pairs(pairs, threads);
+    EXPECT_TRUE(pairs.empty()) << threads << " threads";
+  }
 }
 
 }  // namespace

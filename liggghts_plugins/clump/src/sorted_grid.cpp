@@ -258,6 +258,7 @@ void SortedGrid::search_coarser_levels(int fine, int begin, int end,
 // by phase in thread order: the same pairs in the same order as one thread finds them.
 void SortedGrid::find_pairs(std::vector<int>& pairs, int threads) const {
   const int levels = level_count();
+  if (levels == 0) return;            // no spheres
   const int phases = 2 * levels - 1;  // own levels 0..L-1, then coarser searches from 1..L-1
   const auto search = [&](int phase, int begin, int end, std::vector<int>& out) {
     if (phase < levels)
