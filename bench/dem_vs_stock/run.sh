@@ -10,8 +10,9 @@
 #      ranks) and with multisphere/pgs (1 and 2 ranks, 2 OpenMP threads, both history modes,
 #      and with stock's clump integrator: what movbed's integrator gains), REPEATS times,
 #      stock and movbed alternating so that the machine's drift falls on both;
-#   3. print the tables (speed with its spread, ns per sphere-step, bulk results side by side)
-#      and write docs/benchmarks/dem.md.
+#   3. print the tables (speed with its spread, ns per sphere-step, bulk results side by side,
+#      what bounds 2 threads and 2 ranks, the cost of moving data between the cores before and
+#      after: cross_core.cpp) and write docs/benchmarks/dem.md.
 # Usage: bench/dem_vs_stock/run.sh [work-folder]   (default build/bench/dem_vs_stock)
 # Environment: NSTEPS (default 2000), REPEATS (default 2), SCENES (default "bed rain"),
 # SETTLE_TIME (default 1.0 s), MOVBED, PROFILE=1 (adds a perf profile of the serial
@@ -47,6 +48,17 @@ if [[ ! -f rain.restart || "$(cat rain.stamp 2>/dev/null)" != "$rain_stamp" ]]; 
   "$movbed" -in in.rain -log log.rain > /dev/null
   echo "$rain_stamp" > rain.stamp
 fi
+
+# What moving cache lines between the two cores costs at the time (cross_core.cpp): the host
+# places the virtual cores differently over time, and threads that share arrays depend on it.
+cross_core() {
+  if [[ -x ./cross_core && $(getconf _NPROCESSORS_ONLN) -ge 2 ]]; then
+    ./cross_core 0 1 > "cross_core_$1.txt" 2>&1 || true
+  fi
+}
+"${CXX:-c++}" -O2 -pthread -o cross_core "$here/cross_core.cpp" 2> /dev/null || rm -f cross_core
+rm -f cross_core_start.txt cross_core_end.txt
+cross_core start
 
 # name ranks clumpfix pairstyle options [core] (stock and movbed alternate). The last two
 # pin the serial multisphere/pgs run to one core each (taskset): on a shared virtual machine
@@ -92,5 +104,6 @@ for scene in $scenes; do
       > "profile_$scene.txt" || true
   fi
 done
+cross_core end
 /usr/bin/python3 "$here/report.py" --workdir . --nsteps "$nsteps" --repeats "$repeats" \
   --scenes $scenes --out "$root/docs/benchmarks/dem.md" --tools "$root/tools"

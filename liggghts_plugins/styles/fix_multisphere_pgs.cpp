@@ -557,15 +557,18 @@ void FixMultispherePgs::calc_force(bool) {
   // Each clump's sums in registers, members added in atom order as stock does. The clumps
   // split over threads as in the placement (static, same count), so each thread reads the
   // sphere positions it wrote itself.
-  // NOTE: why two threads gain little here (bench bed, 1000 steps, hand runs, 2026-12-22):
-  // the placement and these sums split the atom arrays in clump (atom) order, the gather and
-  // the pair loop in Morton order, so lines move between the cores every step. A per-thread
-  // timer on the placement gave 0.169 s on one thread, 0.245 and 0.232 s per thread on two
-  // (half the work each); perf counted 2.5-5x the serial CPU time in every threaded function;
-  // two independent serial runs side by side lost only 12-14 % each. A one-shot permutation
-  // of the atoms into the Morton order of their clumps (same bits) was slower: 1.93 against
-  // 1.73 s on one thread, 2.31 against 2.00 s on two (the clump table then read out of order).
-  // dynamic scheduling here was not faster than static in alternating pairs.
+  // NOTE: what two threads gain here depends on where the host puts the two virtual cores
+  // (bench bed, 1000 steps, hand runs, 2026-12-22). While bench/dem_vs_stock/cross_core.cpp
+  // measured a 410-450 ns round trip between them and 3x the cost for reading lines the other
+  // core wrote, 2 threads were slower than 1 (the placement 0.169 s on one thread, 0.245 and
+  // 0.232 s per thread on two, for half the work each; perf counted 2.5-5x the serial CPU time
+  // in every threaded function). Later the same day, at a 150-175 ns round trip and equal read
+  // costs, 2 threads took 1.20-1.36 s against 1.75-1.89 s on one (placement 0.176 -> 0.095 s,
+  // contacts 0.74 -> 0.49 s). Lines do move between the cores every step: the placement and
+  // these sums split the atom arrays in clump (atom) order, the gather and the pair loop in
+  // Morton order. A one-shot permutation of the atoms into the Morton order of their clumps
+  // (same bits) was slower: 1.93 against 1.73 s on one thread, 2.31 against 2.00 s on two (the
+  // clump table then read out of order). dynamic scheduling here was not faster than static.
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (int b = 0; b < nbody; ++b) {
     double F[3] = {fcm[b][0], fcm[b][1], fcm[b][2]};

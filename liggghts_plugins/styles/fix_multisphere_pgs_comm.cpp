@@ -27,7 +27,7 @@ namespace movbed::styles {
 // swaps (fix_multisphere_comm.cpp), packing every ghost:
 //  - after the placement, a reverse exchange of [flag, x, v, omega]: a ghost image placed here,
 //    because its clump is local (or relaying a value from a corner neighbour: a corner mark),
-//    gives its values to the atom it images (flag 1); the receiver marks a ghost it so sets;
+//    gives its values to the atom it images (flag 1); the receiver marks each ghost it sets;
 //  - before the clump sums, a forward exchange of [flag, f, torque]: an atom whose clump lives
 //    on another rank (flag 1) gives its force and torque to its ghost images.
 // Few ghosts carry a flag (bench bed at 2 ranks: 110 of 3141), and the flags change only when
@@ -58,8 +58,8 @@ void swap_positions(MPI_Comm world, int dest, bool send, int source, int most,
   in.resize(count);
 }
 
-// Sends `out` (n values) to `dest` and receives `in_count` values from `source` into `in`;
-// an empty side sends or receives nothing (both ends know the counts from the plan).
+// Sends `out` to `dest` and receives `in_count` values from `source` into `in`; an empty side
+// sends or receives nothing (both ends know the counts from the plan).
 void swap_values(MPI_Comm world, int tag, int dest, const std::vector<double>& out, int source,
                  std::vector<double>& in, std::size_t in_count) {
   in.resize(in_count);

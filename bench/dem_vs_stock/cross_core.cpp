@@ -1,0 +1,108 @@
+// bench/dem_vs_stock/cross_core.cpp: what moving data between two cores costs on this machine,
+// the limit of threads that share arrays (docs/theory/clump_contacts.md, "Performance and its
+// limit"). Two numbers, each the median of 5 trials, printed as one line for report.py:
+//  - round trip: core A sets a flag, core B sees it and clears it, A sees that (one cache line
+//    moving there and back);
+//  - reading lines last written by the other core against lines this core wrote itself
+//    (8 MB, one double per 64-byte line in a scattered order), in ns per line.
+// Usage: cross_core CORE_A CORE_B   (build: g++ -O2 -pthread cross_core.cpp)
+#include <pthread.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+#include <vector>
+
+namespace {
+
+void pin(int core) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(core, &set);
+  if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0) {
+    std::fprintf(stderr, "cross_core: cannot pin a thread to core %d\n", core);
+    std::exit(1);
+  }
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+alignas(64) std::atomic<int> flag{0};
+
+double round_trip_ns(int a, int b) {
+  const int n = 200000;
+  flag.store(0);
+  std::thread other([&] {
+    pin(b);
+    for (int k = 0; k < n; ++k) {
+      while (flag.load(std::memory_order_acquire) != 1) {
+      }
+      flag.store(0, std::memory_order_release);
+    }
+  });
+  pin(a);
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < n; ++k) {
+    flag.store(1, std::memory_order_release);
+    while (flag.load(std::memory_order_acquire) != 0) {
+    }
+  }
+  const double t = seconds_since(start);
+  other.join();
+  return 1e9 * t / n;
+}
+
+// ns per line for core `reader` reading lines that core `writer` wrote just before.
+double read_ns(int writer, int reader, std::vector<double>& data, const std::vector<int>& order,
+               int trial) {
+  std::thread w([&] {
+    pin(writer);
+    for (std::size_t k = 0; k < data.size(); ++k) data[k] = 0.5 * static_cast<double>(k) + trial;
+  });
+  w.join();
+  double sum = 0.0, t = 0.0;
+  std::thread r([&] {
+    pin(reader);
+    const auto start = std::chrono::steady_clock::now();
+    for (const int line : order) sum += data[8 * static_cast<std::size_t>(line)];
+    t = seconds_since(start);
+  });
+  r.join();
+  if (sum < 0) std::printf("%g\n", sum);  // keeps the loop
+  return 1e9 * t / static_cast<double>(order.size());
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: cross_core CORE_A CORE_B\n");
+    return 1;
+  }
+  const int a = std::atoi(argv[1]), b = std::atoi(argv[2]);
+  const std::size_t lines = (8u << 20) / 64;
+  std::vector<double> data(8 * lines);
+  std::vector<int> order(lines);
+  for (std::size_t k = 0; k < lines; ++k) order[k] = static_cast<int>((k * 7919) % lines);
+  std::vector<double> trip, own, other;
+  for (int trial = 0; trial < 5; ++trial) {
+    trip.push_back(round_trip_ns(a, b));
+    own.push_back(read_ns(a, a, data, order, trial));
+    other.push_back(read_ns(b, a, data, order, trial));
+  }
+  std::printf("cross_core: cores %d and %d: round trip %.0f ns; reading lines written by the "
+              "same core %.1f ns per line, by the other core %.1f ns per line\n",
+              a, b, median(trip), median(own), median(other));
+  return 0;
+}
