@@ -101,8 +101,9 @@ int main(int argc, char** argv) {
     own.push_back(read_ns(a, a, data, order, trial));
     other.push_back(read_ns(b, a, data, order, trial));
   }
-  std::printf("cross_core: cores %d and %d: round trip %.0f ns; reading lines written by the "
-              "same core %.1f ns per line, by the other core %.1f ns per line\n",
-              a, b, median(trip), median(own), median(other));
+  std::printf(
+      "cross_core: cores %d and %d: round trip %.0f ns; reading lines written by the "
+      "same core %.1f ns per line, by the other core %.1f ns per line\n",
+      a, b, median(trip), median(own), median(other));
   return 0;
 }
