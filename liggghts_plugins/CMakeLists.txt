@@ -32,7 +32,8 @@ add_library(movbed_styles STATIC
   styles/fix_multisphere_pgs_comm.cpp
   styles/fix_multisphere_pgs_integrate.cpp
   styles/fix_multisphere_pgs_templates.cpp
-  styles/liggghts_access.cpp)
+  styles/liggghts_access.cpp
+  styles/thread_cores.cpp)
 add_library(movbed::styles ALIAS movbed_styles)
 target_include_directories(movbed_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(movbed_styles PUBLIC LIGGGHTS::LIGGGHTS movbed::clump OpenMP::OpenMP_CXX)

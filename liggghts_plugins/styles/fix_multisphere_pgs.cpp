@@ -8,7 +8,6 @@
 #include "fix_multisphere_pgs.h"
 
 #include <mpi.h>
-#include <sched.h>
 
 #include <algorithm>
 #include <cmath>
@@ -32,6 +31,7 @@
 #include "multisphere.h"
 #include "neighbor.h"
 #include "properties.h"
+#include "thread_cores.h"
 #include "update.h"
 
 namespace movbed::styles {
@@ -151,25 +151,14 @@ void FixMultispherePgs::init() {
   check_thread_cores();
 }
 
-// More threads than the cores a rank may run on (its CPU affinity: mpirun binds each rank to
-// one core by default) makes the threads take turns on one core: slower than one thread.
+// More threads than the cores a rank may run on: warned once per core count (thread_cores.h).
 void FixMultispherePgs::check_thread_cores() {
   if (threads_ < 2) return;
-  int cores = threads_;
-  cpu_set_t allowed;
-  if (sched_getaffinity(0, sizeof allowed, &allowed) == 0) cores = CPU_COUNT(&allowed);
-  int fewest = cores;
-  MPI_Allreduce(&cores, &fewest, 1, MPI_INT, MPI_MIN, world);
-  if (fewest >= threads_ || comm->me != 0 || warned_cores_ == fewest) return;
-  warned_cores_ = fewest;
-  char msg[512];
-  std::snprintf(msg, sizeof msg,
-                "fix multisphere/pgs: threads %d, but a rank may run on only %d core(s) (its CPU "
-                "affinity; mpirun binds every rank to one core unless told otherwise): the "
-                "threads share the cores and run slower than fewer would. Give every rank %d "
-                "cores (mpirun --bind-to none, or --map-by slot:PE=%d) or lower threads",
-                threads_, fewest, threads_, threads_);
-  error->warning(FLERR, msg);
+  const int cores = fewest_cores(threads_, world);
+  const std::string msg = thread_core_warning("fix multisphere/pgs", threads_, cores);
+  if (msg.empty() || warned_cores_ == cores) return;
+  warned_cores_ = cores;
+  if (comm->me == 0) error->warning(FLERR, msg.c_str());
 }
 
 // Stock commands that read pair gran, which this fix replaces (pair_style none): stop with

@@ -324,6 +324,12 @@ function(movbed_fluid_error name fix_args expect)
            --expect "${expect}"
            -- $<TARGET_FILE:movbed> -in in.bad)
 endfunction()
+# fix movbed/fluid: more threads than a rank's cores is named, as for fix multisphere/pgs.
+movbed_add_test(NAME fluid.threads_cores NP 1 LABELS quick
+  DRIVER ${_check}
+         --input "in.threads=${_fluid_box}\\nfix f all movbed/fluid cells 8 8 8 threads 2${_fluid_run}"
+         --expect "WARNING: fix movbed/fluid: threads 2, but a rank may run on only 1 core\\(s\\)"
+         -- taskset -c 0 $<TARGET_FILE:movbed> -in in.threads -log none)
 # Every keyword of every movbed command refuses bad input with a clean error (table
 # bad_inputs.txt); a keyword without a line there fails the test (issue 11, "Also").
 movbed_add_test(NAME input.bad_inputs NP 1 LABELS quick

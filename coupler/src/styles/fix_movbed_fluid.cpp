@@ -17,6 +17,7 @@
 #include "memory.h"
 #include "movbed/fluid/io.h"
 #include "region.h"
+#include "styles/thread_cores.h"
 #include "update.h"
 
 namespace movbed::styles {
@@ -73,6 +74,14 @@ void FixMovbedFluid::init() {
     create_solver();
   }
   if (coupled()) init_coupling();
+  // more threads than the cores a rank may run on: warned once per core count
+  const int threads = settings_.params.threads;
+  if (threads > 1) {
+    const int cores = fewest_cores(threads, world);
+    const std::string msg = thread_core_warning("fix movbed/fluid", threads, cores);
+    if (!msg.empty() && warned_cores_ != cores && comm->me == 0) error->warning(FLERR, msg.c_str());
+    warned_cores_ = cores;
+  }
 }
 
 // The folders of the output and restart files must exist and be writable before the run, not
