@@ -87,6 +87,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   bool end_state_read() const;
   // The clump exchanges between ranks of every step (fix_multisphere_pgs_comm.cpp).
   void plan_clump_exchanges();
+  void check_plan();
   void reverse_sphere_motion();
   void forward_sphere_forces();
 
@@ -125,11 +126,8 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   // pairs of lists: the atoms this rank packs and, in the same order, those the values it
   // receives go to. Stock sends every ghost; only about 1 in 30 carries a value that is kept.
   // Built on every reneighbouring step (plan_clump_exchanges), when the ghosts change.
-  struct SwapPlan {
-    std::vector<int> motion_pack, motion_unpack;  // reverse: ghost images -> their owners
-    std::vector<int> force_pack, force_unpack;    // forward: owners -> ghost images
-  };
-  std::vector<SwapPlan> swap_plan_;
+  std::vector<std::vector<int>> motion_pack_, motion_unpack_;  // reverse: images -> owners
+  std::vector<std::vector<int>> force_pack_, force_unpack_;    // forward: owners -> images
   int plan_nall_ = -1;  // atoms (owned + ghost) when the plan was made
   std::vector<double> send_buf_, recv_buf_;
 

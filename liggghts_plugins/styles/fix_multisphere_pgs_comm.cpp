@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <set>
 #include <string>
 
@@ -38,37 +39,101 @@ namespace movbed::styles {
 // at 2 and 4 ranks).
 namespace {
 constexpr int kPlanTag = 4410, kMotionTag = 4411, kForceTag = 4412;
-constexpr int kMotionValues = 9, kForceValues = 6;  // x v omega; f torque
 
-// One swap of the plan: send this side's entries `out` (positions in the swap) to `dest` if
-// this side has any atoms in the swap (`send`), and receive the other end's into `in`, at most
-// `most` (the atoms on this side of the swap; none: no message, as in stock's exchanges).
-void swap_positions(MPI_Comm world, int dest, bool send, int source, int most,
-                    const std::vector<int>& out, std::vector<int>& in) {
-  in.resize(most);
-  MPI_Request request;
-  if (most > 0) MPI_Irecv(in.data(), most, MPI_INT, source, kPlanTag, world, &request);
-  if (send) MPI_Send(out.data(), static_cast<int>(out.size()), MPI_INT, dest, kPlanTag, world);
-  int count = 0;
-  if (most > 0) {
-    MPI_Status status;
-    MPI_Wait(&request, &status);
-    MPI_Get_count(&status, MPI_INT, &count);
+// One direction of exchange over Comm's swaps. Forward (owners -> ghost images): swaps first to
+// last, this side packs sendlist[s] and sends to sendproc[s], and receives from recvproc[s]
+// into the ghosts from firstrecv[s] on. Reverse (ghost images -> owners): swaps last to first
+// with the roles swapped. A swap with this rank at both ends is a periodic self swap.
+struct Direction {
+  const GhostSwaps& sw;
+  bool reverse;
+  int me;
+  int swap(int n) const { return reverse ? sw.nswap - 1 - n : n; }  // the n-th swap in order
+  int pack_count(int s) const { return reverse ? sw.recvnum[s] : sw.sendnum[s]; }
+  int unpack_count(int s) const { return reverse ? sw.sendnum[s] : sw.recvnum[s]; }
+  int pack_atom(int s, int k) const { return reverse ? sw.firstrecv[s] + k : sw.sendlist[s][k]; }
+  int unpack_atom(int s, int k) const { return reverse ? sw.sendlist[s][k] : sw.firstrecv[s] + k; }
+  int dest(int s) const { return reverse ? sw.recvproc[s] : sw.sendproc[s]; }
+  int source(int s) const { return reverse ? sw.sendproc[s] : sw.recvproc[s]; }
+  bool self(int s) const { return sw.sendproc[s] == me; }
+};
+
+// Plans one direction: in every swap, in order, the packed atoms are those for which
+// keep(atom) holds; the other end learns their positions in the swap and lists the atoms they
+// go to (received(atom) is called for each, in order, before the next swap's keep). Messages
+// only where stock's exchange has one (a side with atoms in the swap), so both ends agree.
+// False if a received position lies outside its swap.
+template <class Keep, class Received>
+bool plan_direction(MPI_Comm world, const Direction& d, std::vector<std::vector<int>>& pack,
+                    std::vector<std::vector<int>>& unpack, Keep keep, Received received) {
+  std::vector<int> out, in;
+  for (int n = 0; n < d.sw.nswap; ++n) {
+    const int s = d.swap(n);
+    out.clear();
+    pack[s].clear();
+    for (int k = 0; k < d.pack_count(s); ++k)
+      if (keep(d.pack_atom(s, k))) {
+        out.push_back(k);
+        pack[s].push_back(d.pack_atom(s, k));
+      }
+    const int most = d.unpack_count(s);
+    if (d.self(s)) {
+      in = out;
+    } else {
+      in.resize(most);
+      MPI_Request request;
+      if (most > 0) MPI_Irecv(in.data(), most, MPI_INT, d.source(s), kPlanTag, world, &request);
+      if (d.pack_count(s) > 0)
+        MPI_Send(out.data(), static_cast<int>(out.size()), MPI_INT, d.dest(s), kPlanTag, world);
+      int count = 0;
+      if (most > 0) {
+        MPI_Status status;
+        MPI_Wait(&request, &status);
+        MPI_Get_count(&status, MPI_INT, &count);
+      }
+      in.resize(count);
+    }
+    unpack[s].clear();
+    for (const int k : in) {
+      if (k < 0 || k >= most) return false;
+      unpack[s].push_back(d.unpack_atom(s, k));
+      received(unpack[s].back());
+    }
   }
-  in.resize(count);
+  return true;
 }
 
-// Sends `out` to `dest` and receives `in_count` values from `source` into `in`; an empty side
-// sends or receives nothing (both ends know the counts from the plan).
-void swap_values(MPI_Comm world, int tag, int dest, const std::vector<double>& out, int source,
-                 std::vector<double>& in, std::size_t in_count) {
-  in.resize(in_count);
-  MPI_Request request;
-  if (in_count > 0)
-    MPI_Irecv(in.data(), static_cast<int>(in_count), MPI_DOUBLE, source, tag, world, &request);
-  if (!out.empty())
-    MPI_Send(out.data(), static_cast<int>(out.size()), MPI_DOUBLE, dest, tag, world);
-  if (in_count > 0) MPI_Wait(&request, MPI_STATUS_IGNORE);
+// Sends the planned entries of one direction: per entry the 3-vectors of `arrays` (per atom),
+// copied from the packed atoms into the unpacked ones, swap by swap in order.
+void send_planned(MPI_Comm world, const Direction& d, int tag,
+                  const std::vector<std::vector<int>>& pack,
+                  const std::vector<std::vector<int>>& unpack,
+                  std::initializer_list<double**> arrays, std::vector<double>& out,
+                  std::vector<double>& in) {
+  const std::size_t width = 3 * arrays.size();
+  for (int n = 0; n < d.sw.nswap; ++n) {
+    const int s = d.swap(n);
+    out.resize(width * pack[s].size());
+    double* b = out.data();
+    for (const int i : pack[s])
+      for (double** a : arrays)
+        for (int c = 0; c < 3; ++c) *b++ = a[i][c];
+    const double* r = out.data();
+    if (!d.self(s)) {
+      in.resize(width * unpack[s].size());
+      MPI_Request request;
+      if (!in.empty())
+        MPI_Irecv(in.data(), static_cast<int>(in.size()), MPI_DOUBLE, d.source(s), tag, world,
+                  &request);
+      if (!out.empty())
+        MPI_Send(out.data(), static_cast<int>(out.size()), MPI_DOUBLE, d.dest(s), tag, world);
+      if (!in.empty()) MPI_Wait(&request, MPI_STATUS_IGNORE);
+      r = in.data();
+    }
+    for (const int j : unpack[s])
+      for (double** a : arrays)
+        for (int c = 0; c < 3; ++c) a[j][c] = *r++;
+  }
 }
 }  // namespace
 
@@ -76,118 +141,51 @@ void FixMultispherePgs::plan_clump_exchanges() {
   const GhostSwaps sw = ghost_swaps(*comm);
   const int nlocal = atom->nlocal;
   double* corner = fix_corner_ghost_->vector_atom;
-  swap_plan_.assign(sw.nswap, SwapPlan{});
-  std::vector<int> out, in;
-  const auto bad_position = [&]() {
+  for (std::vector<std::vector<int>>* lists :
+       {&motion_pack_, &motion_unpack_, &force_pack_, &force_unpack_})
+    lists->assign(sw.nswap, {});
+  // reverse x/v/omega: ghost images placed here (their clump is local) or relaying a value
+  // (corner mark); a ghost that receives one is marked, as stock's unpack marks it
+  const bool motion_ok = plan_direction(
+      world, {sw, true, comm->me}, motion_pack_, motion_unpack_,
+      [&](int i) { return body_[i] >= 0 && (multisphere_.map(body_[i]) >= 0 || corner[i] == 1.0); },
+      [&](int j) {
+        if (j >= nlocal) corner[j] = 1.0;
+      });
+  // forward f/torque: atoms whose clump lives on another rank
+  const bool force_ok = plan_direction(
+      world, {sw, false, comm->me}, force_pack_, force_unpack_,
+      [&](int j) { return body_[j] >= 0 && multisphere_.map(body_[j]) < 0; }, [](int) {});
+  if (!motion_ok || !force_ok)
     error->one(FLERR,
                "fix multisphere/pgs: internal error: a clump exchange plan names an atom "
                "outside its ghost swap (use integrator stock)");
-  };
-  // reverse x/v/omega: swaps last to first, stock's flag and corner marks
-  for (int s = sw.nswap - 1; s >= 0; --s) {
-    SwapPlan& p = swap_plan_[s];
-    out.clear();
-    for (int k = 0; k < sw.recvnum[s]; ++k) {
-      const int i = sw.firstrecv[s] + k;
-      if (body_[i] >= 0 && (multisphere_.map(body_[i]) >= 0 || corner[i] == 1.0)) {
-        out.push_back(k);
-        p.motion_pack.push_back(i);
-      }
-    }
-    if (sw.sendproc[s] == comm->me)
-      in = out;
-    else
-      swap_positions(world, sw.recvproc[s], sw.recvnum[s] > 0, sw.sendproc[s], sw.sendnum[s], out,
-                     in);
-    for (const int k : in) {
-      if (k < 0 || k >= sw.sendnum[s]) bad_position();
-      const int j = sw.sendlist[s][k];
-      p.motion_unpack.push_back(j);
-      if (j >= nlocal) corner[j] = 1.0;  // as stock's unpack marks it
-    }
-  }
-  // forward f/torque: swaps first to last, atoms whose clump is on another rank
-  for (int s = 0; s < sw.nswap; ++s) {
-    SwapPlan& p = swap_plan_[s];
-    out.clear();
-    for (int k = 0; k < sw.sendnum[s]; ++k) {
-      const int j = sw.sendlist[s][k];
-      if (body_[j] >= 0 && multisphere_.map(body_[j]) < 0) {
-        out.push_back(k);
-        p.force_pack.push_back(j);
-      }
-    }
-    if (sw.sendproc[s] == comm->me)
-      in = out;
-    else
-      swap_positions(world, sw.sendproc[s], sw.sendnum[s] > 0, sw.recvproc[s], sw.recvnum[s], out,
-                     in);
-    for (const int k : in) {
-      if (k < 0 || k >= sw.recvnum[s]) bad_position();
-      p.force_unpack.push_back(sw.firstrecv[s] + k);
-    }
-  }
   plan_nall_ = atom->nlocal + atom->nghost;
+}
+
+void FixMultispherePgs::check_plan() {
+  if (plan_nall_ != atom->nlocal + atom->nghost)
+    error->one(FLERR,
+               "fix multisphere/pgs: internal error: atoms changed outside a reneighbouring "
+               "step, the clump exchange plan is out of date (use integrator stock)");
 }
 
 // The ghost images placed here give x, v and omega to the atoms they image (stock's
 // MS_COMM_REV_X_V_OMEGA, planned entries only).
 void FixMultispherePgs::reverse_sphere_motion() {
-  if (plan_nall_ != atom->nlocal + atom->nghost)
-    error->one(FLERR,
-               "fix multisphere/pgs: internal error: atoms changed outside a "
-               "reneighbouring step, the clump exchange plan is out of date (use "
-               "integrator stock)");
+  check_plan();
   const GhostSwaps sw = ghost_swaps(*comm);
-  double **x = atom->x, **v = atom->v, **omega = atom->omega;
-  for (int s = sw.nswap - 1; s >= 0; --s) {
-    const SwapPlan& p = swap_plan_[s];
-    send_buf_.resize(kMotionValues * p.motion_pack.size());
-    double* b = send_buf_.data();
-    for (const int i : p.motion_pack)
-      for (const double* from : {x[i], v[i], omega[i]})
-        for (int a = 0; a < 3; ++a) *b++ = from[a];
-    const std::vector<double>* in = &send_buf_;
-    if (sw.sendproc[s] != comm->me) {
-      swap_values(world, kMotionTag, sw.recvproc[s], send_buf_, sw.sendproc[s], recv_buf_,
-                  kMotionValues * p.motion_unpack.size());
-      in = &recv_buf_;
-    }
-    const double* r = in->data();
-    for (const int j : p.motion_unpack)
-      for (double* to : {x[j], v[j], omega[j]})
-        for (int a = 0; a < 3; ++a) to[a] = *r++;
-  }
+  send_planned(world, {sw, true, comm->me}, kMotionTag, motion_pack_, motion_unpack_,
+               {atom->x, atom->v, atom->omega}, send_buf_, recv_buf_);
 }
 
 // Atoms whose clump lives on another rank give f and torque to their ghost images there
 // (stock's MS_COMM_FW_F_TORQUE, planned entries only).
 void FixMultispherePgs::forward_sphere_forces() {
-  if (plan_nall_ != atom->nlocal + atom->nghost)
-    error->one(FLERR,
-               "fix multisphere/pgs: internal error: atoms changed outside a "
-               "reneighbouring step, the clump exchange plan is out of date (use "
-               "integrator stock)");
+  check_plan();
   const GhostSwaps sw = ghost_swaps(*comm);
-  double **f = atom->f, **torque = atom->torque;
-  for (int s = 0; s < sw.nswap; ++s) {
-    const SwapPlan& p = swap_plan_[s];
-    send_buf_.resize(kForceValues * p.force_pack.size());
-    double* b = send_buf_.data();
-    for (const int j : p.force_pack)
-      for (const double* from : {f[j], torque[j]})
-        for (int a = 0; a < 3; ++a) *b++ = from[a];
-    const std::vector<double>* in = &send_buf_;
-    if (sw.sendproc[s] != comm->me) {
-      swap_values(world, kForceTag, sw.sendproc[s], send_buf_, sw.recvproc[s], recv_buf_,
-                  kForceValues * p.force_unpack.size());
-      in = &recv_buf_;
-    }
-    const double* r = in->data();
-    for (const int i : p.force_unpack)
-      for (double* to : {f[i], torque[i]})
-        for (int a = 0; a < 3; ++a) to[a] = *r++;
-  }
+  send_planned(world, {sw, false, comm->me}, kForceTag, force_pack_, force_unpack_,
+               {atom->f, atom->torque}, send_buf_, recv_buf_);
 }
 
 // Before atoms move (and before write_restart, which exchanges too): the pair table's touching
