@@ -144,22 +144,25 @@ void FixMultispherePgs::plan_clump_exchanges() {
   for (std::vector<std::vector<int>>* lists :
        {&motion_pack_, &motion_unpack_, &force_pack_, &force_unpack_})
     lists->assign(sw.nswap, {});
+  // a position outside its swap: stop at once (this rank's later messages would not match)
+  const auto check = [&](bool ok) {
+    if (!ok)
+      error->one(FLERR,
+                 "fix multisphere/pgs: internal error: a clump exchange plan names an atom "
+                 "outside its ghost swap (use integrator stock)");
+  };
   // reverse x/v/omega: ghost images placed here (their clump is local) or relaying a value
   // (corner mark); a ghost that receives one is marked, as stock's unpack marks it
-  const bool motion_ok = plan_direction(
+  check(plan_direction(
       world, {sw, true, comm->me}, motion_pack_, motion_unpack_,
       [&](int i) { return body_[i] >= 0 && (multisphere_.map(body_[i]) >= 0 || corner[i] == 1.0); },
       [&](int j) {
         if (j >= nlocal) corner[j] = 1.0;
-      });
+      }));
   // forward f/torque: atoms whose clump lives on another rank
-  const bool force_ok = plan_direction(
+  check(plan_direction(
       world, {sw, false, comm->me}, force_pack_, force_unpack_,
-      [&](int j) { return body_[j] >= 0 && multisphere_.map(body_[j]) < 0; }, [](int) {});
-  if (!motion_ok || !force_ok)
-    error->one(FLERR,
-               "fix multisphere/pgs: internal error: a clump exchange plan names an atom "
-               "outside its ghost swap (use integrator stock)");
+      [&](int j) { return body_[j] >= 0 && multisphere_.map(body_[j]) < 0; }, [](int) {}));
   plan_nall_ = atom->nlocal + atom->nghost;
 }
 

@@ -118,8 +118,12 @@ movbed_clump_test(bed LABELS quick ARGS
 # ranks the oracle is stock at 4 ranks: there stock's own per-sphere velocities at two of the
 # printed steps differ from its 1-rank run (sphere energies 3.5e-7, clumps 1e-16), and
 # multisphere/pgs reproduces that to the bit.
+set(_np4_flags "")  # 4 ranks on fewer cores (Open MPI's mpiexec), as movbed_mpiexec_command does
+if(MOVBED_HOST_CORES LESS 4 AND MPIEXEC_EXECUTABLE MATCHES "mpiexec|mpirun")
+  set(_np4_flags --mpiexec-flags=--oversubscribe)
+endif()
 movbed_add_test(NAME styles.multisphere_pgs.bed_periodic NP 2 LABELS quick
-  DRIVER ${_clumps} --script in.bed --mpiexec-flags=--oversubscribe
+  DRIVER ${_clumps} --script in.bed ${_np4_flags}
   --case "setup:1:script=in.bed.setup,pairstyle=gran,boundary=p p f"
   --case "stock:1:${_stock}" --case "pgs:1:${_pgs_l}" --case "pgs_np2:2:${_pgs_l}"
   --case "pgs_stockint_np2:2:${_pgs_l} integrator stock"

@@ -11,6 +11,7 @@
 
 #include "movbed/clump/contact_history.h"
 #include "movbed/clump/pair_table.h"
+#include "movbed/clump/thread_range.h"
 
 namespace movbed::clump {
 namespace {
@@ -89,6 +90,19 @@ constexpr double kDt = 1e-5, kSkin = 0.004;
 // Moves the spheres by v dt.
 void advance(Spheres& s) {
   for (std::size_t k = 0; k < s.x.size(); ++k) s.x[k] += s.v[k] * kDt;
+}
+
+// The threaded deposit sends each sphere's contributions to the thread whose atom range holds
+// it (thread_of, the inverse of thread_range's split).
+TEST(ThreadRange, ThreadOfInvertsTheSplit) {
+  for (int n = 1; n <= 40; ++n)
+    for (int parts = 1; parts <= 7; ++parts)
+      for (int t = 0; t < parts; ++t) {
+        const int lo = static_cast<int>(static_cast<long>(n) * t / parts);
+        const int hi = static_cast<int>(static_cast<long>(n) * (t + 1) / parts);
+        for (int item = lo; item < hi; ++item)
+          ASSERT_EQ(thread_of(item, n, parts), t) << n << " items, " << parts << " parts";
+      }
 }
 
 TEST(PairTable, ForcesEqualDirectKernelLoop) {

@@ -73,15 +73,12 @@ inline void PairTable::deposit(int p, const ContactForce& c, const SphereData& s
 }
 
 // Keeps what a touching pair adds to its owned ends, each in the list of the thread whose range
-// of atoms (from bounds[t] to bounds[t + 1]) holds that end. The j end keeps -F: adding it
-// gives the same bits as subtracting F.
-inline void PairTable::keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to,
-                            const std::vector<int>& bounds) const {
-  const auto owner = [&](int atom) {
-    int t = 0;
-    while (atom >= bounds[t + 1]) ++t;
-    return t;
-  };
+// of atoms (thread_range over all s.n atoms) holds that end. The j end keeps -F: adding it gives
+// the same bits as subtracting F.
+inline void PairTable::keep(int p, const ContactForce& c, const SphereData& s,
+                            KeptLists& to) const {
+  const int parts = static_cast<int>(to.size());
+  const auto owner = [&](int atom) { return thread_of(atom, s.n, parts); };
   const int i = i_[p], j = j_[p];
   if (s.is_owned(i)) {
     const int ai = s.atom_index(i);
@@ -111,7 +108,6 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
   const int npairs = size();
   const bool threaded = threads > 1;
   if (threaded && static_cast<int>(kept_.size()) < threads) kept_.resize(threads);
-  if (threaded) bounds_.assign(threads + 1, s.n);
   // Two spheres approach each other by at most twice the largest motion (a margin of 1e-9
   // covers the rounding of the distances).
   travel_ += std::isfinite(moved) ? 2.0 * moved * (1.0 + 1e-9) : kUnknownMotion;
@@ -130,8 +126,6 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
     if (kept) {
       kept->resize(parts);
       for (std::vector<KeptForce>& list : *kept) list.clear();
-      bounds_[me] = thread_range(s.n).first;  // the atoms this thread adds to
-#pragma omp barrier
     }
     ContactBatch batch;
     int lane_pair[ContactBatch::kSize];
@@ -147,7 +141,7 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
           c.torque_j[a] = batch.torque_j[a][l];
         }
         if (kept)
-          keep(p, c, s, *kept, bounds_);
+          keep(p, c, s, *kept);
         else
           deposit(p, c, s, out);
         if (!std::isfinite(c.F[0] + c.F[1] + c.F[2])) {

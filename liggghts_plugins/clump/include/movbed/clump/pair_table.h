@@ -115,8 +115,7 @@ class PairTable {
   };
   using KeptLists = std::vector<std::vector<KeptForce>>;  // per thread that adds them
   void deposit(int p, const ContactForce& c, const SphereData& s, const SphereForces& out) const;
-  void keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to,
-            const std::vector<int>& bounds) const;
+  void keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to) const;
   std::vector<int> i_, j_;
   std::vector<double> shear_;   // 3 per pair
   std::vector<char> touching_;  // in contact at the last force evaluation
@@ -126,8 +125,7 @@ class PairTable {
   struct alignas(64) Kept {     // one cache line per thread's list header (no false sharing)
     KeptLists to;               // this thread's pairs' ends, by the thread whose atoms they hit
   };
-  std::vector<Kept> kept_;   // several threads: per thread, grow-only
-  std::vector<int> bounds_;  // several threads: the first atom of each thread's range
+  std::vector<Kept> kept_;  // several threads: per thread, grow-only
 };
 
 }  // namespace movbed::clump

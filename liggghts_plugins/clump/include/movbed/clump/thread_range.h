@@ -20,4 +20,10 @@ inline std::pair<int, int> thread_range(int n) {
           static_cast<int>(static_cast<long>(n) * (me + 1) / parts)};
 }
 
+// The thread whose thread_range(n) holds item (0 <= item < n) in a team of `parts`: the t with
+// n t / parts <= item < n (t + 1) / parts (integer division).
+inline int thread_of(int item, int n, int parts) {
+  return static_cast<int>(((static_cast<long>(item) + 1) * parts - 1) / n);
+}
+
 }  // namespace movbed::clump
