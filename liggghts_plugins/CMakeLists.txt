@@ -31,6 +31,7 @@ add_library(movbed_styles STATIC
   styles/fix_multisphere_pgs.cpp
   styles/fix_multisphere_pgs_comm.cpp
   styles/fix_multisphere_pgs_integrate.cpp
+  styles/fix_multisphere_pgs_sleep.cpp
   styles/fix_multisphere_pgs_templates.cpp
   styles/liggghts_access.cpp
   styles/thread_cores.cpp)

@@ -18,6 +18,8 @@
 #   bed surface to half the depth above the water surface; default the whole box height).
 #   FIXED=1: the bed held at rest through the flow (fix_modify clumps freeze yes): the flow
 #   resistance of the fixed bed, no transport.
+#   CLUMP_OPTIONS: more fix multisphere/pgs keywords for the coupled flow (e.g. "sleep yes":
+#   resting clumps put to sleep; docs/commands/fix_multisphere_pgs.md).
 #   FROM=folder: instead of a poured bed, the bed that an earlier run in that folder left (its
 #   flow.restart), settled again for SETTLE s (in.channel.resettle): a water-worked bed, for
 #   example for FIXED=1 (same grading and SETUP as that run; not with SKIP_SETUP=1).
@@ -168,7 +170,7 @@ fi
 echo "channel: $T s of coupled flow at $np rank(s), cells of $dx m, LES $les, every $every"
 ${LAUNCH:-mpirun -np $np} "$movbed" -in in.channel -var T "$T" -var S "$S" -var dx "$dx" \
   -var les "$les" -var every "$every" -var setup "$setup" -var rmax "$r_max" "${open_vars[@]}" \
-  -var fixed "${FIXED:-0}" "${zrange_var[@]}" \
+  -var fixed "${FIXED:-0}" -var clumpopts "${CLUMP_OPTIONS:-}" "${zrange_var[@]}" \
   ${FLOW_VARS:-} \
   -var level "$level" -var flow "initial_flow log $ustar $z0 $z_bed" -echo none -log log.flow \
   | grep -E --line-buffered "^fluid step|^fix movbed|^fix multisphere/pgs: [0-9]+ clumps|ERROR|WARNING"

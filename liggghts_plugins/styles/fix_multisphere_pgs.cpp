@@ -47,7 +47,7 @@ FixMultispherePgs::FixMultispherePgs(LAMMPS_NS::LAMMPS* instance, int narg, char
   std::strcpy(accepts_restart_data_from_style, "multisphere");
   check_commands_needing_pair();  // those defined before this fix (init catches the rest)
   vector_flag = 1;
-  size_vector = 7;
+  size_vector = 8;
   global_freq = 1;
   extvector = 0;
   history_.resize(atom->nmax);
@@ -78,6 +78,14 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
       else if (key == "integrator")
         integrator_ = r.choice<Integrator>(
             key, {{"movbed", Integrator::movbed}, {"stock", Integrator::stock}});
+      else if (key == "sleep")
+        sleep_ = r.yes_no(key);
+      else if (key == "sleep_speed")
+        sleep_speed_ = r.number_above(key, 0.0, true);
+      else if (key == "sleep_time")
+        sleep_time_ = r.number_above(key, 0.0, true);
+      else if (key == "wake_force")
+        wake_force_ = r.number_in(key, 0.0, 1.0, true);
       else if (key == "allow_group_and_set")
         allow_group_and_set_ = r.yes_no(key);
       else if (key == "allow_heatsource")
@@ -85,7 +93,8 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
       else
         throw std::invalid_argument("unknown keyword '" + key +
                                     "' (allowed: history, lost, lost_limit, max_overlap, "
-                                    "mass_properties, threads, integrator, "
+                                    "mass_properties, threads, integrator, sleep, "
+                                    "sleep_speed, sleep_time, wake_force, "
                                     "allow_group_and_set, allow_heatsource)");
     }
   } catch (const std::invalid_argument& e) {
@@ -144,6 +153,12 @@ void FixMultispherePgs::init() {
                "fix multisphere/pgs: 'integrator movbed' does not set per-atom quaternions (an "
                "atom style with them): use 'integrator stock'");
   check_setup();
+  if (sleep_ && integrator_ == Integrator::stock)
+    error->all(FLERR, "fix multisphere/pgs: keyword 'sleep yes' needs 'integrator movbed'");
+  if (sleep_ && !(gravity_magnitude() > 0.0))
+    error->all(FLERR,
+               "fix multisphere/pgs: keyword 'sleep yes' needs fix gravity (its thresholds "
+               "wake_force and sleep's force limit are fractions of a clump's weight)");
   check_commands_needing_pair();  // also those defined after this fix
   read_materials();
   if (exact_mass_properties_) correct_templates();
@@ -375,6 +390,7 @@ void FixMultispherePgs::rebuild_contacts() {
   if (s.n > 0) sorted_.gather(s.x, threads_);
   pairs_.rebuild(candidates_, sorted_.view(), history_, history_mode_, threads_);
   index_bodies();
+  index_sphere_bodies();
   table_valid_ = true;
   ++rebuilds_;
 }
@@ -419,7 +435,12 @@ void FixMultispherePgs::pre_force(int vflag) {
     StageTimer stage(stage_seconds_[kGather]);
     moved = sorted_.gather(atom->x[0], threads_);
   }
-  const clump::SphereData s = sorted_.view(atom->v[0], atom->omega[0]);
+  clump::SphereData s = sorted_.view(atom->v[0], atom->omega[0]);
+  if (sleep_) {
+    index_rest();
+    s.rest = sphere_rest();
+    s.rest_version = sphere_rest_version_;
+  }
   const bool update_history = !update->setupflag;
   {
     StageTimer stage(stage_seconds_[kContacts]);
@@ -451,6 +472,7 @@ FixMultispherePgs::StageTimer::~StageTimer() {
 void FixMultispherePgs::post_run() {
   FixMultisphere::post_run();
   print_stage_times();
+  if (sleep_) print_sleep_summary();
 }
 
 // One line per run: each stage's seconds, largest over ranks and mean, so that a user sees
@@ -475,6 +497,25 @@ void FixMultispherePgs::print_stage_times() {
   line += "\n";
   if (screen) std::fputs(line.c_str(), screen);
   if (logfile) std::fputs(line.c_str(), logfile);
+}
+
+// keyword sleep: one line per run, how many clumps sleep at its end and how many fell asleep
+// and woke during it.
+void FixMultispherePgs::print_sleep_summary() {
+  double mine[4] = {0, static_cast<double>(multisphere_.n_body()), static_cast<double>(slept_),
+                    static_cast<double>(woken_)};
+  for (unsigned char r : rest_) mine[0] += r != clump::kAwake;
+  double all[4];
+  MPI_Allreduce(mine, all, 4, MPI_DOUBLE, MPI_SUM, world);
+  slept_ = woken_ = 0;
+  if (comm->me != 0) return;
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "fix multisphere/pgs: sleep: %.0f of %.0f clumps asleep at the end of the run; "
+                "%.0f put to sleep and %.0f woken during it\n",
+                all[0], all[1], all[2], all[3]);
+  if (screen) std::fputs(line, screen);
+  if (logfile) std::fputs(line, logfile);
 }
 
 // A NaN or infinite contact force stops the run, naming the spheres and clumps.
@@ -594,7 +635,7 @@ void FixMultispherePgs::calc_force(bool) {
 // f_ID[1] clumps removed (lost policy delete), [2] candidate pairs, [3] touching pairs,
 // [4] PGS rebuilds, [5] largest overlap / smaller radius (all ranks), [6] time step / Rayleigh
 // time of the smallest sphere (0 without spheres), [7] pairs whose distance was tested at the
-// last step (the others cannot have closed their gap).
+// last step (the others cannot have closed their gap), [8] sleeping clumps (keyword sleep).
 double FixMultispherePgs::compute_vector(int i) {
   double mine = 0.0, all = 0.0;
   switch (i) {
@@ -616,6 +657,9 @@ double FixMultispherePgs::compute_vector(int i) {
     case 6:
       mine = static_cast<double>(last_stats_.tested);
       break;
+    case 7:
+      for (unsigned char r : rest_) mine += r != clump::kAwake;
+      break;
     default:
       return 0.0;
   }
@@ -626,7 +670,10 @@ double FixMultispherePgs::compute_vector(int i) {
 double FixMultispherePgs::memory_usage() {
   return FixMultisphere::memory_usage() + pairs_.memory_bytes() +
          sizeof(int) * static_cast<double>(candidates_.capacity() + pair_scratch_.capacity() +
-                                           rank_.capacity() + body_members_.capacity());
+                                           rank_.capacity() + body_members_.capacity() +
+                                           calm_steps_.capacity() + rest_tag_.capacity() +
+                                           sphere_body_.capacity()) +
+         static_cast<double>(rest_.capacity() + sphere_rest_.capacity());
 }
 
 }  // namespace movbed::styles

@@ -90,6 +90,14 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void check_plan();
   void reverse_sphere_motion();
   void forward_sphere_forces();
+  // Sleeping clumps (keyword sleep; fix_multisphere_pgs_sleep.cpp).
+  void index_rest();
+  void wake_bodies(const clump::BodySet& bodies);
+  void put_to_sleep(const clump::BodySet& bodies);
+  void mark_placed_at_rest();
+  void index_sphere_bodies();
+  const unsigned char* sphere_rest();
+  double gravity_magnitude() const;
 
   clump::HistoryMode history_mode_ = clump::HistoryMode::reset;
   LostPolicy lost_policy_ = LostPolicy::error;
@@ -99,6 +107,10 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   int max_contacts_ = 64;           // per sphere, sizes the exchange and restart buffers
   double max_overlap_limit_ = 0.5;  // keyword max_overlap: larger overlaps stop the run
   double lost_limit_ = 0.1;         // keyword lost_limit: lost delete stops above this fraction
+  bool sleep_ = false;              // keyword sleep yes|no
+  double sleep_speed_ = 0.005;      // m/s, keyword sleep_speed
+  double sleep_time_ = 0.05;        // s, keyword sleep_time
+  double wake_force_ = 0.2;         // keyword wake_force: net force / weight that wakes a clump
 
   std::vector<double> youngs_, poisson_;  // per atom type (index type - 1)
   double rayleigh_time_ = 0;              // s, smallest of the spheres and templates (0: none)
@@ -120,6 +132,17 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   std::vector<int> place_image_;  // per atom: periodic image box counts (3)
   int place_nall_ = -1;           // atoms (owned + ghost) when the placement was indexed
   std::vector<std::string> corrected_templates_;
+
+  // Sleeping clumps: per local body its clump::Rest state, the steps in a row it has been calm
+  // and its tag (the arrays follow the bodies by tag when the body table changes: migration,
+  // insertion, deletion); per sorted sphere its owned local body (-1: a ghost, or a body on
+  // another rank) and whether it is held at rest (what the pair table reads).
+  std::vector<unsigned char> rest_;
+  std::vector<int> calm_steps_, rest_tag_;
+  std::vector<int> sphere_body_;
+  std::vector<unsigned char> sphere_rest_;
+  bool sphere_rest_stale_ = true;
+  long sphere_rest_version_ = 0;  // counts the changes of sphere_rest_ (PairTable)
 
   // Per ghost swap of Comm (liggghts_access.h, GhostSwaps): the atoms whose values stock's
   // reverse x/v/omega and forward f/torque exchanges (fix_multisphere_comm.cpp) use, as
@@ -157,9 +180,11 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
     double start_;
   };
   void print_stage_times();
+  void print_sleep_summary();
 
   // Totals for thermo output (f_ID[1..7]).
   double bodies_removed_ = 0;
+  long woken_ = 0, slept_ = 0;  // clumps woken and put to sleep on this rank (the run so far)
   long rebuilds_ = 0;
   clump::ContactStats last_stats_;
 };

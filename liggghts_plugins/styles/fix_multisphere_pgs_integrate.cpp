@@ -99,7 +99,8 @@ clump::Members FixMultispherePgs::placement() {
           place_atom_.data(),
           displace_ ? displace_[0] : nullptr,
           place_image_.data(),
-          {domain->xprd, domain->yprd, domain->zprd}};
+          {domain->xprd, domain->yprd, domain->zprd},
+          atom->nlocal};
 }
 
 void FixMultispherePgs::initial_integrate(int vflag) {
@@ -107,9 +108,13 @@ void FixMultispherePgs::initial_integrate(int vflag) {
     FixMultisphere::initial_integrate(vflag);
     return;
   }
-  const clump::BodySet bodies = stock_bodies();
+  clump::BodySet bodies = stock_bodies();
   {
     StageTimer stage(stage_seconds_[kIntegrate]);
+    if (sleep_) {
+      index_rest();
+      bodies.rest = rest_.data();
+    }
     clump::first_half_step(bodies, step_constants(), threads_);
   }
   // stock's virial of the placement (v_tally) is never read: FixMultisphere has no virial_flag
@@ -122,6 +127,7 @@ void FixMultispherePgs::initial_integrate(int vflag) {
     clump::place_spheres(bodies, placement(), true, atom->x[0], atom->v[0], atom->omega[0],
                          threads_);
   }
+  if (sleep_) mark_placed_at_rest();
   StageTimer stage(stage_seconds_[kBodyExchange]);
   reverse_sphere_motion();  // stock's reverse x/v/omega exchange, flagged ghosts only
 }
@@ -146,10 +152,16 @@ void FixMultispherePgs::final_integrate() {
     StageTimer stage(stage_seconds_[kClumpSums]);
     calc_force(false);
   }
-  const clump::BodySet bodies = stock_bodies();
+  clump::BodySet bodies = stock_bodies();
   {
     StageTimer stage(stage_seconds_[kIntegrate]);
+    if (sleep_) {  // wake before the half step (a woken clump gets its kick), sleep after it
+      index_rest();
+      bodies.rest = rest_.data();
+      wake_bodies(bodies);
+    }
     clump::second_half_step(bodies, step_constants(), threads_);
+    if (sleep_) put_to_sleep(bodies);
   }
   // The spheres' end-of-step velocities are read only by what runs between this step and the
   // next one's initial_integrate, which places every sphere again from its body (x, v and

@@ -267,6 +267,66 @@ TEST(PairTable, SkippingFarPairsChangesNothing) {
   EXPECT_LT(skipped, 200L * all.size());
 }
 
+// Spheres held at rest (SphereData::rest: sleeping clumps): a pair with both ends at rest keeps
+// the force of its first evaluation at rest and is not evaluated again while both stay at rest.
+// Oracle: the same table evaluating every pair at every call (the ends at rest do not move and
+// have zero velocity and spin, so only the rounding of the shear's re-projection can differ),
+// to 1e-12 of the largest sphere force; 2 threads give the serial forces to the bit; pairs do
+// get reused, and a sphere released from rest gets its pairs evaluated again.
+TEST(PairTable, PairsAtRestKeepTheirForce) {
+  Spheres s = make_spheres(600, 23);
+  const std::vector<int> cand = candidates(s, kSkin);
+  const int n = static_cast<int>(s.radius.size());
+  std::vector<unsigned char> rest(n, 0);
+  for (int i = 0; i < n; ++i)
+    if (i % 3 != 0) {  // two thirds at rest
+      rest[i] = 1;
+      for (int k = 0; k < 3; ++k) s.v[3 * i + k] = s.omega[3 * i + k] = 0.0;
+    }
+  ContactHistory history;
+  history.resize(n);
+  PairTable every, reuse, reuse2;
+  every.rebuild(cand, s.view(), history, HistoryMode::reset);
+  reuse.rebuild(cand, s.view(), history, HistoryMode::reset);
+  reuse2.rebuild(cand, s.view(), history, HistoryMode::reset);
+  long reused_total = 0;
+  for (int step = 0; step < 40; ++step) {
+    if (step == 20)  // a third of the resting spheres released (their pairs evaluated again)
+      for (int i = 1; i < n; i += 3) {
+        rest[i] = 0;
+        for (int k = 0; k < 3; ++k) s.v[3 * i + k] = 0.3;
+      }
+    SphereData held = s.view();
+    held.rest = rest.data();
+    held.rest_version = step >= 20 ? 1 : 0;
+    Sums a(n), b(n), c(n);
+    every.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::reset, 1,
+                         {a.f.data(), a.torque.data()}, PairTable::kUnknownMotion);
+    const ContactStats sb =
+        reuse.compute_forces(held, coefficients(), kDt, true, HistoryMode::reset, 1,
+                             {b.f.data(), b.torque.data()}, PairTable::kUnknownMotion);
+    reuse2.compute_forces(held, coefficients(), kDt, true, HistoryMode::reset, 2,
+                          {c.f.data(), c.torque.data()}, PairTable::kUnknownMotion);
+    if (step == 0) {
+      EXPECT_EQ(sb.reused, 0) << "the first evaluation at rest is an evaluation";
+    }
+    reused_total += sb.reused;
+    double largest = 0.0;
+    for (double f : a.f) largest = std::max(largest, std::abs(f));
+    for (int k = 0; k < 3 * n; ++k) {
+      ASSERT_NEAR(a.f[k], b.f[k], 1e-12 * largest) << "sphere " << k / 3 << " step " << step;
+      ASSERT_NEAR(a.torque[k], b.torque[k], 1e-12 * largest * 0.025)
+          << "sphere " << k / 3 << " step " << step;
+      ASSERT_EQ(b.f[k], c.f[k]) << "sphere " << k / 3 << " step " << step;
+      ASSERT_EQ(b.torque[k], c.torque[k]) << "sphere " << k / 3 << " step " << step;
+    }
+    for (int i = 0; i < n; ++i)  // only the spheres not at rest move
+      if (!rest[i])
+        for (int k = 0; k < 3; ++k) s.x[3 * i + k] += s.v[3 * i + k] * 30 * kDt;
+  }
+  EXPECT_GT(reused_total, 30L * 50) << "pairs at rest should be reused";
+}
+
 // Two spheres in contact with sliding, then pulled apart: history reset clears the shear at
 // separation, history liggghts keeps it (stock keeps it until the next rebuild); the stored
 // history holds the pair only while touching (reset) or once touched (liggghts).

@@ -210,6 +210,85 @@ TEST_P(RigidBody, StepsAndPlacementEqualStockToTheBit) {
   EXPECT_GT(turned, 0.0);
 }
 
+// Sleeping bodies (BodySet::rest, fix multisphere/pgs keyword sleep): both half steps leave them
+// exactly as they are, the placement skips the owned spheres of those already placed at rest
+// (they keep what they hold) and places their ghost images and every sphere of the others;
+// every awake body gets, to the bit, what it gets with no body asleep (the runs of awake bodies
+// between sleeping ones are advanced on their own).
+TEST_P(RigidBody, SleepingBodiesAreHeld) {
+  const int threads = GetParam();
+  std::mt19937_64 rng(20261222);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Stock all = random_bodies(rng);
+  for (int b = 0; b < kBodies; ++b) all.start_step[b] = 0;  // none streaming
+  Stock some = all;
+  std::vector<unsigned char> rest(kBodies, clump::kAwake);
+  for (int b = 0; b < kBodies; ++b)  // runs of sleeping bodies of several lengths
+    if (b % 7 == 3 || (b / 64) % 3 == 1 || (b % 64 > 20 && b % 64 < 25))
+      rest[b] = b % 2 ? clump::kAsleepPlaced : clump::kAsleep;
+  const clump::BodySet mine_all = view_of(all);
+  clump::BodySet mine_some = view_of(some);
+  mine_some.rest = rest.data();
+  const Stock before = some;
+  std::vector<int> start(kBodies + 1), atom(kBodies * kMembers);
+  std::vector<double> displace(3 * atom.size());
+  std::vector<int> image(3 * atom.size(), 0);
+  for (int b = 0; b <= kBodies; ++b) start[b] = b * kMembers;
+  for (std::size_t q = 0; q < atom.size(); ++q) atom[q] = static_cast<int>(q);
+  for (double& d : displace) d = 0.01 * u(rng);
+  // the last 300 atoms are ghost images (of sleeping bodies only those are placed)
+  const int owned = static_cast<int>(atom.size()) - 300;
+  const clump::Members members{start.data(), atom.data(), displace.data(),
+                               image.data(), {1, 1, 1},   owned};
+  clump::StepConstants c;
+  c.dtv = 2e-5, c.dtf = 0.5 * 2e-5, c.dtq = 0.5 * 2e-5;
+  constexpr double kUntouched = -12345.0;
+  for (int step = 1; step <= 50; ++step) {
+    c.step = step;
+    for (int b = 0; b < kBodies; ++b)
+      for (int k = 0; k < 3; ++k) {
+        all.f[b][k] = some.f[b][k] = 0.05 * u(rng);
+        all.t[b][k] = some.t[b][k] = 1e-4 * u(rng);
+      }
+    clump::first_half_step(mine_all, c, threads);
+    clump::first_half_step(mine_some, c, threads);
+    std::vector<double> xa(3 * atom.size()), va(xa.size()), wa(xa.size());
+    std::vector<double> xs(xa.size(), kUntouched), vs(xa.size(), kUntouched),
+        ws(xa.size(), kUntouched);
+    clump::place_spheres(mine_all, members, true, xa.data(), va.data(), wa.data(), threads);
+    clump::place_spheres(mine_some, members, true, xs.data(), vs.data(), ws.data(), threads);
+    clump::second_half_step(mine_all, c, threads);
+    clump::second_half_step(mine_some, c, threads);
+    for (int b = 0; b < kBodies; ++b) {
+      const Stock& want = rest[b] == clump::kAwake ? all : before;
+      const auto same = [&](const auto& a, const auto& o) {
+        return std::memcmp(a[b].data(), o[b].data(), sizeof(a[b])) == 0;
+      };
+      ASSERT_TRUE(same(want.x, some.x) && same(want.v, some.v) && same(want.m, some.m) &&
+                  same(want.w, some.w) && same(want.q, some.q) && same(want.ex, some.ex) &&
+                  same(want.ey, some.ey) && same(want.ez, some.ez))
+          << "body " << b << " (rest " << int(rest[b]) << ") at step " << step;
+      for (int q = start[b]; q < start[b + 1]; ++q)
+        for (int k = 0; k < 3; ++k) {
+          const std::size_t i = 3 * static_cast<std::size_t>(atom[q]) + k;
+          if (rest[b] == clump::kAsleepPlaced && atom[q] < owned) {
+            ASSERT_EQ(xs[i], kUntouched) << "owned sphere of placed sleeping body " << b;
+            ASSERT_EQ(vs[i], kUntouched);
+            continue;
+          }
+          ASSERT_NE(xs[i], kUntouched) << "sphere of body " << b << " not placed";
+          if (rest[b] == clump::kAwake) {
+            ASSERT_EQ(xs[i], xa[i]) << "sphere of awake body " << b;
+            ASSERT_EQ(vs[i], va[i]);
+            ASSERT_EQ(ws[i], wa[i]);
+          }
+        }
+    }
+  }
+  // the awake bodies did move (the comparison saw motion)
+  EXPECT_NE(std::memcmp(all.x.data(), before.x.data(), all.x.size() * sizeof(all.x[0])), 0);
+}
+
 TEST(RigidBodyNorm, QuaternionStepKeepsItsNorm) {
   std::mt19937_64 rng(7);
   Stock mine = random_bodies(rng);

@@ -23,6 +23,8 @@ void PairTable::rebuild(const std::vector<int>& candidates, const SphereData& s,
   touching_.resize(n);
   touched_.resize(n);
   wake_.resize(n);
+  at_rest_.assign(n, kRestNone);
+  rest_indexed_ = false;
   travel_ = 0.0;
   // Every pair on its own (the history is only read): threaded, each entry written once.
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -92,12 +94,56 @@ inline void PairTable::keep(int p, const ContactForce& c, const SphereData& s,
   }
 }
 
+// Pairs with both ends at rest, when the spheres at rest change (SphereData::rest_version) or
+// pairs had their first test at rest: the pairs the loop visits (all others, in order), and per
+// owned sphere the sum of the kept forces of its touching pairs at rest, in pair order.
+void PairTable::index_rest(const SphereData& s) {
+  const int npairs = size();
+  const unsigned char* rest = s.rest;
+  active_.clear();
+  rest_touching_ = 0;
+  rest_sum_.assign(6 * static_cast<std::size_t>(s.n), 0.0);
+  rest_has_.assign(s.n, 0);
+  const auto add = [&](int sphere, const double* f, double sign, const double* torque) {
+    if (!s.is_owned(sphere)) return;
+    double* sum = &rest_sum_[6 * static_cast<std::size_t>(sphere)];
+    for (int k = 0; k < 3; ++k) sum[k] += sign * f[k], sum[3 + k] += torque[k];
+    rest_has_[sphere] = 1;
+  };
+  for (int p = 0; p < npairs; ++p) {
+    if (!(rest[i_[p]] & rest[j_[p]])) {
+      // (its gap test stays valid: the summed motion travel_ counted every call at rest too)
+      at_rest_[p] = kRestNone;
+      active_.push_back(p);
+      continue;
+    }
+    if (at_rest_[p] == kRestNone) {  // its first test at rest is still to come
+      active_.push_back(p);
+      continue;
+    }
+    if (at_rest_[p] == kRestApart) continue;
+    const ContactForce& c = rest_force_[p];
+    add(i_[p], c.F, 1.0, c.torque_i);
+    add(j_[p], c.F, -1.0, c.torque_j);
+    ++rest_touching_;
+  }
+  rest_sums_.clear();
+  for (int k = 0; k < s.n; ++k) {
+    if (!rest_has_[k]) continue;
+    const double* sum = &rest_sum_[6 * static_cast<std::size_t>(k)];
+    rest_sums_.push_back({s.atom_index(k), {sum[0], sum[1], sum[2]}, {sum[3], sum[4], sum[5]}});
+  }
+  rest_version_ = s.rest_version;
+  rest_indexed_ = true;
+}
+
 // Each thread walks its pairs in order: the ones that touch go into a batch for the vectorised
 // kernel (contact_law.h). With one thread a full batch is deposited lane by lane; with several,
 // each thread keeps its pairs' contributions (in increasing pair order, its pairs a contiguous
 // range) in one list per thread that will add them, by atom range, and after the loop each
 // thread adds the lists for its range, thread after thread: in both, every sphere gets its
-// pairs' forces one by one in increasing pair order, whatever the number of threads.
+// pairs' forces one by one in increasing pair order, whatever the number of threads. Spheres at
+// rest first get the sums of their pairs at rest (each thread those of its atom range).
 ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTable& coefficients,
                                        double dt, bool update_history, HistoryMode mode,
                                        int threads, const SphereForces& out, double moved) {
@@ -105,8 +151,15 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
   int nonfinite = -1;
   double max_overlap = 0.0;
   int max_pair = -1;
-  const int npairs = size();
   const bool threaded = threads > 1;
+  const unsigned char* rest = s.rest;
+  if (rest) {
+    if (static_cast<int>(rest_force_.size()) < size()) rest_force_.resize(size());
+    if (!rest_indexed_ || s.rest_version != rest_version_) index_rest(s);
+  }
+  const int* active = rest ? active_.data() : nullptr;  // nullptr: every pair
+  const int nvisit = rest ? static_cast<int>(active_.size()) : size();
+  bool first_at_rest = false;  // a pair had its first test at rest: index again next call
   if (threaded && static_cast<int>(kept_.size()) < threads) kept_.resize(threads);
   // Two spheres approach each other by at most twice the largest motion (a margin of 1e-9
   // covers the rounding of the distances).
@@ -117,18 +170,29 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
     double local_max = 0.0;
     int local_pair = -1;
     long local_touching = 0, local_tested = 0;
+    bool local_first = false;
     int parts = 1, me = 0;
 #ifdef _OPENMP
     parts = omp_get_num_threads(), me = omp_get_thread_num();
 #endif
-    const auto [begin, end] = thread_range(npairs);  // the threads' ranges in thread order
+    const auto [begin, end] = thread_range(nvisit);  // the threads' ranges in thread order
     KeptLists* kept = threaded ? &kept_[me].to : nullptr;
     if (kept) {
       kept->resize(parts);
       for (std::vector<KeptForce>& list : *kept) list.clear();
     }
+    if (rest)  // before any pair's force (threads: each its own atoms; none writes them yet)
+      for (const KeptForce& k : rest_sums_) {
+        if (threaded && thread_of(k.atom, s.n, parts) != me) continue;
+        const std::size_t a = k.atom;
+        for (int c = 0; c < 3; ++c) {
+          out.f[3 * a + c] += k.f[c];
+          out.torque[3 * a + c] += k.torque[c];
+        }
+      }
     ContactBatch batch;
     int lane_pair[ContactBatch::kSize];
+    bool lane_at_rest[ContactBatch::kSize];
     const auto flush = [&]() {
       hertz_mindlin_batch(batch, dt, update_history);
       for (int l = 0; l < batch.n; ++l) {
@@ -144,6 +208,10 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
           keep(p, c, s, *kept);
         else
           deposit(p, c, s, out);
+        if (lane_at_rest[l]) {  // both ends at rest: this force holds while they stay so
+          rest_force_[p] = c;
+          at_rest_[p] = kRestTouching;
+        }
         if (!std::isfinite(c.F[0] + c.F[1] + c.F[2])) {
 #pragma omp critical(movbed_nonfinite)
           if (nonfinite < 0 || p < nonfinite) nonfinite = p;
@@ -161,10 +229,18 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
     char *on = touching_.data(), *ever = touched_.data();
     double* shear_all = shear_.data();
     double* wake = wake_.data();
+    char* at_rest = at_rest_.data();
     const double *x = s.x, *radius = s.radius, *v = s.v, *omega = s.omega, *mass = s.mass;
     const std::size_t xs = s.xstride, rs = s.rstride, vs = s.vstride, ms = s.mstride;
-    for (int p = begin; p < end; ++p) {
-      if (wake[p] > travel) continue;  // apart, and cannot have closed the gap yet
+    for (int q = begin; q < end; ++q) {
+      const int p = active ? active[q] : q;
+      // both ends at rest (only pairs still to have their first test at rest are visited)
+      const bool first_rest = rest && (rest[pi[p]] & rest[pj[p]]);
+      if (first_rest) local_first = true;
+      if (wake[p] > travel) {  // apart, and cannot have closed the gap yet
+        if (first_rest) at_rest[p] = kRestApart;
+        continue;
+      }
       ++local_tested;
       const std::size_t i = pi[p], j = pj[p];
       const double *xi = x + i * xs, *xj = x + j * xs;
@@ -180,10 +256,12 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
         }
         // tested again once the summed motion can have closed the gap
         wake[p] = travel + (std::sqrt(rsq) - radsum) - 1e-9 * radsum;
+        if (first_rest) at_rest[p] = kRestApart;
         continue;
       }
       const int l = batch.n++;
       lane_pair[l] = p;
+      lane_at_rest[l] = first_rest;
       const std::size_t ai = atom ? atom[i] : i, aj = atom ? atom[j] : j;  // v, omega: per atom
       const double *vi = v + ai * vs, *vj = v + aj * vs, *wi = omega + ai * vs,
                    *wj = omega + aj * vs;
@@ -223,6 +301,7 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
     {
       touching += local_touching;
       tested += local_tested;
+      first_at_rest = first_at_rest || local_first;
       if (local_max > max_overlap || (local_max == max_overlap && local_pair >= 0 &&
                                       (max_pair < 0 || local_pair < max_pair))) {
         max_overlap = local_max;
@@ -230,9 +309,11 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
       }
     }
   }
+  if (first_at_rest) rest_indexed_ = false;  // those pairs leave the visited ones
   ContactStats stats;
-  stats.touching = touching;
+  stats.touching = touching + (rest ? rest_touching_ : 0);
   stats.tested = tested;
+  stats.reused = rest ? rest_touching_ : 0;
   stats.max_overlap = max_overlap;
   stats.max_overlap_pair = max_pair;
   stats.nonfinite_pair = nonfinite;
@@ -242,6 +323,8 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
 double PairTable::memory_bytes() const {
   auto bytes = [](const auto& v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
   return bytes(i_) + bytes(j_) + bytes(shear_) + bytes(touching_) + bytes(touched_) + bytes(wake_) +
+         bytes(at_rest_) + bytes(rest_force_) + bytes(active_) + bytes(rest_sum_) +
+         bytes(rest_has_) + bytes(rest_sums_) +
          std::accumulate(kept_.begin(), kept_.end(), 0.0, [&](double sum, const Kept& k) {
            for (const std::vector<KeptForce>& list : k.to) sum += bytes(list);
            return sum;

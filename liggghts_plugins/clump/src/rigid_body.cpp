@@ -223,13 +223,32 @@ void advance_blocks(const BodySet& s, const StepConstants& c, int threads) {
     const auto [begin, end] = thread_range(s.n);
     unsigned char free[kBlock];
     Saved saved[kBlock];
+    const auto range = [&](int from, int to, const unsigned char* flags) {
+      if constexpr (first_half)
+        first_half_range(s, c, from, to, flags);
+      else
+        second_half_range(s, c, from, to, flags);
+    };
     for (int b = begin; b < end; b += kBlock) {
       const int count = std::min(kBlock, end - b);
+      if (s.rest &&
+          std::all_of(s.rest + b, s.rest + b + count, [](unsigned char r) { return r != kAwake; }))
+        continue;  // every body of the block asleep
       const int streaming = prepare_block(s, c, b, count, free, saved);
-      if constexpr (first_half)
-        first_half_range(s, c, b, b + count, free);
-      else
-        second_half_range(s, c, b, b + count, free);
+      if (s.rest == nullptr) {
+        range(b, b + count, free);
+      } else {  // each run of awake bodies on its own (the arithmetic per body is the same)
+        for (int q = 0; q < count;) {
+          if (s.rest[b + q] != kAwake) {
+            ++q;
+            continue;
+          }
+          int r = q;
+          while (r < count && s.rest[b + r] == kAwake) ++r;
+          range(b + q, b + r, free + q);
+          q = r;
+        }
+      }
       restore_streaming(s, c, saved, streaming, first_half);
     }
   }
@@ -249,6 +268,11 @@ void place_spheres(const BodySet& s, const Members& members, bool positions, dou
                    double* omega, int threads) {
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int b = 0; b < s.n; ++b) {
+    // a body asleep and placed at rest: only its ghost images (below)
+    const bool held = s.rest && s.rest[b] == kAsleepPlaced;
+    if (held && members.start[b + 1] > members.start[b] &&
+        members.atom[members.start[b + 1] - 1] < members.n_owned)
+      continue;  // members in atom order: the last one owned, so all are
     const double ex[3] = {s.ex[3 * b + 0], s.ex[3 * b + 1], s.ex[3 * b + 2]};
     const double ey[3] = {s.ey[3 * b + 0], s.ey[3 * b + 1], s.ey[3 * b + 2]};
     const double ez[3] = {s.ez[3 * b + 0], s.ez[3 * b + 1], s.ez[3 * b + 2]};
@@ -258,6 +282,7 @@ void place_spheres(const BodySet& s, const Members& members, bool positions, dou
     const double period[3] = {members.period[0], members.period[1], members.period[2]};
     for (int q = members.start[b]; q < members.start[b + 1]; ++q) {
       const int i = members.atom[q];
+      if (held && i < members.n_owned) continue;
       const double* d = members.displace + 3 * i;
       double p[3];
       for (int k = 0; k < 3; ++k) p[k] = ex[k] * d[0] + ey[k] * d[1] + ez[k] * d[2];

@@ -35,6 +35,10 @@ struct SphereData {
   const int* tag = nullptr;              // n, global ids
   const unsigned char* owned = nullptr;  // n, or nullptr: spheres [0, n_owned) are owned
   const int* atom = nullptr;             // n, index into the per-atom history, or nullptr: identity
+  // n, or nullptr: nonzero where the sphere is held at rest (an owned sphere of a sleeping
+  // clump: its position, velocity and spin do not change while the flag stays set)
+  const unsigned char* rest = nullptr;
+  long rest_version = 0;  // changes whenever the flags in `rest` change
   int n = 0, n_owned = 0;
   bool is_owned(int i) const { return owned ? owned[i] != 0 : i < n_owned; }
   const double* x_of(int i) const { return x + static_cast<std::size_t>(i) * xstride; }
@@ -69,6 +73,7 @@ struct SphereForces {
 struct ContactStats {
   long touching = 0;          // pairs in contact
   long tested = 0;            // pairs whose distance was computed (the others cannot touch)
+  long reused = 0;            // touching pairs at rest whose force was reused (s.rest)
   double max_overlap = 0;     // largest overlap / smaller radius
   int max_overlap_pair = -1;  // the pair with that overlap (lowest index on ties), or -1
   int nonfinite_pair = -1;    // a pair whose force is NaN or infinite, or -1
@@ -90,6 +95,10 @@ class PairTable {
   // not known). A pair found apart by a gap g is not tested again until the spheres' summed
   // motion since then can have closed it (2 x moved per call, added up, reaches g): it cannot
   // touch before, so the forces are those of testing every pair. `threads` OpenMP threads.
+  // A pair with both ends held at rest (s.rest) has the force of its first evaluation at rest
+  // (zero relative motion: its shear stays) at every later call while both flags stay set; it
+  // is not evaluated again, and if apart it is not tested. s.rest is given at every call since
+  // the rebuild, or at none.
   ContactStats compute_forces(const SphereData& s, const CoefficientTable& coefficients, double dt,
                               bool update_history, HistoryMode mode, int threads,
                               const SphereForces& out, double moved);
@@ -116,14 +125,27 @@ class PairTable {
   using KeptLists = std::vector<std::vector<KeptForce>>;  // per thread that adds them
   void deposit(int p, const ContactForce& c, const SphereData& s, const SphereForces& out) const;
   void keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to) const;
+  void index_rest(const SphereData& s);
   std::vector<int> i_, j_;
   std::vector<double> shear_;   // 3 per pair
   std::vector<char> touching_;  // in contact at the last force evaluation
   std::vector<char> touched_;   // in contact at some evaluation since the rebuild (or restored)
   std::vector<double> wake_;    // a pair apart is tested again once travel_ reaches this
-  double travel_ = 0;           // 2 x the largest motion per call, summed since the rebuild
-  struct alignas(64) Kept {     // one cache line per thread's list header (no false sharing)
-    KeptLists to;               // this thread's pairs' ends, by the thread whose atoms they hit
+  // Pairs with both ends at rest (s.rest), since their first test at rest: apart, or touching
+  // with the force of that test in rest_force_.
+  enum : char { kRestNone = 0, kRestTouching = 1, kRestApart = 2 };
+  std::vector<char> at_rest_;
+  std::vector<ContactForce> rest_force_;
+  bool rest_indexed_ = false;  // active_ and rest_sums_ are those of s.rest at rest_version_
+  long rest_version_ = 0;
+  std::vector<int> active_;           // the pairs compute_forces visits when s.rest is given
+  std::vector<KeptForce> rest_sums_;  // per owned atom with touching pairs at rest: their sum
+  long rest_touching_ = 0;            // touching pairs at rest (their forces in rest_sums_)
+  std::vector<double> rest_sum_;      // scratch of index_rest: 6 per sphere
+  std::vector<char> rest_has_;
+  double travel_ = 0;        // 2 x the largest motion per call, summed since the rebuild
+  struct alignas(64) Kept {  // one cache line per thread's list header (no false sharing)
+    KeptLists to;            // this thread's pairs' ends, by the thread whose atoms they hit
   };
   std::vector<Kept> kept_;  // several threads: per thread, grow-only
 };

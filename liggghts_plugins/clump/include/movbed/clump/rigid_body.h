@@ -22,7 +22,17 @@ struct BodySet {
   const double* v_stream = nullptr;  // velocity while an inserted clump streams in
   const double *mass = nullptr, *density = nullptr;
   const bool *free_force = nullptr, *free_torque = nullptr;  // 3 per body: component integrated
-  const int* start_step = nullptr;  // insert/stream: moves freely from here
+  const int* start_step = nullptr;      // insert/stream: moves freely from here
+  const unsigned char* rest = nullptr;  // per body, a Rest value, or nullptr: every body awake
+};
+
+// A clump put to sleep (fix multisphere/pgs keyword sleep) is held where it is, at rest: the
+// half steps leave it unchanged, and its spheres are placed once more (with zero velocity) and
+// then left as they are.
+enum Rest : unsigned char {
+  kAwake = 0,
+  kAsleep = 1,        // asleep since the last placement: its spheres still to be placed at rest
+  kAsleepPlaced = 2,  // asleep, its spheres placed at rest: the placement skips it
 };
 
 // The step's constants, as stock fix multisphere holds them: dtv = dt, dtf = dt/2 (force->ftm2v
@@ -34,7 +44,8 @@ struct StepConstants {
 };
 
 // initial_integrate: half a step of v and angular momentum, a full step of x and the quaternion,
-// the axes from the new quaternion, omega at the half step (what the spheres get).
+// the axes from the new quaternion, omega at the half step (what the spheres get). Both half
+// steps leave sleeping bodies (bodies.rest) exactly as they are.
 void first_half_step(const BodySet& bodies, const StepConstants& c, int threads);
 // final_integrate: half a step of v and angular momentum, omega from the new axes.
 void second_half_step(const BodySet& bodies, const StepConstants& c, int threads);
@@ -49,10 +60,14 @@ struct Members {
   const double* displace = nullptr;
   const int* image = nullptr;
   double period[3] = {0, 0, 0};
+  int n_owned = 0;  // atoms [0, n_owned) are owned, the others ghost images
 };
 
 // set_xv (positions = true) or set_v: each member's x (x = R d + (x_cm - image * period)),
-// v (v_cm + omega x R d) and omega (the body's), into 3-per-atom arrays in atom order.
+// v (v_cm + omega x R d) and omega (the body's), into 3-per-atom arrays in atom order. Of
+// bodies at kAsleepPlaced only the ghost images are placed (the owned spheres hold these values
+// already; a ghost image holds its owner's values moved by the periods until the placement
+// writes the body's, which go to the owner: the glue's exchange after the placement).
 void place_spheres(const BodySet& bodies, const Members& members, bool positions, double* x,
                    double* v, double* omega, int threads);
 
