@@ -32,7 +32,7 @@ if [[ $(id -u) -eq 0 ]]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_
 export OMP_NUM_THREADS=1
 
 mkdir -p "$work"
-cp "$here"/in.pack "$here"/in.rain "$here"/in.templates "$here"/in.time "$here"/in.pair_* "$work/"
+cp "$here"/in.pack "$here"/in.rain "$here"/in.rain_cloud "$here"/in.templates "$here"/in.time "$here"/in.pair_* "$work/"
 cp -r "$root/cases/packing/data" "$work/"
 cd "$work"
 stamp="$(cat in.pack in.templates | sha1sum | cut -c1-12)-$settle"
@@ -42,7 +42,7 @@ if [[ ! -f bed.restart || "$(cat bed.stamp 2>/dev/null)" != "$stamp" ]]; then
   echo "$stamp" > bed.stamp
   rm -f rain.restart
 fi
-rain_stamp="$(cat bed.stamp in.rain in.templates | sha1sum | cut -c1-12)"
+rain_stamp="$(cat bed.stamp in.rain in.rain_cloud in.templates | sha1sum | cut -c1-12)"
 if [[ ! -f rain.restart || "$(cat rain.stamp 2>/dev/null)" != "$rain_stamp" ]]; then
   echo "inserting the falling cloud above the bed (stock, 1 step) ..."
   "$movbed" -in in.rain -log log.rain > /dev/null

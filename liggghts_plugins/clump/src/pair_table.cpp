@@ -147,18 +147,28 @@ void PairTable::index_rest(const SphereData& s) {
 ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTable& coefficients,
                                        double dt, bool update_history, HistoryMode mode,
                                        int threads, const SphereForces& out, double moved) {
+  if (s.rest) return evaluate<true>(s, coefficients, dt, update_history, mode, threads, out, moved);
+  return evaluate<false>(s, coefficients, dt, update_history, mode, threads, out, moved);
+}
+
+// compute_forces, with (kRest) or without spheres at rest: two instances of one loop, so that
+// the pair loop without them carries no test for them.
+template <bool kRest>
+ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& coefficients,
+                                 double dt, bool update_history, HistoryMode mode, int threads,
+                                 const SphereForces& out, double moved) {
   long touching = 0, tested = 0;
   int nonfinite = -1;
   double max_overlap = 0.0;
   int max_pair = -1;
   const bool threaded = threads > 1;
   const unsigned char* rest = s.rest;
-  if (rest) {
+  if constexpr (kRest) {
     if (static_cast<int>(rest_force_.size()) < size()) rest_force_.resize(size());
     if (!rest_indexed_ || s.rest_version != rest_version_) index_rest(s);
   }
-  const int* active = rest ? active_.data() : nullptr;  // nullptr: every pair
-  const int nvisit = rest ? static_cast<int>(active_.size()) : size();
+  const int* active = active_.data();  // kRest: the pairs visited (else every pair)
+  const int nvisit = kRest ? static_cast<int>(active_.size()) : size();
   bool first_at_rest = false;  // a pair had its first test at rest: index again next call
   if (threaded && static_cast<int>(kept_.size()) < threads) kept_.resize(threads);
   // Two spheres approach each other by at most twice the largest motion (a margin of 1e-9
@@ -181,7 +191,8 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
       kept->resize(parts);
       for (std::vector<KeptForce>& list : *kept) list.clear();
     }
-    if (rest)  // before any pair's force (threads: each its own atoms; none writes them yet)
+    if constexpr (kRest)  // before any pair's force (threads: each its own atoms; none writes them
+                          // yet)
       for (const KeptForce& k : rest_sums_) {
         if (threaded && thread_of(k.atom, s.n, parts) != me) continue;
         const std::size_t a = k.atom;
@@ -208,10 +219,11 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
           keep(p, c, s, *kept);
         else
           deposit(p, c, s, out);
-        if (lane_at_rest[l]) {  // both ends at rest: this force holds while they stay so
-          rest_force_[p] = c;
-          at_rest_[p] = kRestTouching;
-        }
+        if constexpr (kRest)
+          if (lane_at_rest[l]) {  // both ends at rest: this force holds while they stay so
+            rest_force_[p] = c;
+            at_rest_[p] = kRestTouching;
+          }
         if (!std::isfinite(c.F[0] + c.F[1] + c.F[2])) {
 #pragma omp critical(movbed_nonfinite)
           if (nonfinite < 0 || p < nonfinite) nonfinite = p;
@@ -233,9 +245,9 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
     const double *x = s.x, *radius = s.radius, *v = s.v, *omega = s.omega, *mass = s.mass;
     const std::size_t xs = s.xstride, rs = s.rstride, vs = s.vstride, ms = s.mstride;
     for (int q = begin; q < end; ++q) {
-      const int p = active ? active[q] : q;
+      const int p = kRest ? active[q] : q;
       // both ends at rest (only pairs still to have their first test at rest are visited)
-      const bool first_rest = rest && (rest[pi[p]] & rest[pj[p]]);
+      const bool first_rest = kRest && (rest[pi[p]] & rest[pj[p]]);
       if (first_rest) local_first = true;
       if (wake[p] > travel) {  // apart, and cannot have closed the gap yet
         if (first_rest) at_rest[p] = kRestApart;
@@ -261,7 +273,7 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
       }
       const int l = batch.n++;
       lane_pair[l] = p;
-      lane_at_rest[l] = first_rest;
+      if constexpr (kRest) lane_at_rest[l] = first_rest;
       const std::size_t ai = atom ? atom[i] : i, aj = atom ? atom[j] : j;  // v, omega: per atom
       const double *vi = v + ai * vs, *vj = v + aj * vs, *wi = omega + ai * vs,
                    *wj = omega + aj * vs;
@@ -311,9 +323,9 @@ ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTab
   }
   if (first_at_rest) rest_indexed_ = false;  // those pairs leave the visited ones
   ContactStats stats;
-  stats.touching = touching + (rest ? rest_touching_ : 0);
+  stats.touching = touching + (kRest ? rest_touching_ : 0);
   stats.tested = tested;
-  stats.reused = rest ? rest_touching_ : 0;
+  stats.reused = kRest ? rest_touching_ : 0;
   stats.max_overlap = max_overlap;
   stats.max_overlap_pair = max_pair;
   stats.nonfinite_pair = nonfinite;

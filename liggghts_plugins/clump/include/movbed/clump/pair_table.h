@@ -126,6 +126,10 @@ class PairTable {
   void deposit(int p, const ContactForce& c, const SphereData& s, const SphereForces& out) const;
   void keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to) const;
   void index_rest(const SphereData& s);
+  template <bool kRest>
+  ContactStats evaluate(const SphereData& s, const CoefficientTable& coefficients, double dt,
+                        bool update_history, HistoryMode mode, int threads, const SphereForces& out,
+                        double moved);
   std::vector<int> i_, j_;
   std::vector<double> shear_;   // 3 per pair
   std::vector<char> touching_;  // in contact at the last force evaluation
