@@ -32,7 +32,7 @@ if [[ $(id -u) -eq 0 ]]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_
 export OMP_NUM_THREADS=1
 
 mkdir -p "$work"
-cp "$here"/in.pack "$here"/in.rain "$here"/in.rain_cloud "$here"/in.templates "$here"/in.time "$here"/in.pair_* "$work/"
+cp "$here"/in.pack "$here"/in.rain "$here"/in.rain_cloud "$here"/in.no_insert "$here"/in.templates "$here"/in.time "$here"/in.pair_* "$work/"
 cp -r "$root/cases/packing/data" "$work/"
 cd "$work"
 stamp="$(cat in.pack in.templates | sha1sum | cut -c1-12)-$settle"

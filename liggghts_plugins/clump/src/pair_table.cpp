@@ -94,47 +94,92 @@ inline void PairTable::keep(int p, const ContactForce& c, const SphereData& s,
   }
 }
 
-// Pairs with both ends at rest, when the spheres at rest change (SphereData::rest_version) or
-// pairs had their first test at rest: the pairs the loop visits (all others, in order), and per
-// owned sphere the sum of the kept forces of its touching pairs at rest, in pair order.
-void PairTable::index_rest(const SphereData& s) {
+// Pairs at rest follow the spheres at rest incrementally (no pass over all pairs when a few
+// clumps fall asleep or wake). At the first call after a rebuild: each sphere's pairs (in
+// increasing pair order) and every pair visited. Then, whenever the flags change
+// (SphereData::rest_version): each pair of a sphere whose flag changed is visited again (its
+// force at rest, if kept, leaves the sums of its ends). Visited pairs with both ends at rest get
+// their first test at rest in the loop, which keeps the force of those that touch and stops
+// visiting them (finish_rest). Each owned sphere's sum of kept forces is recomputed from its
+// pairs, in pair order, whenever one of them changes.
+void PairTable::update_rest(const SphereData& s) {
   const int npairs = size();
-  const unsigned char* rest = s.rest;
-  active_.clear();
-  rest_touching_ = 0;
-  rest_sum_.assign(6 * static_cast<std::size_t>(s.n), 0.0);
-  rest_has_.assign(s.n, 0);
-  const auto add = [&](int sphere, const double* f, double sign, const double* torque) {
-    if (!s.is_owned(sphere)) return;
-    double* sum = &rest_sum_[6 * static_cast<std::size_t>(sphere)];
-    for (int k = 0; k < 3; ++k) sum[k] += sign * f[k], sum[3 + k] += torque[k];
-    rest_has_[sphere] = 1;
-  };
-  for (int p = 0; p < npairs; ++p) {
-    if (!(rest[i_[p]] & rest[j_[p]])) {
-      // (its gap test stays valid: the summed motion travel_ counted every call at rest too)
-      at_rest_[p] = kRestNone;
-      active_.push_back(p);
-      continue;
-    }
-    if (at_rest_[p] == kRestNone) {  // its first test at rest is still to come
-      active_.push_back(p);
-      continue;
-    }
-    if (at_rest_[p] == kRestApart) continue;
-    const ContactForce& c = rest_force_[p];
-    add(i_[p], c.F, 1.0, c.torque_i);
-    add(j_[p], c.F, -1.0, c.torque_j);
-    ++rest_touching_;
+  if (!rest_indexed_) {
+    adjacency_start_.assign(static_cast<std::size_t>(s.n) + 1, 0);
+    for (int p = 0; p < npairs; ++p) ++adjacency_start_[i_[p] + 1], ++adjacency_start_[j_[p] + 1];
+    for (int k = 0; k < s.n; ++k) adjacency_start_[k + 1] += adjacency_start_[k];
+    adjacency_.resize(adjacency_start_[s.n]);
+    std::vector<int> fill(adjacency_start_.begin(), adjacency_start_.end() - 1);
+    for (int p = 0; p < npairs; ++p) adjacency_[fill[i_[p]]++] = p, adjacency_[fill[j_[p]]++] = p;
+    rest_seen_.assign(s.n, 0);
+    visit_.assign(npairs, 1);
+    rest_sum_.assign(6 * static_cast<std::size_t>(s.n), 0.0);
+    rest_has_.assign(s.n, 0);
+    dirty_.assign(s.n, 0);
+    dirty_list_.clear();
+    rest_touching_ = 0;
+    rest_indexed_ = true;
+    rest_version_ = s.rest_version - 1;  // compare every flag now
   }
-  rest_sums_.clear();
-  for (int k = 0; k < s.n; ++k) {
-    if (!rest_has_[k]) continue;
-    const double* sum = &rest_sum_[6 * static_cast<std::size_t>(k)];
-    rest_sums_.push_back({s.atom_index(k), {sum[0], sum[1], sum[2]}, {sum[3], sum[4], sum[5]}});
-  }
+  if (s.rest_version == rest_version_) return;
   rest_version_ = s.rest_version;
-  rest_indexed_ = true;
+  for (int k = 0; k < s.n; ++k) {
+    if (s.rest[k] == rest_seen_[k]) continue;
+    rest_seen_[k] = s.rest[k];
+    mark_dirty(k);
+    for (int q = adjacency_start_[k]; q < adjacency_start_[k + 1]; ++q) {
+      const int p = adjacency_[q];
+      if (at_rest_[p] == kRestTouching) {
+        --rest_touching_;
+        mark_dirty(i_[p] == k ? j_[p] : i_[p]);
+      }
+      at_rest_[p] = kRestNone;
+      visit_[p] = 1;
+    }
+  }
+  sum_dirty(s);
+}
+
+void PairTable::mark_dirty(int sphere) {
+  if (dirty_[sphere]) return;
+  dirty_[sphere] = 1;
+  dirty_list_.push_back(sphere);
+}
+
+// Each marked owned sphere's sum of the kept forces of its pairs at rest, in pair order.
+void PairTable::sum_dirty(const SphereData& s) {
+  for (const int k : dirty_list_) {
+    dirty_[k] = 0;
+    double* sum = &rest_sum_[6 * static_cast<std::size_t>(k)];
+    for (int c = 0; c < 6; ++c) sum[c] = 0.0;
+    rest_has_[k] = 0;
+    if (!s.is_owned(k)) continue;
+    for (int q = adjacency_start_[k]; q < adjacency_start_[k + 1]; ++q) {
+      const int p = adjacency_[q];
+      if (at_rest_[p] != kRestTouching) continue;
+      const ContactForce& f = rest_force_[p];
+      const bool first = i_[p] == k;
+      const double* torque = first ? f.torque_i : f.torque_j;
+      for (int c = 0; c < 3; ++c) {
+        sum[c] += first ? f.F[c] : -f.F[c];
+        sum[3 + c] += torque[c];
+      }
+      rest_has_[k] = 1;
+    }
+  }
+  dirty_list_.clear();
+}
+
+// After the loop: the pairs whose first test at rest found them touching (each thread's, in
+// order) join the sums of their ends.
+void PairTable::finish_rest(const SphereData& s) {
+  for (const KeptAtRest& k : kept_rest_)
+    for (const int p : k.pairs) {
+      ++rest_touching_;
+      mark_dirty(i_[p]);
+      mark_dirty(j_[p]);
+    }
+  sum_dirty(s);
 }
 
 // Each thread walks its pairs in order: the ones that touch go into a batch for the vectorised
@@ -165,11 +210,11 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
   const unsigned char* rest = s.rest;
   if constexpr (kRest) {
     if (static_cast<int>(rest_force_.size()) < size()) rest_force_.resize(size());
-    if (!rest_indexed_ || s.rest_version != rest_version_) index_rest(s);
+    update_rest(s);
+    if (static_cast<int>(kept_rest_.size()) < threads) kept_rest_.resize(threads);
   }
-  const int* active = active_.data();  // kRest: the pairs visited (else every pair)
-  const int nvisit = kRest ? static_cast<int>(active_.size()) : size();
-  bool first_at_rest = false;  // a pair had its first test at rest: index again next call
+  const long reused = kRest ? rest_touching_ : 0;  // pairs at rest not evaluated in this call
+  const int npairs = size();
   if (threaded && static_cast<int>(kept_.size()) < threads) kept_.resize(threads);
   // Two spheres approach each other by at most twice the largest motion (a margin of 1e-9
   // covers the rounding of the distances).
@@ -180,27 +225,32 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
     double local_max = 0.0;
     int local_pair = -1;
     long local_touching = 0, local_tested = 0;
-    bool local_first = false;
     int parts = 1, me = 0;
 #ifdef _OPENMP
     parts = omp_get_num_threads(), me = omp_get_thread_num();
 #endif
-    const auto [begin, end] = thread_range(nvisit);  // the threads' ranges in thread order
+    const auto [begin, end] = thread_range(npairs);  // the threads' ranges in thread order
     KeptLists* kept = threaded ? &kept_[me].to : nullptr;
     if (kept) {
       kept->resize(parts);
       for (std::vector<KeptForce>& list : *kept) list.clear();
     }
-    if constexpr (kRest)  // before any pair's force (threads: each its own atoms; none writes them
-                          // yet)
-      for (const KeptForce& k : rest_sums_) {
-        if (threaded && thread_of(k.atom, s.n, parts) != me) continue;
-        const std::size_t a = k.atom;
+    std::vector<int>* newly_at_rest = nullptr;  // pairs found touching at their first test at rest
+    // the sums of the pairs at rest first (threads: each those of its own atoms)
+    if constexpr (kRest) {
+      newly_at_rest = &kept_rest_[me].pairs;
+      newly_at_rest->clear();
+      for (int k = 0; k < s.n; ++k) {
+        if (!rest_has_[k]) continue;
+        const std::size_t a = s.atom_index(k);
+        if (threaded && thread_of(static_cast<int>(a), s.n, parts) != me) continue;
+        const double* sum = &rest_sum_[6 * static_cast<std::size_t>(k)];
         for (int c = 0; c < 3; ++c) {
-          out.f[3 * a + c] += k.f[c];
-          out.torque[3 * a + c] += k.torque[c];
+          out.f[3 * a + c] += sum[c];
+          out.torque[3 * a + c] += sum[3 + c];
         }
       }
+    }
     ContactBatch batch;
     int lane_pair[ContactBatch::kSize];
     bool lane_at_rest[ContactBatch::kSize];
@@ -223,6 +273,8 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
           if (lane_at_rest[l]) {  // both ends at rest: this force holds while they stay so
             rest_force_[p] = c;
             at_rest_[p] = kRestTouching;
+            visit_[p] = 0;
+            newly_at_rest->push_back(p);
           }
         if (!std::isfinite(c.F[0] + c.F[1] + c.F[2])) {
 #pragma omp critical(movbed_nonfinite)
@@ -242,15 +294,16 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
     double* shear_all = shear_.data();
     double* wake = wake_.data();
     char* at_rest = at_rest_.data();
+    const char* visit = visit_.data();
     const double *x = s.x, *radius = s.radius, *v = s.v, *omega = s.omega, *mass = s.mass;
     const std::size_t xs = s.xstride, rs = s.rstride, vs = s.vstride, ms = s.mstride;
     for (int q = begin; q < end; ++q) {
-      const int p = kRest ? active[q] : q;
-      // both ends at rest (only pairs still to have their first test at rest are visited)
+      const int p = q;
+      if (kRest && !visit[p]) continue;  // both ends at rest, its outcome kept
+      // both ends at rest (a visited such pair has its first test at rest)
       const bool first_rest = kRest && (rest[pi[p]] & rest[pj[p]]);
-      if (first_rest) local_first = true;
       if (wake[p] > travel) {  // apart, and cannot have closed the gap yet
-        if (first_rest) at_rest[p] = kRestApart;
+        if (first_rest) at_rest[p] = kRestApart, visit_[p] = 0;
         continue;
       }
       ++local_tested;
@@ -268,7 +321,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
         }
         // tested again once the summed motion can have closed the gap
         wake[p] = travel + (std::sqrt(rsq) - radsum) - 1e-9 * radsum;
-        if (first_rest) at_rest[p] = kRestApart;
+        if (first_rest) at_rest[p] = kRestApart, visit_[p] = 0;
         continue;
       }
       const int l = batch.n++;
@@ -313,7 +366,6 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
     {
       touching += local_touching;
       tested += local_tested;
-      first_at_rest = first_at_rest || local_first;
       if (local_max > max_overlap || (local_max == max_overlap && local_pair >= 0 &&
                                       (max_pair < 0 || local_pair < max_pair))) {
         max_overlap = local_max;
@@ -321,11 +373,11 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
       }
     }
   }
-  if (first_at_rest) rest_indexed_ = false;  // those pairs leave the visited ones
+  if constexpr (kRest) finish_rest(s);
   ContactStats stats;
-  stats.touching = touching + (kRest ? rest_touching_ : 0);
+  stats.touching = touching + reused;
   stats.tested = tested;
-  stats.reused = kRest ? rest_touching_ : 0;
+  stats.reused = reused;
   stats.max_overlap = max_overlap;
   stats.max_overlap_pair = max_pair;
   stats.nonfinite_pair = nonfinite;
@@ -335,8 +387,9 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
 double PairTable::memory_bytes() const {
   auto bytes = [](const auto& v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
   return bytes(i_) + bytes(j_) + bytes(shear_) + bytes(touching_) + bytes(touched_) + bytes(wake_) +
-         bytes(at_rest_) + bytes(rest_force_) + bytes(active_) + bytes(rest_sum_) +
-         bytes(rest_has_) + bytes(rest_sums_) +
+         bytes(at_rest_) + bytes(rest_force_) + bytes(visit_) + bytes(adjacency_) +
+         bytes(adjacency_start_) + bytes(rest_seen_) + bytes(rest_sum_) + bytes(rest_has_) +
+         bytes(dirty_) + bytes(dirty_list_) +
          std::accumulate(kept_.begin(), kept_.end(), 0.0, [&](double sum, const Kept& k) {
            for (const std::vector<KeptForce>& list : k.to) sum += bytes(list);
            return sum;

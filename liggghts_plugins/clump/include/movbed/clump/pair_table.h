@@ -125,7 +125,10 @@ class PairTable {
   using KeptLists = std::vector<std::vector<KeptForce>>;  // per thread that adds them
   void deposit(int p, const ContactForce& c, const SphereData& s, const SphereForces& out) const;
   void keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to) const;
-  void index_rest(const SphereData& s);
+  void update_rest(const SphereData& s);
+  void mark_dirty(int sphere);
+  void sum_dirty(const SphereData& s);
+  void finish_rest(const SphereData& s);
   template <bool kRest>
   ContactStats evaluate(const SphereData& s, const CoefficientTable& coefficients, double dt,
                         bool update_history, HistoryMode mode, int threads, const SphereForces& out,
@@ -140,13 +143,20 @@ class PairTable {
   enum : char { kRestNone = 0, kRestTouching = 1, kRestApart = 2 };
   std::vector<char> at_rest_;
   std::vector<ContactForce> rest_force_;
-  bool rest_indexed_ = false;  // active_ and rest_sums_ are those of s.rest at rest_version_
-  long rest_version_ = 0;
-  std::vector<int> active_;           // the pairs compute_forces visits when s.rest is given
-  std::vector<KeptForce> rest_sums_;  // per owned atom with touching pairs at rest: their sum
-  long rest_touching_ = 0;            // touching pairs at rest (their forces in rest_sums_)
-  std::vector<double> rest_sum_;      // scratch of index_rest: 6 per sphere
-  std::vector<char> rest_has_;
+  bool rest_indexed_ = false;  // the members below follow the table (false after a rebuild)
+  long rest_version_ = 0;      // of the flags in rest_seen_
+  std::vector<int> adjacency_start_, adjacency_;  // each sphere's pairs, increasing
+  std::vector<unsigned char> rest_seen_;          // the rest flags at the last call
+  std::vector<char> visit_;       // 0: both ends at rest and tested at rest (at_rest_ set)
+  std::vector<double> rest_sum_;  // per sphere: f, torque summed over its pairs at rest (owned)
+  std::vector<char> rest_has_;    // the sphere has such pairs
+  std::vector<char> dirty_;       // its sum is to be recomputed (in dirty_list_)
+  std::vector<int> dirty_list_;
+  long rest_touching_ = 0;         // touching pairs at rest (their forces in the sums)
+  struct alignas(64) KeptAtRest {  // per thread: pairs found touching at their first test at rest
+    std::vector<int> pairs;
+  };
+  std::vector<KeptAtRest> kept_rest_;
   double travel_ = 0;        // 2 x the largest motion per call, summed since the rebuild
   struct alignas(64) Kept {  // one cache line per thread's list header (no false sharing)
     KeptLists to;            // this thread's pairs' ends, by the thread whose atoms they hit
