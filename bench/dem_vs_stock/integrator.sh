@@ -9,15 +9,10 @@
 # Environment: NSTEPS (default 2000), REPEATS (default 3), MOVBED.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-root=$(cd "$here/../.." && pwd)
-work=${1:-$root/build/bench/dem_vs_stock}
-movbed=${MOVBED:-$root/build/bin/movbed}
-[[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed
+source "$here/common.sh"
 nsteps=${NSTEPS:-2000}
 repeats=${REPEATS:-3}
-[[ -f "$work/bed.restart" ]] || { echo "integrator.sh: no $work/bed.restart (run bench/dem_vs_stock/run.sh first)" >&2; exit 1; }
-if [[ $(id -u) -eq 0 ]]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
-export OMP_NUM_THREADS=1
+need_bed
 cd "$work"
 rows=()
 for ((rep = 1; rep <= repeats; rep++)); do

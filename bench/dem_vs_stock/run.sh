@@ -19,17 +19,11 @@
 # multisphere/pgs run on each scene to the report).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-root=$(cd "$here/../.." && pwd)
-work=${1:-$root/build/bench/dem_vs_stock}
-movbed=${MOVBED:-$root/build/bin/movbed}
-[[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed  # runs cd into their folders
+source "$here/common.sh"
 nsteps=${NSTEPS:-2000}
 repeats=${REPEATS:-2}
 scenes=${SCENES:-bed rain}
 settle=${SETTLE_TIME:-1.0}
-[[ -x "$movbed" ]] || { echo "run.sh: no movbed at $movbed (scripts/build.sh first)" >&2; exit 1; }
-if [[ $(id -u) -eq 0 ]]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
-export OMP_NUM_THREADS=1
 
 mkdir -p "$work"
 cp "$here"/in.pack "$here"/in.rain "$here"/in.rain_cloud "$here"/in.no_insert "$here"/in.templates "$here"/in.time "$here"/in.pair_* "$work/"

@@ -19,10 +19,7 @@
 # "sleep yes").
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-root=$(cd "$here/../.." && pwd)
-work=${1:-$root/build/bench/dem_vs_stock}
-movbed=${MOVBED:-$root/build/bin/movbed}
-[[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed
+source "$here/common.sh"
 nsteps=${NSTEPS:-2000}
 warmup=${WARMUP:-2000}
 repeats=${REPEATS:-2}
@@ -31,11 +28,7 @@ T=${T:-3}
 np=${NP:-2}
 scenes=${SCENES:-settle bed rain channel}
 sleep_options=${OPTIONS:-sleep yes}
-[[ -x "$movbed" ]] || { echo "sleep.sh: no movbed at $movbed (scripts/build.sh first)" >&2; exit 1; }
-[[ -f "$work/bed.restart" ]] ||
-  { echo "sleep.sh: no $work/bed.restart (run bench/dem_vs_stock/run.sh first)" >&2; exit 1; }
-if [[ $(id -u) -eq 0 ]]; then export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1; fi
-export OMP_NUM_THREADS=1
+need_bed
 cp "$here"/in.pack "$here"/in.rain_cloud "$here"/in.no_insert "$here"/in.templates "$here"/in.time \
   "$here"/in.pair_* "$work/"
 cd "$work"
