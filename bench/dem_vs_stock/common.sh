@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Shared by bench/dem_vs_stock/run.sh, integrator.sh and sleep.sh (sourced after `here` is set):
 # the project root, the work folder (the script's first argument, default
 # build/bench/dem_vs_stock), the movbed executable (MOVBED, default build/bin/movbed; a relative

@@ -182,7 +182,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void print_stage_times();
   void print_sleep_summary();
 
-  // Totals for thermo output (f_ID[1..7]).
+  // Totals for thermo output (f_ID[1..8]).
   double bodies_removed_ = 0;
   long woken_ = 0, slept_ = 0;  // clumps woken and put to sleep on this rank (the run so far)
   long rebuilds_ = 0;
