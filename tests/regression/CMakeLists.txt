@@ -247,12 +247,7 @@ movbed_pgs_error(material "units si\\natom_style sphere\\natom_modify map array\
 movbed_pgs_error(restitution "${_ms}\\nfix m3 all property/global coefficientRestitution peratomtypepair 1 1.5\\npair_style none\\nfix c all multisphere/pgs\\nrun 0"
   "0.05 < coefficientRestitution <= 1 required, got 1.5")
 
-movbed_pgs_error(sleep_value "${_ms}\npair_style none\nfix c all multisphere/pgs sleep maybe"
-  "keyword 'sleep' expects yes.no, got 'maybe'")
-movbed_pgs_error(sleep_speed "${_ms}\npair_style none\nfix c all multisphere/pgs sleep yes sleep_speed 0"
-  "keyword 'sleep_speed' expects a number > 0, got '0'")
-movbed_pgs_error(wake_force "${_ms}\npair_style none\nfix c all multisphere/pgs sleep yes wake_force 1.5"
-  "keyword 'wake_force' expects a number in .0, 1., got '1.5'")
+# keyword values: tests/regression/bad_inputs.txt; what 'sleep yes' needs besides:
 movbed_pgs_error(sleep_stock "${_ms}\npair_style none\nfix c all multisphere/pgs sleep yes integrator stock\nrun 0"
   "keyword 'sleep yes' needs 'integrator movbed'")
 movbed_pgs_error(sleep_gravity "${_ms}\npair_style none\nfix c all multisphere/pgs sleep yes\nrun 0"
