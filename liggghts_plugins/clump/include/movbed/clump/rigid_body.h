@@ -27,12 +27,12 @@ struct BodySet {
 };
 
 // A clump put to sleep (fix multisphere/pgs keyword sleep) is held where it is, at rest: the
-// half steps leave it unchanged, and its spheres are placed once more (with zero velocity) and
-// then left as they are.
+// half steps leave it unchanged, and its spheres are placed once more (with zero velocity), after
+// which only their ghost images are (place_spheres).
 enum Rest : unsigned char {
   kAwake = 0,
   kAsleep = 1,        // asleep since the last placement: its spheres still to be placed at rest
-  kAsleepPlaced = 2,  // asleep, its spheres placed at rest: the placement skips it
+  kAsleepPlaced = 2,  // asleep, its spheres placed at rest: only its ghost images are placed
 };
 
 // The step's constants, as stock fix multisphere holds them: dtv = dt, dtf = dt/2 (force->ftm2v
