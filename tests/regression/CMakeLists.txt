@@ -135,13 +135,14 @@ movbed_add_test(NAME styles.multisphere_pgs.bed_periodic NP 2 LABELS quick
   --agree "pgs_np2=pgs_stockint_np2:0" --agree "pgs_np4=pgs_stockint_np4:0")
 
 # Sleeping clumps (keyword sleep yes): the 500 clumps of in.bed.setup settle for 1 s (many of
-# them fall asleep: 353 in this machine's run), then 40 more are poured onto the sleeping bed, whose impacts must wake it
-# (in.sleep). Checks: threads give the serial run's trajectories to the bit; the bed's bulk
-# measures (mean clump height, solid fraction, mean kinetic energy) at 1 and 2 ranks agree with
-# the run without sleep within 3 %, the spread of equivalent realizations of such a bed
-# (measured for bed_settled below: up to 3.0 % in mean clump height); the end-of-run lines show
-# at least half the clumps asleep before the pour and at least 100 woken by it (716 measured). With periodic side boundaries at 2
-# ranks (sleep_periodic) sleeping clumps lie across the boundary between the ranks.
+# them fall asleep: 353 in this machine's run), then 40 more are poured onto the sleeping bed,
+# whose impacts must wake it (in.sleep). Checks: threads give the serial run's trajectories to
+# the bit; the bed's bulk measures (mean clump height, solid fraction, mean kinetic energy) at 1
+# and 2 ranks agree with the run without sleep within 3 %, the spread of equivalent
+# realizations of such a bed (measured for bed_settled below: up to 3.0 % in mean clump
+# height); the end-of-run lines show at least half the clumps asleep before the pour and at
+# least 100 woken by it (716 measured). With periodic side boundaries at 2 ranks
+# (sleep_periodic) sleeping clumps lie across the boundary between the ranks.
 set(_pgs_sleep "clumpfix=multisphere/pgs,options=sleep yes")
 movbed_add_test(NAME styles.multisphere_pgs.sleep NP 2 LABELS quick
   DRIVER ${_clumps} --script in.sleep
