@@ -32,10 +32,6 @@ def sleep_line(text):
     return tuple(int(v) for v in m[-1]) if m else None
 
 
-def spread(values):
-    return "%.2f (%.2f-%.2f)" % (float(np.median(values)), min(values), max(values))
-
-
 def relative(a, b):
     return "%+.2f %%" % (100.0 * (a / b - 1.0)) if b else "-"
 
@@ -75,14 +71,14 @@ def dem_scene(report, tools, workdir, scene, repeats, steps):
         err = (lambda a, c: "%.4g" % a) if v == "no" else \
             (lambda a, c: "%.4g (%s)" % (a, relative(a, c)))
         lines.append("| %s | %s | %s | %.2f | %s | %s | %s | %s | %s | %s |" % (
-            v, " / ".join("%.2f" % r["t"] for r in rs), "1" if v == "no" else spread(ratios),
+            v, " / ".join("%.2f" % r["t"] for r in rs), "1" if v == "no" else report.spread(ratios),
             dem, asleep, err(b["height"], rb["height"]), err(b["fraction"], rb["fraction"]),
             err(first["ke_timed"], ref["ke_timed"]), err(first["ke_last"], ref["ke_last"]),
             "-" if len(rs) == 1 else "yes" if same else "no"))
     return ref, ratios, lines
 
 
-def channel_scene(workdir, repeats, T):
+def channel_scene(report, workdir, repeats, T):
     runs = {}
     for v in ("no", "yes"):
         rs = []
@@ -114,7 +110,7 @@ def channel_scene(workdir, repeats, T):
             (lambda a, c: "%.3g (%s)" % (a, relative(a, c)))
         sl = rs[0]["sleep"]
         lines.append("| %s | %s | %s | %.1f | %s | %s | %s | %s | %s | %s |" % (
-            v, " / ".join("%.0f" % r["per_s"] for r in rs), "1" if v == "no" else spread(ratios),
+            v, " / ".join("%.0f" % r["per_s"] for r in rs), "1" if v == "no" else report.spread(ratios),
             rs[0]["dem_per_s"], "%d of %d (%d / %d)" % sl if sl else "-",
             err(s["U_over_ustar"], ref["U_over_ustar"]), err(s["depth_m"], ref["depth_m"]),
             " | ".join(err(a, b) for a, b in zip(s["transport_kg_s_m"], ref["transport_kg_s_m"])),
@@ -158,7 +154,7 @@ def main():
             % (a.options, a.repeats), ""]
     for scene in a.scenes:
         if scene == "channel":
-            ratios, lines, clumps = channel_scene(a.workdir, a.repeats, a.T)
+            ratios, lines, clumps = channel_scene(report, a.workdir, a.repeats, a.T)
             text += ["## Scene channel", "",
                      "cases/channel (recirculating, the demo's bed of %d clumps, cells of 15 mm), "
                      "%g s of coupled flow from the same bed and log-law start, %d ranks. Wall time:"

@@ -294,7 +294,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
     double* shear_all = shear_.data();
     double* wake = wake_.data();
     char* at_rest = at_rest_.data();
-    const char* visit = visit_.data();
+    char* visit = visit_.data();
     const double *x = s.x, *radius = s.radius, *v = s.v, *omega = s.omega, *mass = s.mass;
     const std::size_t xs = s.xstride, rs = s.rstride, vs = s.vstride, ms = s.mstride;
     for (int q = begin; q < end; ++q) {
@@ -303,7 +303,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
       // both ends at rest (a visited such pair has its first test at rest)
       const bool first_rest = kRest && (rest[pi[p]] & rest[pj[p]]);
       if (wake[p] > travel) {  // apart, and cannot have closed the gap yet
-        if (first_rest) at_rest[p] = kRestApart, visit_[p] = 0;
+        if (first_rest) at_rest[p] = kRestApart, visit[p] = 0;
         continue;
       }
       ++local_tested;
@@ -321,7 +321,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
         }
         // tested again once the summed motion can have closed the gap
         wake[p] = travel + (std::sqrt(rsq) - radsum) - 1e-9 * radsum;
-        if (first_rest) at_rest[p] = kRestApart, visit_[p] = 0;
+        if (first_rest) at_rest[p] = kRestApart, visit[p] = 0;
         continue;
       }
       const int l = batch.n++;
