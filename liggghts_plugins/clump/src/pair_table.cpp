@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <utility>
 
@@ -19,6 +20,9 @@ void PairTable::rebuild(const std::vector<int>& candidates, const SphereData& s,
   const int n = static_cast<int>(candidates.size() / 2);
   i_.resize(n);
   j_.resize(n);
+  atom_i_.resize(n);
+  atom_j_.resize(n);
+  types_.resize(n);
   shear_.resize(3 * static_cast<std::size_t>(n));
   touching_.resize(n);
   touched_.resize(n);
@@ -34,6 +38,9 @@ void PairTable::rebuild(const std::vector<int>& candidates, const SphereData& s,
     if (s.tag[a] > s.tag[b]) std::swap(a, b);
     i_[p] = a;
     j_[p] = b;
+    atom_i_[p] = s.is_owned(a) ? s.atom_index(a) : ~s.atom_index(a);
+    atom_j_[p] = s.is_owned(b) ? s.atom_index(b) : ~s.atom_index(b);
+    types_[p] = s.type[a] << 16 | s.type[b];
     wake_[p] = 0.0;
     double* shear = &shear_[3 * static_cast<std::size_t>(p)];
     shear[0] = shear[1] = shear[2] = 0.0;
@@ -55,21 +62,18 @@ void PairTable::rebuild(const std::vector<int>& candidates, const SphereData& s,
 
 // Adds a touching pair's force and torques to the per-atom sums of its owned ends (a ghost's
 // are computed by its own rank).
-inline void PairTable::deposit(int p, const ContactForce& c, const SphereData& s,
-                               const SphereForces& out) const {
-  const int i = i_[p], j = j_[p];
-  if (s.is_owned(i)) {
-    const std::size_t ai = s.atom_index(i);
+inline void PairTable::deposit(int p, const ContactForce& c, const SphereForces& out) const {
+  const int ai = atom_i_[p], aj = atom_j_[p];
+  if (ai >= 0) {
     for (int a = 0; a < 3; ++a) {
-      out.f[3 * ai + a] += c.F[a];
-      out.torque[3 * ai + a] += c.torque_i[a];
+      out.f[3 * static_cast<std::size_t>(ai) + a] += c.F[a];
+      out.torque[3 * static_cast<std::size_t>(ai) + a] += c.torque_i[a];
     }
   }
-  if (s.is_owned(j)) {
-    const std::size_t aj = s.atom_index(j);
+  if (aj >= 0) {
     for (int a = 0; a < 3; ++a) {
-      out.f[3 * aj + a] -= c.F[a];
-      out.torque[3 * aj + a] += c.torque_j[a];
+      out.f[3 * static_cast<std::size_t>(aj) + a] -= c.F[a];
+      out.torque[3 * static_cast<std::size_t>(aj) + a] += c.torque_j[a];
     }
   }
 }
@@ -81,14 +85,12 @@ inline void PairTable::keep(int p, const ContactForce& c, const SphereData& s,
                             KeptLists& to) const {
   const int parts = static_cast<int>(to.size());
   const auto owner = [&](int atom) { return thread_of(atom, s.n, parts); };
-  const int i = i_[p], j = j_[p];
-  if (s.is_owned(i)) {
-    const int ai = s.atom_index(i);
+  const int ai = atom_i_[p], aj = atom_j_[p];
+  if (ai >= 0) {
     to[owner(ai)].push_back(
         {ai, {c.F[0], c.F[1], c.F[2]}, {c.torque_i[0], c.torque_i[1], c.torque_i[2]}});
   }
-  if (s.is_owned(j)) {
-    const int aj = s.atom_index(j);
+  if (aj >= 0) {
     to[owner(aj)].push_back(
         {aj, {-c.F[0], -c.F[1], -c.F[2]}, {c.torque_j[0], c.torque_j[1], c.torque_j[2]}});
   }
@@ -268,7 +270,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
         if (kept)
           keep(p, c, s, *kept);
         else
-          deposit(p, c, s, out);
+          deposit(p, c, out);
         if constexpr (kRest)
           if (lane_at_rest[l]) {  // both ends at rest: this force holds while they stay so
             rest_force_[p] = c;
@@ -289,7 +291,8 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
     };
     // Locals, not members: the byte-wide flag stores below may alias any memory, and would
     // make the compiler reload every pointer at every pair.
-    const int *pi = i_.data(), *pj = j_.data(), *type = s.type, *atom = s.atom;
+    const int *pi = i_.data(), *pj = j_.data(), *atom_i = atom_i_.data(), *atom_j = atom_j_.data(),
+              *types = types_.data();
     char *on = touching_.data(), *ever = touched_.data();
     double* shear_all = shear_.data();
     double* wake = wake_.data();
@@ -297,15 +300,9 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
     char* visit = visit_.data();
     const double *x = s.x, *radius = s.radius, *v = s.v, *omega = s.omega, *mass = s.mass;
     const std::size_t xs = s.xstride, rs = s.rstride, vs = s.vstride, ms = s.mstride;
-    for (int q = begin; q < end; ++q) {
-      const int p = q;
-      if (kRest && !visit[p]) continue;  // both ends at rest, its outcome kept
-      // both ends at rest (a visited such pair has its first test at rest)
-      const bool first_rest = kRest && (rest[pi[p]] & rest[pj[p]]);
-      if (wake[p] > travel) {  // apart, and cannot have closed the gap yet
-        if (first_rest) at_rest[p] = kRestApart, visit[p] = 0;
-        continue;
-      }
+    // Tests pair p (its wake passed): apart, it waits for the motion to close its gap; touching,
+    // it goes into the batch. first_rest: both ends at rest (its first test at rest).
+    const auto test = [&](int p, bool first_rest) __attribute__((always_inline)) {
       ++local_tested;
       const std::size_t i = pi[p], j = pj[p];
       const double *xi = x + i * xs, *xj = x + j * xs;
@@ -322,12 +319,13 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
         // tested again once the summed motion can have closed the gap
         wake[p] = travel + (std::sqrt(rsq) - radsum) - 1e-9 * radsum;
         if (first_rest) at_rest[p] = kRestApart, visit[p] = 0;
-        continue;
+        return;
       }
       const int l = batch.n++;
       lane_pair[l] = p;
       if constexpr (kRest) lane_at_rest[l] = first_rest;
-      const std::size_t ai = atom ? atom[i] : i, aj = atom ? atom[j] : j;  // v, omega: per atom
+      const int ei = atom_i[p], ej = atom_j[p];  // v, omega: per atom (owned or ghost)
+      const std::size_t ai = ei < 0 ? ~ei : ei, aj = ej < 0 ? ~ej : ej;
       const double *vi = v + ai * vs, *vj = v + aj * vs, *wi = omega + ai * vs,
                    *wj = omega + aj * vs;
       for (int a = 0; a < 3; ++a) {
@@ -341,7 +339,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
       batch.r_j[l] = r_j;
       batch.m_i[l] = mass[i * ms];
       batch.m_j[l] = mass[j * ms];
-      const ContactCoefficients& c = coefficients.at(type[i], type[j]);
+      const ContactCoefficients& c = coefficients.at(types[p] >> 16, types[p] & 0xffff);
       batch.Y_eff[l] = c.Y_eff;
       batch.G_eff[l] = c.G_eff;
       batch.beta[l] = c.beta;
@@ -349,6 +347,28 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
       on[p] = ever[p] = 1;
       ++local_touching;
       if (batch.n == ContactBatch::kSize) flush();
+    };
+    if constexpr (kRest) {
+      for (int p = begin; p < end; ++p) {
+        if (!visit[p]) continue;  // both ends at rest, its outcome kept
+        // both ends at rest (a visited such pair has its first test at rest)
+        const bool first_rest = rest[pi[p]] & rest[pj[p]];
+        if (wake[p] > travel) {  // apart, and cannot have closed the gap yet
+          if (first_rest) at_rest[p] = kRestApart, visit[p] = 0;
+          continue;
+        }
+        test(p, first_rest);
+      }
+    } else {
+      // 64 pairs at a time: a mask of those whose wake has passed (a vector compare), then
+      // those in increasing order (no branch per pair that waits)
+      for (int base = begin; base < end; base += 64) {
+        const int count = std::min(64, end - base);
+        std::uint64_t due = 0;
+        for (int k = 0; k < count; ++k)
+          due |= static_cast<std::uint64_t>(!(wake[base + k] > travel)) << k;
+        for (; due != 0; due &= due - 1) test(base + __builtin_ctzll(due), false);
+      }
     }
     if (batch.n > 0) flush();
     if (kept) {  // each thread adds what was kept for its range of atoms, in pair order
@@ -386,10 +406,10 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
 
 double PairTable::memory_bytes() const {
   auto bytes = [](const auto& v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
-  return bytes(i_) + bytes(j_) + bytes(shear_) + bytes(touching_) + bytes(touched_) + bytes(wake_) +
-         bytes(at_rest_) + bytes(rest_force_) + bytes(visit_) + bytes(adjacency_) +
-         bytes(adjacency_start_) + bytes(rest_seen_) + bytes(rest_sum_) + bytes(rest_has_) +
-         bytes(dirty_) + bytes(dirty_list_) +
+  return bytes(i_) + bytes(j_) + bytes(atom_i_) + bytes(atom_j_) + bytes(types_) + bytes(shear_) +
+         bytes(touching_) + bytes(touched_) + bytes(wake_) + bytes(at_rest_) + bytes(rest_force_) +
+         bytes(visit_) + bytes(adjacency_) + bytes(adjacency_start_) + bytes(rest_seen_) +
+         bytes(rest_sum_) + bytes(rest_has_) + bytes(dirty_) + bytes(dirty_list_) +
          std::accumulate(kept_.begin(), kept_.end(), 0.0, [&](double sum, const Kept& k) {
            for (const std::vector<KeptForce>& list : k.to) sum += bytes(list);
            return sum;

@@ -84,7 +84,8 @@ class PairTable {
   // New table from candidate pairs (i, j interleaved): each pair oriented lower tag first,
   // shear taken from the owned sphere's history record (zero if none). HistoryMode::liggghts
   // restores a record only if the pair touches at the rebuild positions, as stock does.
-  // Threaded over pairs.
+  // Each pair's atom indices, ownership and types are taken from `s` here: they must not
+  // change until the next rebuild (positions, velocities and spins may). Threaded over pairs.
   void rebuild(const std::vector<int>& candidates, const SphereData& s,
                const ContactHistory& history, HistoryMode mode, int threads = 1);
 
@@ -123,7 +124,7 @@ class PairTable {
     double f[3], torque[3];
   };
   using KeptLists = std::vector<std::vector<KeptForce>>;  // per thread that adds them
-  void deposit(int p, const ContactForce& c, const SphereData& s, const SphereForces& out) const;
+  void deposit(int p, const ContactForce& c, const SphereForces& out) const;
   void keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to) const;
   void update_rest(const SphereData& s);
   void mark_dirty(int sphere);
@@ -134,6 +135,10 @@ class PairTable {
                         bool update_history, HistoryMode mode, int threads, const SphereForces& out,
                         double moved);
   std::vector<int> i_, j_;
+  // Per pair, from the rebuild (the pair loop reads them in pair order instead of looking them
+  // up per sphere): each end's atom index, as ~index (negative) for a ghost, and the two atom
+  // types (i's in the upper 16 bits).
+  std::vector<int> atom_i_, atom_j_, types_;
   std::vector<double> shear_;   // 3 per pair
   std::vector<char> touching_;  // in contact at the last force evaluation
   std::vector<char> touched_;   // in contact at some evaluation since the rebuild (or restored)
