@@ -192,13 +192,14 @@ void SortedGrid::gather_sorted(const SphereSet& s) {
 
 // True if the sorted spheres p, q form a candidate pair (see find_pairs).
 inline bool SortedGrid::candidate(int p, int q) const {
-  if (!(owned_[p] || owned_[q])) return false;
-  if (bodies_[p] >= 0 && bodies_[p] == bodies_[q]) return false;
+  // the distance first: most spheres tested are too far apart
   const double* xp = &xs_[3 * static_cast<std::size_t>(p)];
   const double* xq = &xs_[3 * static_cast<std::size_t>(q)];
   const double dx = xp[0] - xq[0], dy = xp[1] - xq[1], dz = xp[2] - xq[2];
   const double reach = rs_[p] + rs_[q] + skin_;
-  return dx * dx + dy * dy + dz * dz < reach * reach;
+  if (!(dx * dx + dy * dy + dz * dz < reach * reach)) return false;
+  if (!(owned_[p] || owned_[q])) return false;
+  return bodies_[p] < 0 || bodies_[p] != bodies_[q];
 }
 
 inline void SortedGrid::test_range(int p, std::pair<int, int> r, std::vector<int>& pairs) const {
