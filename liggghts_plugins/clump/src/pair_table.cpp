@@ -360,8 +360,8 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
         test(p, first_rest);
       }
     } else {
-      // 64 pairs at a time: a mask of those whose wake has passed (a vector compare), then
-      // those in increasing order (no branch per pair that waits)
+      // 64 pairs at a time: a mask of those whose wake has passed (compares without branches),
+      // then those in increasing order (no branch per pair that waits)
       for (int base = begin; base < end; base += 64) {
         const int count = std::min(64, end - base);
         std::uint64_t due = 0;
