@@ -40,7 +40,7 @@ void PairTable::rebuild(const std::vector<int>& candidates, const SphereData& s,
     j_[p] = b;
     atom_i_[p] = s.is_owned(a) ? s.atom_index(a) : ~s.atom_index(a);
     atom_j_[p] = s.is_owned(b) ? s.atom_index(b) : ~s.atom_index(b);
-    types_[p] = s.type[a] << 16 | s.type[b];
+    types_[p] = static_cast<std::uint32_t>(s.type[a]) << 16 | static_cast<std::uint32_t>(s.type[b]);
     wake_[p] = 0.0;
     double* shear = &shear_[3 * static_cast<std::size_t>(p)];
     shear[0] = shear[1] = shear[2] = 0.0;
@@ -291,8 +291,8 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
     };
     // Locals, not members: the byte-wide flag stores below may alias any memory, and would
     // make the compiler reload every pointer at every pair.
-    const int *pi = i_.data(), *pj = j_.data(), *atom_i = atom_i_.data(), *atom_j = atom_j_.data(),
-              *types = types_.data();
+    const int *pi = i_.data(), *pj = j_.data(), *atom_i = atom_i_.data(), *atom_j = atom_j_.data();
+    const std::uint32_t* types = types_.data();
     char *on = touching_.data(), *ever = touched_.data();
     double* shear_all = shear_.data();
     double* wake = wake_.data();

@@ -60,16 +60,22 @@ MOVBED_LANE void omega_from_quat(const double* m, const double* q, const double*
   for (int c = 0; c < 3; ++c) w[c] = r[c][0] * wb[0] + r[c][1] * wb[1] + r[c][2] * wb[2];
 }
 
-// MathExtra::richardson: the quaternion a full step dtq*2 ahead from dq/dt = w q / 2, as a full
-// step corrected by two half steps; w comes back as omega at the half step.
-MOVBED_LANE void richardson(double* q, const double* m, double* w, const double* inertia,
-                            double dtq) {
-  double wq[4], full[4], half[4];
+// MathExtra::richardson, in two parts: the quaternion a full step dtq*2 ahead from
+// dq/dt = w q / 2, as a full step corrected by two half steps; w comes back as omega at the half
+// step. First the full step and the first half step from q and w (wq: scratch)...
+MOVBED_LANE void full_and_half_steps(const double* q, const double* w, double dtq, double* wq,
+                                     double* full, double* half) {
   vector_times_quat(w, q, wq);
   for (int k = 0; k < 4; ++k) full[k] = q[k] + dtq * wq[k];
   normalise(full);
   for (int k = 0; k < 4; ++k) half[k] = q[k] + 0.5 * dtq * wq[k];
   normalise(half);
+}
+
+// ... then omega at the half step (w), the second half step and the corrected quaternion q.
+MOVBED_LANE void correct_step(const double* m, const double* inertia, double dtq,
+                              const double* full, double* half, double* w, double* q) {
+  double wq[4];
   omega_from_quat(m, half, inertia, w);
   vector_times_quat(w, half, wq);
   for (int k = 0; k < 4; ++k) half[k] += 0.5 * dtq * wq[k];
@@ -143,28 +149,66 @@ int prepare_block(const BodySet& s, const StepConstants& c, int begin, int count
   return streaming;
 }
 
-// The body loops of first_half_step and second_half_step over bodies [begin, end): one clone
-// per vector width, the loader picks the widest the CPU has (GCC ifunc).
+// The body loops of first_half_step and second_half_step over bodies [begin, end) (at most
+// kBlock): one clone per vector width, the loader picks the widest the CPU has (GCC ifunc). The
+// first half step runs as four short loops over the block, one per stage of the update, with
+// the values between stages in per-block arrays (structure of arrays): each loop's vector code
+// stays small. As one loop the update compiled to 92 KB of AVX-512 code, more than the
+// instruction cache, and its speed changed by 1.7x with where the linker put it (rain scene,
+// 500 steps, pinned: integrate 0.128 against 0.223 s after an unrelated change elsewhere moved
+// it by 128 bytes; as four loops, 48 KB, 0.107 and 0.113 s in the same runs). Every body gets
+// the same operations in the same order either way.
 __attribute__((target_clones("avx512f", "avx2", "default"))) void first_half_range(
     const BodySet s, const StepConstants c, int begin, int end,
     const unsigned char* free) {  // copies: loop-invariant
-#pragma GCC ivdep                 // (omp simd would keep the small per-body arrays in memory)
-  for (int b = begin; b < end; ++b) {
-    double v[3], m[3], w[3], inertia[3], ex[3], ey[3], ez[3], q[4];
-    kick(s, b, free[b - begin], c, v, m);
+  const int n = end - begin;
+  alignas(64) double M[3][kBlock], W[3][kBlock], Q[4][kBlock], full[4][kBlock], half[4][kBlock];
+  // kicks, translation, omega from the axes at the start of the step
+#pragma GCC ivdep
+  for (int l = 0; l < n; ++l) {
+    const int b = begin + l;
+    double v[3], m[3], w[3], inertia[3], ex[3], ey[3], ez[3];
+    kick(s, b, free[l], c, v, m);
     for (int k = 0; k < 3; ++k) {
       s.v[3 * b + k] = v[k];
       s.x[3 * b + k] += c.dtv * v[k];
       inertia[k] = s.inertia[3 * b + k];
       ex[k] = s.ex[3 * b + k], ey[k] = s.ey[3 * b + k], ez[k] = s.ez[3 * b + k];
     }
-    for (int k = 0; k < 4; ++k) q[k] = s.quat[4 * b + k];
     omega_from_axes(m, ex, ey, ez, inertia, w);
-    richardson(q, m, w, inertia, c.dtq);
+    for (int k = 0; k < 3; ++k) M[k][l] = m[k], W[k][l] = w[k];
+    for (int k = 0; k < 4; ++k) Q[k][l] = s.quat[4 * b + k];
+  }
+  // richardson: the full step and the first half step
+#pragma GCC ivdep
+  for (int l = 0; l < n; ++l) {
+    double q[4], w[3], wq[4], f[4], h[4];
+    for (int k = 0; k < 4; ++k) q[k] = Q[k][l];
+    for (int k = 0; k < 3; ++k) w[k] = W[k][l];
+    full_and_half_steps(q, w, c.dtq, wq, f, h);
+    for (int k = 0; k < 4; ++k) full[k][l] = f[k], half[k][l] = h[k];
+  }
+  // richardson: omega at the half step, the second half step, the corrected quaternion
+#pragma GCC ivdep
+  for (int l = 0; l < n; ++l) {
+    const int b = begin + l;
+    double m[3], w[3], inertia[3], f[4], h[4], q[4];
+    for (int k = 0; k < 3; ++k) m[k] = M[k][l], inertia[k] = s.inertia[3 * b + k];
+    for (int k = 0; k < 4; ++k) f[k] = full[k][l], h[k] = half[k][l];
+    correct_step(m, inertia, c.dtq, f, h, w, q);
+    for (int k = 0; k < 3; ++k) W[k][l] = w[k];
+    for (int k = 0; k < 4; ++k) Q[k][l] = q[k];
+  }
+  // the new axes; everything back into the body table
+#pragma GCC ivdep
+  for (int l = 0; l < n; ++l) {
+    const int b = begin + l;
+    double q[4], ex[3], ey[3], ez[3];
+    for (int k = 0; k < 4; ++k) q[k] = Q[k][l];
     axes_from_quat(q, ex, ey, ez);
     for (int k = 0; k < 3; ++k) {
-      s.angmom[3 * b + k] = m[k];
-      s.omega[3 * b + k] = w[k];
+      s.angmom[3 * b + k] = M[k][l];
+      s.omega[3 * b + k] = W[k][l];
       s.ex[3 * b + k] = ex[k], s.ey[3 * b + k] = ey[k], s.ez[3 * b + k] = ez[k];
     }
     for (int k = 0; k < 4; ++k) s.quat[4 * b + k] = q[k];

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "movbed/clump/counting_sort.h"
 #include "movbed/clump/thread_range.h"
 
 #ifdef _OPENMP
@@ -126,15 +127,11 @@ std::uint64_t spread_bits(std::uint64_t v) {
 }
 }  // namespace
 
-// Morton order of the sphere centres on a 2^21 grid over the bounding box.
-// Ties (equal codes) in index order. The codes sit beside their indices, so the sort compares
-// values in its own array instead of looking each code up.
+// Morton order of the sphere centres on a 2^21 grid over the bounding box, ties (equal codes)
+// in index order: a radix sort of the 63-bit codes, 16 bits per pass from the lowest, each pass
+// a stable counting sort (group_by_key), so equal codes keep their index order.
 void SortedGrid::sort_by_morton(const SphereSet& s) {
-  struct Keyed {
-    std::uint64_t code;
-    int index;
-  };
-  std::vector<Keyed> keyed(s.n);
+  morton_.resize(s.n);
   for (int i = 0; i < s.n; ++i) {
     std::uint64_t c = 0;
     for (int a = 0; a < 3; ++a) {
@@ -142,13 +139,20 @@ void SortedGrid::sort_by_morton(const SphereSet& s) {
       const auto q = static_cast<std::uint64_t>(std::clamp(u, 0.0, 1.0) * 2097151.0);
       c |= spread_bits(q) << a;
     }
-    keyed[i] = {c, i};
+    morton_[i] = c;
   }
-  std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) {
-    return a.code < b.code || (a.code == b.code && a.index < b.index);
-  });
+  constexpr int kDigitBits = 16;
   locality_.resize(s.n);
-  for (int k = 0; k < s.n; ++k) locality_[k] = keyed[k].index;
+  for (int i = 0; i < s.n; ++i) locality_[i] = i;
+  digit_.resize(s.n);
+  next_.resize(s.n);
+  for (int shift = 0; shift < 63; shift += kDigitBits) {
+    for (int k = 0; k < s.n; ++k)
+      digit_[k] = static_cast<int>(morton_[locality_[k]] >> shift & ((1u << kDigitBits) - 1));
+    group_by_key(digit_.data(), s.n, 1 << kDigitBits, digit_start_, grouped_);
+    for (int k = 0; k < s.n; ++k) next_[k] = locality_[grouped_[k]];
+    locality_.swap(next_);
+  }
 }
 
 // Sorts order_[L.begin, L.end) by cell and fills the level's cell offsets.

@@ -1,5 +1,6 @@
 // Counting sort of indices by key: items grouped by the group they belong to, in compressed
-// rows (fix multisphere/pgs: a clump's spheres, for the force sum and for the placement).
+// rows (fix multisphere/pgs: a clump's spheres, for the force sum and for the placement; the
+// sorted grid: each pass of its radix sort of Morton codes).
 #pragma once
 
 #include <vector>

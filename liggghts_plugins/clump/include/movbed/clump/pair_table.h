@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -137,8 +138,10 @@ class PairTable {
   std::vector<int> i_, j_;
   // Per pair, from the rebuild (the pair loop reads them in pair order instead of looking them
   // up per sphere): each end's atom index, as ~index (negative) for a ghost, and the two atom
-  // types (i's in the upper 16 bits).
-  std::vector<int> atom_i_, atom_j_, types_;
+  // types, i's in the upper 16 bits (types below 2^16: a CoefficientTable of 2^16 types would
+  // hold 2^32 entries).
+  std::vector<int> atom_i_, atom_j_;
+  std::vector<std::uint32_t> types_;
   std::vector<double> shear_;   // 3 per pair
   std::vector<char> touching_;  // in contact at the last force evaluation
   std::vector<char> touched_;   // in contact at some evaluation since the rebuild (or restored)

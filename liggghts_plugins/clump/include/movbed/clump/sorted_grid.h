@@ -88,10 +88,12 @@ class SortedGrid {
   std::vector<Level> levels_;
   std::vector<int> order_;             // sorted position -> sphere index
   std::vector<int> locality_;          // Morton rank -> sphere index
-  std::vector<std::int64_t> cell_of_;  // sorted position -> cell on its level
-  std::vector<double> xs_, rs_;        // positions (3 per sphere) and radii, sorted
-  std::vector<int> bodies_;            // body ids, sorted
-  std::vector<char> owned_;            // 1 if owned, sorted
+  std::vector<std::uint64_t> morton_;  // sort_by_morton's scratch: codes per sphere,
+  std::vector<int> digit_, next_, digit_start_, grouped_;  // and per radix pass
+  std::vector<std::int64_t> cell_of_;                      // sorted position -> cell on its level
+  std::vector<double> xs_, rs_;  // positions (3 per sphere) and radii, sorted
+  std::vector<int> bodies_;      // body ids, sorted
+  std::vector<char> owned_;      // 1 if owned, sorted
   mutable std::vector<std::vector<int>> thread_pairs_;  // find_pairs' per-thread lists
 };
 
