@@ -156,7 +156,8 @@ int prepare_block(const BodySet& s, const StepConstants& c, int begin, int count
 // stays small. As one loop the update compiled to 92 KB of AVX-512 code, more than the
 // instruction cache, and its speed changed by 1.7x with where the linker put it (rain scene,
 // 500 steps, pinned: integrate 0.128 against 0.223 s after an unrelated change elsewhere moved
-// it by 128 bytes; as four loops, 48 KB, 0.107 and 0.113 s in the same runs). Every body gets
+// it by 128 bytes; as four loops, 48 KB, 0.107 and 0.113 s in the same runs; 28 KB without
+// vectorised epilogues: liggghts_plugins/CMakeLists.txt). Every body gets
 // the same operations in the same order either way.
 __attribute__((target_clones("avx512f", "avx2", "default"))) void first_half_range(
     const BodySet s, const StepConstants c, int begin, int end,
