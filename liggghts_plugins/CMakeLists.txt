@@ -24,6 +24,14 @@ movbed_target_warnings(movbed_clump)
 # 611-692 samples against 1368-1369, the same binary otherwise; 674-701 with this flag).
 target_compile_options(movbed_clump PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math
                                             -falign-functions=64)
+# NOTE: the body loops of rigid_body.cpp run over blocks of at most 64 bodies; without a
+# vectorised epilogue per loop (the few bodies left after the last full vector are done one by
+# one) their AVX-512 clones are 28 + 19 KB instead of 48 + 33 KB, and the integrate stage took
+# 0.163-0.164 s against 0.174 s (bench bed, 1000 steps, one pinned core, alternating).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(clump/src/rigid_body.cpp PROPERTIES COMPILE_OPTIONS
+                              --param=vect-epilogues-nomask=0)
+endif()
 
 add_library(movbed_styles STATIC
   styles/compute_clump_local.cpp
@@ -39,10 +47,3 @@ add_library(movbed::styles ALIAS movbed_styles)
 target_include_directories(movbed_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(movbed_styles PUBLIC LIGGGHTS::LIGGGHTS movbed::clump OpenMP::OpenMP_CXX)
 movbed_target_warnings(movbed_styles)
-
-# NOTE: the body loops of rigid_body.cpp run over blocks of at most 64 bodies; without a
-# vectorised epilogue per loop (the few bodies left after the last full vector are done one by
-# one) their AVX-512 clones are 28 + 19 KB instead of 48 + 33 KB, and the integrate stage took
-# 0.163-0.164 s against 0.174 s (bench bed, 1000 steps, one pinned core, alternating).
-set_source_files_properties(clump/src/rigid_body.cpp PROPERTIES COMPILE_OPTIONS
-                            --param=vect-epilogues-nomask=0)
