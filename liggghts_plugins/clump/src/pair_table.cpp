@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <numeric>
 #include <utility>
 
@@ -114,7 +115,7 @@ void PairTable::update_rest(const SphereData& s) {
     std::vector<int> fill(adjacency_start_.begin(), adjacency_start_.end() - 1);
     for (int p = 0; p < npairs; ++p) adjacency_[fill[i_[p]]++] = p, adjacency_[fill[j_[p]]++] = p;
     rest_seen_.assign(s.n, 0);
-    visit_.assign(npairs, 1);
+    visit_.assign(npairs, kVisit);  // the pairs of spheres at rest are marked just below
     rest_sum_.assign(6 * static_cast<std::size_t>(s.n), 0.0);
     rest_has_.assign(s.n, 0);
     dirty_.assign(s.n, 0);
@@ -136,7 +137,8 @@ void PairTable::update_rest(const SphereData& s) {
         mark_dirty(i_[p] == k ? j_[p] : i_[p]);
       }
       at_rest_[p] = kRestNone;
-      visit_[p] = 1;
+      // the current flags of both ends (the other end may change in this update too)
+      visit_[p] = s.rest[i_[p]] && s.rest[j_[p]] ? kVisitFirstAtRest : kVisit;
     }
   }
   sum_dirty(s);
@@ -209,7 +211,6 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
   double max_overlap = 0.0;
   int max_pair = -1;
   const bool threaded = threads > 1;
-  const unsigned char* rest = s.rest;
   if constexpr (kRest) {
     if (static_cast<int>(rest_force_.size()) < size()) rest_force_.resize(size());
     update_rest(s);
@@ -275,7 +276,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
           if (lane_at_rest[l]) {  // both ends at rest: this force holds while they stay so
             rest_force_[p] = c;
             at_rest_[p] = kRestTouching;
-            visit_[p] = 0;
+            visit_[p] = kVisitNot;
             newly_at_rest->push_back(p);
           }
         if (!std::isfinite(c.F[0] + c.F[1] + c.F[2])) {
@@ -318,7 +319,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
         }
         // tested again once the summed motion can have closed the gap
         wake[p] = travel + (std::sqrt(rsq) - radsum) - 1e-9 * radsum;
-        if (first_rest) at_rest[p] = kRestApart, visit[p] = 0;
+        if (first_rest) at_rest[p] = kRestApart, visit[p] = kVisitNot;
         return;
       }
       const int l = batch.n++;
@@ -349,15 +350,36 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
       if (batch.n == ContactBatch::kSize) flush();
     };
     if constexpr (kRest) {
-      for (int p = begin; p < end; ++p) {
-        if (!visit[p]) continue;  // both ends at rest, its outcome kept
-        // both ends at rest (a visited such pair has its first test at rest)
-        const bool first_rest = rest[pi[p]] & rest[pj[p]];
-        if (wake[p] > travel) {  // apart, and cannot have closed the gap yet
-          if (first_rest) at_rest[p] = kRestApart, visit[p] = 0;
-          continue;
+      // As below, with the visit flags: of the pairs visited, those with both ends at rest
+      // get their first test at rest (apart and waiting: kept apart without a test), the
+      // others are tested when due. Pairs not visited have both ends at rest, outcome kept.
+      for (int base = begin; base < end; base += 64) {
+        const int count = std::min(64, end - base);
+        if (count == 64) {  // 64 pairs not visited (most of a bed asleep): nothing to do
+          std::uint64_t any = 0;
+          for (int word = 0; word < 8; ++word) {
+            std::uint64_t flags;
+            std::memcpy(&flags, visit + base + 8 * word, sizeof flags);
+            any |= flags;
+          }
+          if (any == 0) continue;
         }
-        test(p, first_rest);
+        std::uint64_t due = 0, first = 0;
+        for (int k = 0; k < count; ++k) {
+          const char flag = visit[base + k];
+          const bool waits = wake[base + k] > travel;
+          first |= static_cast<std::uint64_t>(flag == kVisitFirstAtRest) << k;
+          due |= static_cast<std::uint64_t>((flag != kVisitNot) & !waits) << k;
+        }
+        for (std::uint64_t todo = due | first; todo != 0; todo &= todo - 1) {
+          const int k = __builtin_ctzll(todo);
+          const int p = base + k;
+          const bool first_rest = first >> k & 1;
+          if (due >> k & 1)
+            test(p, first_rest);
+          else  // apart, and cannot have closed the gap yet: stays apart while at rest
+            at_rest[p] = kRestApart, visit[p] = kVisitNot;
+        }
       }
     } else {
       // 64 pairs at a time: a mask of those whose wake has passed (compares without branches),

@@ -155,7 +155,10 @@ class PairTable {
   long rest_version_ = 0;      // of the flags in rest_seen_
   std::vector<int> adjacency_start_, adjacency_;  // each sphere's pairs, increasing
   std::vector<unsigned char> rest_seen_;          // the rest flags at the last call
-  std::vector<char> visit_;       // 0: both ends at rest and tested at rest (at_rest_ set)
+  // per pair: kVisitNot (both ends at rest and tested at rest: at_rest_ set), kVisit, or
+  // kVisitFirstAtRest (both ends at rest since the last flag change, not tested at rest yet)
+  enum : char { kVisitNot = 0, kVisit = 1, kVisitFirstAtRest = 2 };
+  std::vector<char> visit_;
   std::vector<double> rest_sum_;  // per sphere: f, torque summed over its pairs at rest (owned)
   std::vector<char> rest_has_;    // the sphere has such pairs
   std::vector<char> dirty_;       // its sum is to be recomputed (in dirty_list_)
