@@ -327,6 +327,70 @@ TEST(PairTable, PairsAtRestKeepTheirForce) {
   EXPECT_GT(reused_total, 30L * 50) << "pairs at rest should be reused";
 }
 
+// The same with nearly every sphere at rest (1 in 40 awake), the real motion given (so pairs
+// apart wait, among them pairs at rest, which are then kept apart untested), and a block of
+// resting spheres released half-way: most groups of 64 pairs have no pair to visit, the few
+// visited pairs among them still get their forces. Oracle as above; 2 threads to the bit; most
+// pairs are not tested.
+TEST(PairTable, MostlyRestingPairsKeepTheirForce) {
+  Spheres s = make_spheres(600, 29);
+  const std::vector<int> cand = candidates(s, kSkin);
+  const int n = static_cast<int>(s.radius.size());
+  std::vector<unsigned char> rest(n, 0);
+  for (int i = 0; i < n; ++i)
+    if (i % 40 != 0) {
+      rest[i] = 1;
+      for (int k = 0; k < 3; ++k) s.v[3 * i + k] = s.omega[3 * i + k] = 0.0;
+    }
+  ContactHistory history;
+  history.resize(n);
+  PairTable every, held1, held2;
+  every.rebuild(cand, s.view(), history, HistoryMode::reset);
+  held1.rebuild(cand, s.view(), history, HistoryMode::reset);
+  held2.rebuild(cand, s.view(), history, HistoryMode::reset);
+  double moved = 0.0;  // the first call after a rebuild: nothing moved since
+  long tested = 0, calls = 0;
+  for (int step = 0; step < 40; ++step) {
+    if (step == 20)  // spheres 100..199 released from rest and set moving
+      for (int i = 100; i < 200; ++i) {
+        rest[i] = 0;
+        for (int k = 0; k < 3; ++k) s.v[3 * i + k] = k == 2 ? -0.3 : 0.2;
+      }
+    SphereData held = s.view();
+    held.rest = rest.data();
+    held.rest_version = step >= 20 ? 1 : 0;
+    Sums a(n), b(n), c(n);
+    every.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::reset, 1,
+                         {a.f.data(), a.torque.data()}, PairTable::kUnknownMotion);
+    const ContactStats sb =
+        held1.compute_forces(held, coefficients(), kDt, true, HistoryMode::reset, 1,
+                             {b.f.data(), b.torque.data()}, moved);
+    held2.compute_forces(held, coefficients(), kDt, true, HistoryMode::reset, 2,
+                         {c.f.data(), c.torque.data()}, moved);
+    if (step > 0 && step != 20) tested += sb.tested, ++calls;
+    double largest = 0.0;
+    for (double f : a.f) largest = std::max(largest, std::abs(f));
+    for (int k = 0; k < 3 * n; ++k) {
+      ASSERT_NEAR(a.f[k], b.f[k], 1e-12 * largest) << "sphere " << k / 3 << " step " << step;
+      ASSERT_NEAR(a.torque[k], b.torque[k], 1e-12 * largest * 0.025)
+          << "sphere " << k / 3 << " step " << step;
+      ASSERT_EQ(b.f[k], c.f[k]) << "sphere " << k / 3 << " step " << step;
+      ASSERT_EQ(b.torque[k], c.torque[k]) << "sphere " << k / 3 << " step " << step;
+    }
+    const std::vector<double> before = s.x;
+    for (int i = 0; i < n; ++i)  // only the spheres not at rest move
+      if (!rest[i])
+        for (int k = 0; k < 3; ++k) s.x[3 * i + k] += s.v[3 * i + k] * 30 * kDt;
+    moved = 0.0;
+    for (int i = 0; i < n; ++i) {
+      double d2 = 0.0;
+      for (int k = 0; k < 3; ++k) d2 += std::pow(s.x[3 * i + k] - before[3 * i + k], 2);
+      moved = std::max(moved, std::sqrt(d2));
+    }
+  }
+  EXPECT_LT(tested, calls * every.size() / 4) << "pairs at rest should not be tested";
+}
+
 // Two spheres in contact with sliding, then pulled apart: history reset clears the shear at
 // separation, history liggghts keeps it (stock keeps it until the next rebuild); the stored
 // history holds the pair only while touching (reset) or once touched (liggghts).
