@@ -224,7 +224,8 @@ inline void SortedGrid::reach_box(const Level& level, const double* x, double re
 }
 
 // On one level: candidates lie within r_p + r_max(level) + skin <= h of the sphere, so in the
-// at most 2 x 2 x 2 cells of its reach box; later sorted positions only, so each pair once.
+// at most 3 x 3 x 3 cells of its reach box (a half-width of at most one cell); later sorted
+// positions only, so each pair once.
 void SortedGrid::search_own_level(const Level& L, int begin, int end,
                                   std::vector<int>& pairs) const {
   for (int p = begin; p < end; ++p) {
@@ -240,7 +241,7 @@ void SortedGrid::search_own_level(const Level& L, int begin, int end,
 }
 
 // From each finer sphere to each coarser level: candidates within r_p + r_max(coarse) + skin,
-// at most 2 x 2 x 2 coarse cells; every cross-level pair is found from its finer sphere only.
+// at most 3 x 3 x 3 coarse cells; every cross-level pair is found from its finer sphere only.
 void SortedGrid::search_coarser_levels(int fine, int begin, int end,
                                        std::vector<int>& pairs) const {
   for (int p = begin; p < end; ++p) {

@@ -6,12 +6,12 @@
 // diameter plus the skin (2 r + skin <= h_l), so every cell of every level contains O(1)
 // spheres whatever the size ratio. A level with many more cells than spheres (fines scattered
 // in a large box) keeps only its occupied cells, so memory stays O(spheres) per level. Candidate
-// pairs
-// (|x_i - x_j| < r_i + r_j + skin) are searched
+// pairs (|x_i - x_j| < r_i + r_j + skin) are searched
 //   - on one level: in the cells that meet the box of half-width r_i + r_max(level) + skin
-//     <= h_l around the sphere (at most 2 per axis), later spheres in sorted order only;
+//     <= h_l around the sphere (per axis the cell of the centre and at most one on each side),
+//     later spheres in sorted order only;
 //   - across levels: from the finer sphere, in the cells of each coarser level that meet the
-//     box of half-width r_i + r_max(coarse) + skin < h_coarse (at most 2 per axis);
+//     box of half-width r_i + r_max(coarse) + skin < h_coarse (likewise);
 // so each pair is found exactly once. Per level the spheres are stored in cell order (the
 // sorted index range of cell c is [cell_start[c], cell_start[c+1])), with positions and radii
 // copied into that order for the search.
