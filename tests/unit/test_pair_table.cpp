@@ -269,76 +269,29 @@ TEST(PairTable, SkippingFarPairsChangesNothing) {
 
 // Spheres held at rest (SphereData::rest: sleeping clumps): a pair with both ends at rest keeps
 // the force of its first evaluation at rest and is not evaluated again while both stay at rest.
-// Oracle: the same table evaluating every pair at every call (the ends at rest do not move and
+// run_at_rest: the spheres of make_spheres(600, seed) at rest except where awake(i) (resting
+// ones get zero velocity and spin); at call 20 those where released(i) leave rest at velocity
+// v_release; after each call the spheres not at rest move 30 time steps. The table is given the
+// real motion (pairs apart wait, pairs at rest among them too) or kUnknownMotion (all tested).
+// Oracle at every call: the same table evaluating every pair (the ends at rest do not move and
 // have zero velocity and spin, so only the rounding of the shear's re-projection can differ),
-// to 1e-12 of the largest sphere force; 2 threads give the serial forces to the bit; pairs do
-// get reused, and a sphere released from rest gets its pairs evaluated again.
-TEST(PairTable, PairsAtRestKeepTheirForce) {
-  Spheres s = make_spheres(600, 23);
-  const std::vector<int> cand = candidates(s, kSkin);
-  const int n = static_cast<int>(s.radius.size());
-  std::vector<unsigned char> rest(n, 0);
-  for (int i = 0; i < n; ++i)
-    if (i % 3 != 0) {  // two thirds at rest
-      rest[i] = 1;
-      for (int k = 0; k < 3; ++k) s.v[3 * i + k] = s.omega[3 * i + k] = 0.0;
-    }
-  ContactHistory history;
-  history.resize(n);
-  PairTable every, reuse, reuse2;
-  every.rebuild(cand, s.view(), history, HistoryMode::reset);
-  reuse.rebuild(cand, s.view(), history, HistoryMode::reset);
-  reuse2.rebuild(cand, s.view(), history, HistoryMode::reset);
-  long reused_total = 0;
-  for (int step = 0; step < 40; ++step) {
-    if (step == 20)  // a third of the resting spheres released (their pairs evaluated again)
-      for (int i = 1; i < n; i += 3) {
-        rest[i] = 0;
-        for (int k = 0; k < 3; ++k) s.v[3 * i + k] = 0.3;
-      }
-    SphereData held = s.view();
-    held.rest = rest.data();
-    held.rest_version = step >= 20 ? 1 : 0;
-    Sums a(n), b(n), c(n);
-    every.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::reset, 1,
-                         {a.f.data(), a.torque.data()}, PairTable::kUnknownMotion);
-    const ContactStats sb =
-        reuse.compute_forces(held, coefficients(), kDt, true, HistoryMode::reset, 1,
-                             {b.f.data(), b.torque.data()}, PairTable::kUnknownMotion);
-    reuse2.compute_forces(held, coefficients(), kDt, true, HistoryMode::reset, 2,
-                          {c.f.data(), c.torque.data()}, PairTable::kUnknownMotion);
-    if (step == 0) {
-      EXPECT_EQ(sb.reused, 0) << "the first evaluation at rest is an evaluation";
-    }
-    reused_total += sb.reused;
-    double largest = 0.0;
-    for (double f : a.f) largest = std::max(largest, std::abs(f));
-    for (int k = 0; k < 3 * n; ++k) {
-      ASSERT_NEAR(a.f[k], b.f[k], 1e-12 * largest) << "sphere " << k / 3 << " step " << step;
-      ASSERT_NEAR(a.torque[k], b.torque[k], 1e-12 * largest * 0.025)
-          << "sphere " << k / 3 << " step " << step;
-      ASSERT_EQ(b.f[k], c.f[k]) << "sphere " << k / 3 << " step " << step;
-      ASSERT_EQ(b.torque[k], c.torque[k]) << "sphere " << k / 3 << " step " << step;
-    }
-    for (int i = 0; i < n; ++i)  // only the spheres not at rest move
-      if (!rest[i])
-        for (int k = 0; k < 3; ++k) s.x[3 * i + k] += s.v[3 * i + k] * 30 * kDt;
-  }
-  EXPECT_GT(reused_total, 30L * 50) << "pairs at rest should be reused";
-}
+// to 1e-12 of the largest sphere force; 2 threads give the serial forces to the bit.
+struct AtRest {
+  long reused_first = -1;      // pairs reused at the first call
+  long reused = 0;             // summed over the calls
+  long tested = 0, calls = 0;  // pairs tested, over the calls after the first and the release
+  int pairs = 0;
+};
 
-// The same with nearly every sphere at rest (1 in 40 awake), the real motion given (so pairs
-// apart wait, among them pairs at rest, which are then kept apart untested), and a block of
-// resting spheres released half-way: most groups of 64 pairs have no pair to visit, the few
-// visited pairs among them still get their forces. Oracle as above; 2 threads to the bit; most
-// pairs are not tested.
-TEST(PairTable, MostlyRestingPairsKeepTheirForce) {
-  Spheres s = make_spheres(600, 29);
+template <class Awake, class Released>
+AtRest run_at_rest(unsigned seed, Awake awake, Released released, const double v_release[3],
+                   bool real_motion) {
+  Spheres s = make_spheres(600, seed);
   const std::vector<int> cand = candidates(s, kSkin);
   const int n = static_cast<int>(s.radius.size());
   std::vector<unsigned char> rest(n, 0);
   for (int i = 0; i < n; ++i)
-    if (i % 40 != 0) {
+    if (!awake(i)) {
       rest[i] = 1;
       for (int k = 0; k < 3; ++k) s.v[3 * i + k] = s.omega[3 * i + k] = 0.0;
     }
@@ -348,34 +301,40 @@ TEST(PairTable, MostlyRestingPairsKeepTheirForce) {
   every.rebuild(cand, s.view(), history, HistoryMode::reset);
   held1.rebuild(cand, s.view(), history, HistoryMode::reset);
   held2.rebuild(cand, s.view(), history, HistoryMode::reset);
+  AtRest out;
+  out.pairs = every.size();
   double moved = 0.0;  // the first call after a rebuild: nothing moved since
-  long tested = 0, calls = 0;
   for (int step = 0; step < 40; ++step) {
-    if (step == 20)  // spheres 100..199 released from rest and set moving
-      for (int i = 100; i < 200; ++i) {
-        rest[i] = 0;
-        for (int k = 0; k < 3; ++k) s.v[3 * i + k] = k == 2 ? -0.3 : 0.2;
-      }
+    if (step == 20)
+      for (int i = 0; i < n; ++i)
+        if (released(i)) {
+          rest[i] = 0;
+          for (int k = 0; k < 3; ++k) s.v[3 * i + k] = v_release[k];
+        }
     SphereData held = s.view();
     held.rest = rest.data();
     held.rest_version = step >= 20 ? 1 : 0;
+    const double motion = real_motion ? moved : PairTable::kUnknownMotion;
     Sums a(n), b(n), c(n);
     every.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::reset, 1,
                          {a.f.data(), a.torque.data()}, PairTable::kUnknownMotion);
     const ContactStats sb =
         held1.compute_forces(held, coefficients(), kDt, true, HistoryMode::reset, 1,
-                             {b.f.data(), b.torque.data()}, moved);
+                             {b.f.data(), b.torque.data()}, motion);
     held2.compute_forces(held, coefficients(), kDt, true, HistoryMode::reset, 2,
-                         {c.f.data(), c.torque.data()}, moved);
-    if (step > 0 && step != 20) tested += sb.tested, ++calls;
+                         {c.f.data(), c.torque.data()}, motion);
+    if (step == 0) out.reused_first = sb.reused;
+    out.reused += sb.reused;
+    if (step > 0 && step != 20) out.tested += sb.tested, ++out.calls;
     double largest = 0.0;
     for (double f : a.f) largest = std::max(largest, std::abs(f));
     for (int k = 0; k < 3 * n; ++k) {
-      ASSERT_NEAR(a.f[k], b.f[k], 1e-12 * largest) << "sphere " << k / 3 << " step " << step;
-      ASSERT_NEAR(a.torque[k], b.torque[k], 1e-12 * largest * 0.025)
+      EXPECT_NEAR(a.f[k], b.f[k], 1e-12 * largest) << "sphere " << k / 3 << " step " << step;
+      EXPECT_NEAR(a.torque[k], b.torque[k], 1e-12 * largest * 0.025)
           << "sphere " << k / 3 << " step " << step;
-      ASSERT_EQ(b.f[k], c.f[k]) << "sphere " << k / 3 << " step " << step;
-      ASSERT_EQ(b.torque[k], c.torque[k]) << "sphere " << k / 3 << " step " << step;
+      EXPECT_EQ(b.f[k], c.f[k]) << "sphere " << k / 3 << " step " << step;
+      EXPECT_EQ(b.torque[k], c.torque[k]) << "sphere " << k / 3 << " step " << step;
+      if (::testing::Test::HasFailure()) return out;
     }
     const std::vector<double> before = s.x;
     for (int i = 0; i < n; ++i)  // only the spheres not at rest move
@@ -388,7 +347,27 @@ TEST(PairTable, MostlyRestingPairsKeepTheirForce) {
       moved = std::max(moved, std::sqrt(d2));
     }
   }
-  EXPECT_LT(tested, calls * every.size() / 4) << "pairs at rest should not be tested";
+  return out;
+}
+
+// Two thirds at rest, a third of those released half-way: pairs do get reused, and a sphere
+// released from rest gets its pairs evaluated again.
+TEST(PairTable, PairsAtRestKeepTheirForce) {
+  const double v[3] = {0.3, 0.3, 0.3};
+  const AtRest r = run_at_rest(
+      23, [](int i) { return i % 3 == 0; }, [](int i) { return i % 3 == 1; }, v, false);
+  EXPECT_EQ(r.reused_first, 0) << "the first evaluation at rest is an evaluation";
+  EXPECT_GT(r.reused, 30L * 50) << "pairs at rest should be reused";
+}
+
+// Nearly every sphere at rest (1 in 40 awake), the real motion given, spheres 100..199 released
+// half-way: most groups of 64 pairs have no pair to visit, the few visited pairs among them still
+// get their forces, pairs apart at rest are kept apart untested; most pairs are not tested.
+TEST(PairTable, MostlyRestingPairsKeepTheirForce) {
+  const double v[3] = {0.2, 0.2, -0.3};
+  const AtRest r = run_at_rest(
+      29, [](int i) { return i % 40 == 0; }, [](int i) { return i >= 100 && i < 200; }, v, true);
+  EXPECT_LT(r.tested, r.calls * r.pairs / 4) << "pairs at rest should not be tested";
 }
 
 // Two spheres in contact with sliding, then pulled apart: history reset clears the shear at
