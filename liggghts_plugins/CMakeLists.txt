@@ -9,7 +9,8 @@ add_library(movbed_clump STATIC
   clump/src/contact_history.cpp
   clump/src/pair_table.cpp
   clump/src/rigid_body.cpp
-  clump/src/sorted_spheres.cpp)
+  clump/src/sorted_spheres.cpp
+  clump/src/spatial_order.cpp)
 add_library(movbed::clump ALIAS movbed_clump)
 target_include_directories(movbed_clump PUBLIC clump/include PRIVATE clump/src)
 target_link_libraries(movbed_clump PRIVATE Eigen3::Eigen PUBLIC OpenMP::OpenMP_CXX)

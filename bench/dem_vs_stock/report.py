@@ -26,6 +26,8 @@ RUNS = [("stock", "stock fix multisphere + pair gran", "1 x 1"),
         ("pgs_threads2", "multisphere/pgs, history liggghts", "1 x 2"),
         ("pgs_reset", "multisphere/pgs, history reset", "1 x 1"),
         ("pgs_stockint", "multisphere/pgs, history liggghts, integrator stock", "1 x 1"),
+        ("pgs_nosort", "multisphere/pgs, history liggghts, sort 0", "1 x 1"),
+        ("pgs_threads2_nosort", "multisphere/pgs, history liggghts, sort 0", "1 x 2"),
         ("pgs_core0", "multisphere/pgs, history liggghts, pinned to core 0", "1 x 1"),
         ("pgs_core1", "multisphere/pgs, history liggghts, pinned to core 1", "1 x 1")]
 SCENES = {"bed": "the settled bed (bed.restart)",
@@ -131,6 +133,11 @@ def bounds(workdir, scene, runs):
                      "%s s (mean over the ranks, with the waits for the slower rank) and "
                      "LIGGGHTS' ghost communication %s s (medians, range in brackets)"
                      % (spread(loop), spread(exch), spread(comm)))
+        # if all else halved exactly and the fix's exchanges cost nothing: T1 / (T1 / 2 + comm)
+        alone = [t1 / (0.5 * t1 + c) for t1, c in zip(runs["pgs"]["times"], comm)]
+        lines.append("LIGGGHTS' ghost communication alone (forward x, v, omega to the ghosts, "
+                     "and its check of the neighbour skin) bounds 2 ranks at %s over 1 rank: "
+                     "the serial loop halved exactly plus that communication" % spread(alone))
     return lines
 
 
@@ -196,6 +203,13 @@ def scene_table(tools, workdir, scene, repeats):
         base = stock["times"] if name == "stock_np2" else pgs
         scaling.append("%s: %s" % (label, spread([a / t if name != "pgs_stockint" else t / a
                                                    for a, t in zip(base, runs[name]["times"])])))
+    # keyword sort (on by default): what it gains over sort 0, at 1 and at 2 threads
+    for name, ref, label in (("pgs", "pgs_nosort", "1 thread"),
+                             ("pgs_threads2", "pgs_threads2_nosort", "2 threads")):
+        if name in runs and ref in runs:
+            scaling.append("multisphere/pgs, keyword sort (the default, every 1000 steps) over "
+                           "sort 0, %s: %s" % (label, spread([a / t for a, t in zip(
+                               runs[ref]["times"], runs[name]["times"])])))
     if "pgs_core0" in runs and "pgs_core1" in runs:
         # An even split over both cores finishes when the slower half does: at most
         # 2 x fast / slow over the fast core's serial time, per repeat.

@@ -8,7 +8,8 @@
 #   2. on each scene ("bed": the settled bed; "rain": the cloud landing on it, contacts
 #      starting and ending every few steps), time the same NSTEPS steps with stock (1 and 2 MPI
 #      ranks) and with multisphere/pgs (1 and 2 ranks, 2 OpenMP threads, both history modes,
-#      and with stock's clump integrator: what movbed's integrator gains), REPEATS times,
+#      with stock's clump integrator: what movbed's integrator gains, and with sort 0 at 1
+#      and 2 threads: what the clump order gains), REPEATS times,
 #      stock and movbed alternating so that the machine's drift falls on both;
 #   3. print the tables (speed with its spread, ns per sphere-step, bulk results side by side,
 #      what bounds 2 threads and 2 ranks, the cost of moving data between the cores before and
@@ -65,6 +66,8 @@ runs=(
   "pgs_threads2   1 multisphere/pgs none history_liggghts_threads_2"
   "pgs_reset      1 multisphere/pgs none -"
   "pgs_stockint   1 multisphere/pgs none history_liggghts_integrator_stock"
+  "pgs_nosort     1 multisphere/pgs none history_liggghts_sort_0"
+  "pgs_threads2_nosort 1 multisphere/pgs none history_liggghts_threads_2_sort_0"
 )
 if command -v taskset > /dev/null && [[ $(getconf _NPROCESSORS_ONLN) -ge 2 ]]; then
   runs+=("pgs_core0      1 multisphere/pgs none history_liggghts 0"

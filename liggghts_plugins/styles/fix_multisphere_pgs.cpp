@@ -86,6 +86,8 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
         sleep_time_ = r.number_above(key, 0.0, true);
       else if (key == "wake_force")
         wake_force_ = r.number_in(key, 0.0, 1.0, true);
+      else if (key == "sort")
+        sort_every_ = r.integer(key, 0, 1000000000);
       else if (key == "allow_group_and_set")
         allow_group_and_set_ = r.yes_no(key);
       else if (key == "allow_heatsource")
@@ -94,7 +96,7 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
         throw std::invalid_argument("unknown keyword '" + key +
                                     "' (allowed: history, lost, lost_limit, max_overlap, "
                                     "mass_properties, threads, integrator, sleep, "
-                                    "sleep_speed, sleep_time, wake_force, "
+                                    "sleep_speed, sleep_time, wake_force, sort, "
                                     "allow_group_and_set, allow_heatsource)");
     }
   } catch (const std::invalid_argument& e) {
@@ -164,6 +166,12 @@ void FixMultispherePgs::init() {
   if (exact_mass_properties_) correct_templates();
   check_time_step();
   check_thread_cores();
+  if (sort_every_ > 0 && atom->sortfreq > 0 && comm->me == 0 && !warned_sort_)
+    error->warning(FLERR,
+                   "fix multisphere/pgs: LIGGGHTS' atom sort (atom_modify sort, by default every "
+                   "1000 steps) reorders the spheres by bins and undoes the clump order of keyword "
+                   "sort: use 'atom_modify sort 0 0'");
+  warned_sort_ = true;
 }
 
 // More threads than the cores a rank may run on: warned once per core count (thread_cores.h).
@@ -486,7 +494,7 @@ void FixMultispherePgs::print_stage_times() {
   if (comm->me != 0) return;
   static const char* const names[kStages] = {"integrate",    "place spheres", "body exchange",
                                              "pair rebuild", "gather",        "contacts",
-                                             "clump sums"};
+                                             "clump sums",   "clump sort"};
   std::string line = "fix multisphere/pgs: seconds per stage (largest over ranks / mean):";
   for (int k = 0; k < kStages; ++k) {
     char item[96];
@@ -594,11 +602,15 @@ void FixMultispherePgs::calc_force(bool) {
   // 0.232 s per thread on two, for half the work each; perf counted 2.5-5x the serial CPU time
   // in every threaded function). Later the same day, at a 150-175 ns round trip and equal read
   // costs, 2 threads took 1.20-1.36 s against 1.75-1.89 s on one (placement 0.176 -> 0.095 s,
-  // contacts 0.74 -> 0.49 s). Lines do move between the cores every step: the placement and
-  // these sums split the atom arrays in clump (atom) order, the gather and the pair loop in
-  // Morton order. A one-shot permutation of the atoms into the Morton order of their clumps
-  // (same bits) was slower: 1.93 against 1.73 s on one thread, 2.31 against 2.00 s on two (the
-  // clump table then read out of order). dynamic scheduling here was not faster than static.
+  // contacts 0.74 -> 0.49 s). Lines moved between the cores every step then: the placement and
+  // these sums split the atom arrays in clump (insertion) order, the gather and the pair loop in
+  // Morton order. A one-shot permutation of the atoms alone into the Morton order of their
+  // clumps (same bits) was slower: 1.93 against 1.73 s on one thread, 2.31 against 2.00 s on
+  // two (the clump table then read out of order). Keyword sort (sort_clumps) now orders the
+  // clump table and the atoms together: hand runs 2026-12-23, bench bed, 1000 steps, at a
+  // 310-360 ns round trip, 2 threads took 1.50-1.56 s with it against 1.92-1.95 s with sort 0
+  // (contacts 0.58-0.61 against 0.88-0.90 s; one thread 1.43 against 1.48 s). dynamic
+  // scheduling here was not faster than static.
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (int b = 0; b < nbody; ++b) {
     double F[3] = {fcm[b][0], fcm[b][1], fcm[b][2]};

@@ -16,6 +16,7 @@
 #include "movbed/clump/rigid_body.h"
 #include "movbed/clump/sorted_grid.h"
 #include "movbed/clump/sorted_spheres.h"
+#include "movbed/clump/spatial_order.h"
 
 namespace movbed::styles {
 
@@ -76,6 +77,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void check_thread_cores();
   void check_commands_needing_pair();
   void store_history();
+  void sort_clumps();
   void import_stock_history();
   void check_lost_bodies(int nbody_all_before, const std::vector<int>& tags,
                          const std::vector<double>& xcm, const std::vector<double>& speed);
@@ -111,6 +113,9 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   double sleep_speed_ = 0.005;      // m/s, keyword sleep_speed
   double sleep_time_ = 0.05;        // s, keyword sleep_time
   double wake_force_ = 0.2;         // keyword wake_force: net force / weight that wakes a clump
+  int sort_every_ = 1000;           // keyword sort: steps between clump sorts (0: none)
+  long next_sort_ = 0;              // the first step at which the next sort is due
+  bool warned_sort_ = false;        // about LIGGGHTS' own atom sort
 
   std::vector<double> youngs_, poisson_;  // per atom type (index type - 1)
   double rayleigh_time_ = 0;              // s, smallest of the spheres and templates (0: none)
@@ -132,6 +137,8 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   std::vector<int> place_image_;  // per atom: periodic image box counts (3)
   int place_nall_ = -1;           // atoms (owned + ghost) when the placement was indexed
   std::vector<std::string> corrected_templates_;
+  clump::MortonOrder clump_morton_;  // keyword sort: scratch
+  clump::ClumpOrder clump_order_;
 
   // Sleeping clumps: per local body its clump::Rest state, the steps in a row it has been calm
   // and its tag (the arrays follow the bodies by tag when the body table changes: migration,
@@ -165,6 +172,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
     kGather,
     kContacts,
     kClumpSums,
+    kSort,
     kStages
   };
   double stage_seconds_[kStages] = {};

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "atom.h"
+#include "atom_vec.h"
 #include "comm.h"
 #include "error.h"
 #include "fix_multisphere_pgs.h"
@@ -196,6 +197,51 @@ void FixMultispherePgs::forward_sphere_forces() {
 void FixMultispherePgs::pre_exchange() {
   store_history();
   FixMultisphere::pre_exchange();
+  if (sort_every_ > 0 && (update->setupflag || update->ntimestep >= next_sort_)) sort_clumps();
+}
+
+// Keyword sort: the local clumps in one spatial order (clump::order_clumps: close together,
+// and mostly of equal sphere count one after the other) and the owned atoms in the order of
+// their clumps (those without a local clump last), each group in its present order. The clump
+// table, the atom arrays and the sorted spheres of the pair loop then follow one spatial order:
+// the stages read them nearly in sequence, and threads that split them in equal ranges work in
+// the same part of space in every stage (docs/theory/clump_contacts.md, "Clump order"). Done
+// on a reneighbouring step before the exchange, as LIGGGHTS sorts its atoms (ghosts are built
+// again after it); the atom map is renewed for the fixes that follow. Nothing physical
+// changes: each clump's sums add its spheres in the same order; only the order in which a
+// sphere's pair forces are added may change, at round-off.
+void FixMultispherePgs::sort_clumps() {
+  StageTimer stage(stage_seconds_[kSort]);
+  next_sort_ = update->ntimestep + sort_every_;
+  const int nbody = multisphere_.n_body(), nlocal = atom->nlocal;
+  if (nbody == 0) return;
+  std::vector<int>& local_body = place_scratch_;
+  local_body.resize(nlocal);
+  for (int i = 0; i < nlocal; ++i) local_body[i] = body_[i] >= 0 ? multisphere_.map(body_[i]) : -1;
+  std::vector<int>& count = pair_scratch_;
+  count.resize(nbody);
+  for (int b = 0; b < nbody; ++b) count[b] = multisphere_.nrigid(b);
+  LAMMPS_NS::CustomValueTracker& p = multisphere_.prop();
+  auto** xcm = p.getElementProperty<LAMMPS_NS::VectorContainer<double, 3>>("xcm")->begin();
+  if (nbody > 1 && xcm[nbody - 1] != xcm[0] + 3 * (nbody - 1))
+    error->one(FLERR,
+               "fix multisphere/pgs: internal error: the body table's 'xcm' is not one "
+               "contiguous block (use sort 0)");
+  clump::order_clumps(xcm[0], count.data(), nbody, local_body.data(), nlocal, clump_morton_,
+                      clump_order_);
+  // the clump table, with one element added as scratch (copy_body keeps the tag map right)
+  p.addUninitializedElement();
+  clump::apply_order(clump_order_.bodies, nbody,
+                     [&](int from, int to) { multisphere_.copy_body(from, to); });
+  p.deleteElement(nbody);
+  // the owned atoms (AtomVec::copy also copies every fix's per-atom values), the scratch
+  // after the ghosts
+  const int spare = nlocal + atom->nghost;
+  if (spare >= atom->nmax) atom->avec->grow(0);
+  clump::apply_order(clump_order_.atoms, spare,
+                     [&](int from, int to) { atom->avec->copy(from, to, 0); });
+  if (atom->map_style) atom->map_set();
+  table_valid_ = false;  // the atom indices changed
 }
 
 void FixMultispherePgs::store_history() {

@@ -97,7 +97,8 @@ movbed_add_test(NAME styles.multisphere_pgs.drop_mesh NP 2 LABELS quick
     --case "pgs_np2:2:${_pgs_l},floor=mesh" --case "pgs_threads2:1:${_pgs_l} threads 2,floor=mesh"
     --agree "pgs=stock:1e-10" --agree "pgs_np2=pgs:1e-10" --agree "pgs_threads2=pgs:1e-10")
 
-# 500 clumps colliding from the first step: per clump over the first 200 steps.
+# 500 clumps colliding from the first step: per clump over the first 200 steps. Keyword sort
+# (the clump order, by default at the set-up and every 1000 steps) also every 20 steps, and off.
 movbed_clump_test(bed LABELS quick ARGS
   --case "setup:1:script=in.bed.setup,pairstyle=gran"
   --case "stock:1:${_stock}" --case "pgs:1:${_pgs_l}" --case "pgs_np2:2:${_pgs_l}"
@@ -106,10 +107,14 @@ movbed_clump_test(bed LABELS quick ARGS
   --case "pgs_stockint:1:${_pgs_l} integrator stock"
   --case "pgs_stockint_np2:2:${_pgs_l} integrator stock"
   --case "pgs_stockint_threads2:1:${_pgs_l} threads 2 integrator stock"
+  --case "pgs_sort20:1:${_pgs_l} sort 20" --case "pgs_sort20_np2:2:${_pgs_l} sort 20"
+  --case "pgs_sort20_threads2:1:${_pgs_l} sort 20 threads 2" --case "pgs_nosort:1:${_pgs_l} sort 0"
   --agree "pgs=stock:1e-10" --agree "pgs_np2=pgs:1e-10" --agree "pgs_threads2=pgs:1e-10"
   --agree "reset_np2=reset:1e-10"
   --agree "pgs=pgs_stockint:0" --agree "pgs_np2=pgs_stockint_np2:0"
-  --agree "pgs_threads2=pgs_stockint_threads2:0")
+  --agree "pgs_threads2=pgs_stockint_threads2:0"
+  --agree "pgs_sort20=stock:1e-10" --agree "pgs_sort20_np2=pgs_sort20:1e-10"
+  --agree "pgs_sort20_threads2=pgs_sort20:0" --agree "pgs_nosort=stock:1e-10")
 
 # The same scene with periodic side boundaries (clumps touch across them, and have ghost images
 # on their own rank) on 1, 2 and 4 ranks (2 x 2: ghosts of the corner neighbour come through

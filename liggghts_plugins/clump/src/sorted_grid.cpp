@@ -72,6 +72,7 @@ void SortedGrid::build(const SphereSet& s, double skin) {
   skin_ = skin;
   levels_.clear();
   order_.clear();
+  morton_.sort(s.x, 0, 3, lo_, extent_);  // empty until the spheres are sorted
   cell_of_.clear();
   if (s.n == 0) return;
   const double h0 = set_bounds(s, skin);
@@ -111,48 +112,7 @@ void SortedGrid::build(const SphereSet& s, double skin) {
   cell_of_.resize(s.n);
   for (int p = 0; p < s.n; ++p) cell_of_[p] = cell[order_[p]];
   gather_sorted(s);
-  sort_by_morton(s);
-}
-
-namespace {
-// Spreads the low 21 bits of v to every third bit.
-std::uint64_t spread_bits(std::uint64_t v) {
-  v &= 0x1fffff;
-  v = (v | v << 32) & 0x1f00000000ffffULL;
-  v = (v | v << 16) & 0x1f0000ff0000ffULL;
-  v = (v | v << 8) & 0x100f00f00f00f00fULL;
-  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-  v = (v | v << 2) & 0x1249249249249249ULL;
-  return v;
-}
-}  // namespace
-
-// Morton order of the sphere centres on a 2^21 grid over the bounding box, ties (equal codes)
-// in index order: a radix sort of the 63-bit codes, 16 bits per pass from the lowest, each pass
-// a stable counting sort (group_by_key), so equal codes keep their index order.
-void SortedGrid::sort_by_morton(const SphereSet& s) {
-  morton_.resize(s.n);
-  for (int i = 0; i < s.n; ++i) {
-    std::uint64_t c = 0;
-    for (int a = 0; a < 3; ++a) {
-      const double u = extent_[a] > 0 ? (s.x[3 * i + a] - lo_[a]) / extent_[a] : 0.0;
-      const auto q = static_cast<std::uint64_t>(std::clamp(u, 0.0, 1.0) * 2097151.0);
-      c |= spread_bits(q) << a;
-    }
-    morton_[i] = c;
-  }
-  constexpr int kDigitBits = 16;
-  locality_.resize(s.n);
-  for (int i = 0; i < s.n; ++i) locality_[i] = i;
-  digit_.resize(s.n);
-  next_.resize(s.n);
-  for (int shift = 0; shift < 63; shift += kDigitBits) {
-    for (int k = 0; k < s.n; ++k)
-      digit_[k] = static_cast<int>(morton_[locality_[k]] >> shift & ((1u << kDigitBits) - 1));
-    group_by_key(digit_.data(), s.n, 1 << kDigitBits, digit_start_, grouped_);
-    for (int k = 0; k < s.n; ++k) next_[k] = locality_[grouped_[k]];
-    locality_.swap(next_);
-  }
+  morton_.sort(s.x, s.n, 3, lo_, extent_);
 }
 
 // Sorts order_[L.begin, L.end) by cell and fills the level's cell offsets.

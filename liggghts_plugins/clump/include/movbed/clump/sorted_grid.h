@@ -21,6 +21,8 @@
 #include <utility>
 #include <vector>
 
+#include "movbed/clump/spatial_order.h"
+
 namespace movbed::clump {
 
 // The spheres of one rank: owned first, then ghosts (LIGGGHTS order).
@@ -50,7 +52,7 @@ class SortedGrid {
   const std::vector<int>& order() const { return order_; }
   // Sphere indices along a Morton (Z-order) curve through all levels: neighbours in space
   // are mostly neighbours in this order, whatever their size. Computed by build().
-  const std::vector<int>& locality_order() const { return locality_; }
+  const std::vector<int>& locality_order() const { return morton_.order(); }
   int level_count() const { return static_cast<int>(levels_.size()); }
   double cell_edge(int level) const { return levels_[level].h; }
   std::int64_t cell_count(int level) const { return levels_[level].cells(); }
@@ -74,7 +76,6 @@ class SortedGrid {
   double set_bounds(const SphereSet& s, double skin);  // returns h_0
   void sort_level(Level& level, const std::vector<std::int64_t>& cell);
   void gather_sorted(const SphereSet& s);
-  void sort_by_morton(const SphereSet& s);
   int cell_coord(const Level& level, int axis, double x) const;
   bool candidate(int p, int q) const;
   void test_range(int p, std::pair<int, int> range, std::vector<int>& pairs) const;
@@ -87,13 +88,11 @@ class SortedGrid {
   double lo_[3] = {0, 0, 0}, extent_[3] = {0, 0, 0};
   std::vector<Level> levels_;
   std::vector<int> order_;             // sorted position -> sphere index
-  std::vector<int> locality_;          // Morton rank -> sphere index
-  std::vector<std::uint64_t> morton_;  // sort_by_morton's scratch: codes per sphere,
-  std::vector<int> digit_, next_, digit_start_, grouped_;  // and per radix pass
-  std::vector<std::int64_t> cell_of_;                      // sorted position -> cell on its level
-  std::vector<double> xs_, rs_;  // positions (3 per sphere) and radii, sorted
-  std::vector<int> bodies_;      // body ids, sorted
-  std::vector<char> owned_;      // 1 if owned, sorted
+  MortonOrder morton_;                 // locality order: Morton rank -> sphere index
+  std::vector<std::int64_t> cell_of_;  // sorted position -> cell on its level
+  std::vector<double> xs_, rs_;        // positions (3 per sphere) and radii, sorted
+  std::vector<int> bodies_;            // body ids, sorted
+  std::vector<char> owned_;            // 1 if owned, sorted
   mutable std::vector<std::vector<int>> thread_pairs_;  // find_pairs' per-thread lists
 };
 

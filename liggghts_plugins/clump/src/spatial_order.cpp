@@ -1,0 +1,98 @@
+// Locality orders (see spatial_order.h).
+#include "movbed/clump/spatial_order.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "movbed/clump/counting_sort.h"
+
+namespace movbed::clump {
+namespace {
+
+// Spreads the low 21 bits of v to every third bit.
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+}  // namespace
+
+std::uint64_t MortonOrder::code(const double* x, const double lo[3], const double extent[3]) {
+  std::uint64_t c = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double u = extent[a] > 0 ? (x[a] - lo[a]) / extent[a] : 0.0;
+    const auto q = static_cast<std::uint64_t>(std::clamp(u, 0.0, 1.0) * 2097151.0);
+    c |= spread_bits(q) << a;
+  }
+  return c;
+}
+
+const std::vector<int>& MortonOrder::sort(const double* x, int n, int stride, const double lo[3],
+                                          const double extent[3]) {
+  codes_.resize(n);
+  for (int i = 0; i < n; ++i)
+    codes_[i] = code(x + static_cast<std::size_t>(i) * stride, lo, extent);
+  return sort_keys(codes_);
+}
+
+const std::vector<int>& MortonOrder::sort_keys(const std::vector<std::uint64_t>& keys) {
+  const int n = static_cast<int>(keys.size());
+  constexpr int kDigitBits = 16;
+  order_.resize(n);
+  for (int i = 0; i < n; ++i) order_[i] = i;
+  digit_.resize(n);
+  next_.resize(n);
+  for (int shift = 0; shift < 64; shift += kDigitBits) {
+    for (int k = 0; k < n; ++k)
+      digit_[k] = static_cast<int>(keys[order_[k]] >> shift & ((1u << kDigitBits) - 1));
+    group_by_key(digit_.data(), n, 1 << kDigitBits, digit_start_, grouped_);
+    for (int k = 0; k < n; ++k) next_[k] = order_[grouped_[k]];
+    order_.swap(next_);
+  }
+  return order_;
+}
+
+void order_clumps(const double* centres, const int* count, int nbody, const int* atom_body,
+                  int natoms, MortonOrder& morton, ClumpOrder& out) {
+  double lo[3] = {0, 0, 0}, extent[3] = {0, 0, 0};
+  if (nbody > 0) {
+    double hi[3];
+    for (int a = 0; a < 3; ++a) lo[a] = hi[a] = centres[a];
+    for (int b = 1; b < nbody; ++b)
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], centres[3 * b + a]);
+        hi[a] = std::max(hi[a], centres[3 * b + a]);
+      }
+    for (int a = 0; a < 3; ++a) extent[a] = hi[a] - lo[a];
+  }
+  // 2^levels coarse cells per axis, 8^levels about nbody / 100; the key: the coarse cell's
+  // Morton code (the top 3 levels bits of the point's), the sphere count (8 bits, larger counts
+  // as 255), then the rest of the point's code.
+  const int levels =
+      nbody > 100
+          ? std::min(7, static_cast<int>(std::lround(std::log(nbody / 100.0) / std::log(8.0))))
+          : 0;
+  const int coarse_bits = 3 * levels, fine_shift = 63 - coarse_bits;
+  std::vector<std::uint64_t> keys(nbody);
+  for (int b = 0; b < nbody; ++b) {
+    const std::uint64_t c = MortonOrder::code(centres + 3 * b, lo, extent);
+    const std::uint64_t coarse = coarse_bits > 0 ? c >> fine_shift : 0;
+    const std::uint64_t fine = c & ((std::uint64_t{1} << fine_shift) - 1);
+    const auto spheres = static_cast<std::uint64_t>(std::clamp(count[b], 0, 255));
+    keys[b] = (coarse_bits > 0 ? coarse << (64 - coarse_bits) : 0) | spheres << (56 - coarse_bits) |
+              fine >> 7;
+  }
+  out.bodies = morton.sort_keys(keys);
+  std::vector<int> position(nbody), key(natoms);
+  for (int k = 0; k < nbody; ++k) position[out.bodies[k]] = k;
+  for (int i = 0; i < natoms; ++i) key[i] = atom_body[i] >= 0 ? position[atom_body[i]] : nbody;
+  std::vector<int> start;
+  group_by_key(key.data(), natoms, nbody + 1, start, out.atoms);
+}
+
+}  // namespace movbed::clump

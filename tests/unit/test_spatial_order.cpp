@@ -1,0 +1,171 @@
+// Locality orders of the clump core (liggghts_plugins/clump/src/spatial_order.cpp): the Morton
+// order of points (the sorted grid's sphere order), the clump order of keyword sort, and the
+// in-place permutation that applies it to the clump table and the atom arrays.
+// Oracles: a stable std::sort by the documented code (Morton); gathering into a copy
+// (permutation); for the clump order its contract (a permutation, atoms grouped by their
+// clump's new place in their old order, the others last) and its two purposes measured on a
+// random bed: consecutive clumps much closer together than in a random order, and the sphere
+// count changing between consecutive clumps far less often.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "movbed/clump/spatial_order.h"
+
+namespace movbed::clump {
+namespace {
+
+TEST(MortonOrder, SortsByCodeWithTiesInIndexOrder) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n = 5000;
+  std::vector<double> x(3 * n);
+  for (double& c : x) c = u(rng);
+  for (int i = 0; i < 200; ++i)  // duplicates: equal codes
+    for (int a = 0; a < 3; ++a) x[3 * (n - 1 - i) + a] = x[3 * i + a];
+  const double lo[3] = {0, 0, 0}, extent[3] = {1, 1, 1};
+  MortonOrder m;
+  const std::vector<int> got = m.sort(x.data(), n, 3, lo, extent);
+  std::vector<int> want(n);
+  std::iota(want.begin(), want.end(), 0);
+  std::stable_sort(want.begin(), want.end(), [&](int a, int b) {
+    return MortonOrder::code(&x[3 * a], lo, extent) < MortonOrder::code(&x[3 * b], lo, extent);
+  });
+  EXPECT_EQ(got, want);
+  // the code interleaves the axes, x lowest: a step of one grid cell along z sets bit 2
+  const double origin[3] = {0, 0, 0}, z_cell[3] = {0, 0, 1.0 / 2097151.0 + 1e-15};
+  EXPECT_EQ(MortonOrder::code(origin, lo, extent), 0u);
+  EXPECT_EQ(MortonOrder::code(z_cell, lo, extent), 4u);
+}
+
+TEST(ApplyOrder, PermutesInPlaceAndLeavesFixedEntriesAlone) {
+  std::mt19937 rng(5);
+  for (int n : {1, 2, 7, 1000}) {
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    for (int k = 0; k < n; k += 3) {  // some entries in place
+      const auto it = std::find(order.begin(), order.end(), k);
+      std::swap(*it, order[k]);
+    }
+    std::vector<double> table(n + 1), want(n);
+    for (int k = 0; k < n; ++k) table[k] = 10.0 * k + 0.5;
+    for (int k = 0; k < n; ++k) want[k] = table[order[k]];
+    int copies = 0, moved = 0;
+    for (int k = 0; k < n; ++k) moved += order[k] != k;
+    apply_order(order, n, [&](int from, int to) {
+      ++copies;
+      ASSERT_TRUE(from != to);
+      table[to] = table[from];
+    });
+    table.pop_back();
+    EXPECT_EQ(table, want) << n << " entries";
+    // each cycle: its length + 1 copies, so at most 1.5 copies per entry moved
+    EXPECT_LE(copies, moved + moved / 2) << n << " entries";
+    if (moved == 0) {
+      EXPECT_EQ(copies, 0);
+    }
+  }
+}
+
+struct Bed {
+  std::vector<double> centres;  // 3 per clump
+  std::vector<int> count;       // spheres per clump
+  std::vector<int> atom_body;   // per atom: its clump, or -1
+};
+
+// n clumps at random in a 1.2 x 0.8 x 0.3 m box with 5..12 spheres each, their atoms in a
+// random order with some free spheres (no clump) among them.
+Bed random_bed(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Bed bed;
+  for (int b = 0; b < n; ++b) {
+    bed.centres.insert(bed.centres.end(), {1.2 * u(rng), 0.8 * u(rng), 0.3 * u(rng)});
+    bed.count.push_back(5 + static_cast<int>(8 * u(rng)));
+    for (int k = 0; k < bed.count.back(); ++k) bed.atom_body.push_back(b);
+  }
+  for (int k = 0; k < n / 10; ++k) bed.atom_body.push_back(-1);
+  std::shuffle(bed.atom_body.begin(), bed.atom_body.end(), rng);
+  return bed;
+}
+
+// The mean volume of the bounding box of `window` consecutive clumps, as a share of the
+// bounding box of all.
+double window_volume(const Bed& bed, const std::vector<int>& order, int window) {
+  const auto box = [&](int first, int last) {
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) lo[a] = hi[a] = bed.centres[3 * order[first] + a];
+    for (int k = first; k < last; ++k)
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], bed.centres[3 * order[k] + a]);
+        hi[a] = std::max(hi[a], bed.centres[3 * order[k] + a]);
+      }
+    return (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+  };
+  const int n = static_cast<int>(order.size());
+  double sum = 0;
+  int windows = 0;
+  for (int first = 0; first + window <= n; first += window, ++windows)
+    sum += box(first, first + window);
+  return sum / windows / box(0, n);
+}
+
+int count_changes(const Bed& bed, const std::vector<int>& order) {
+  int changes = 0;
+  for (std::size_t k = 1; k < order.size(); ++k)
+    changes += bed.count[order[k]] != bed.count[order[k - 1]];
+  return changes;
+}
+
+TEST(OrderClumps, KeepsTheContractAndOrdersClumpsInSpaceAndBySize) {
+  const Bed bed = random_bed(5000, 11);
+  const int nbody = static_cast<int>(bed.count.size());
+  const int natoms = static_cast<int>(bed.atom_body.size());
+  MortonOrder morton;
+  ClumpOrder out;
+  order_clumps(bed.centres.data(), bed.count.data(), nbody, bed.atom_body.data(), natoms, morton,
+               out);
+  std::vector<int> sorted = out.bodies;
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<int> identity(nbody);
+  std::iota(identity.begin(), identity.end(), 0);
+  ASSERT_EQ(sorted, identity) << "bodies: not a permutation";
+  ASSERT_EQ(static_cast<int>(out.atoms.size()), natoms);
+  std::vector<int> place(nbody);
+  for (int k = 0; k < nbody; ++k) place[out.bodies[k]] = k;
+  for (int k = 1; k < natoms; ++k) {  // grouped by the clump's place, in the old atom order
+    const int a = out.atoms[k - 1], b = out.atoms[k];
+    const int pa = bed.atom_body[a] >= 0 ? place[bed.atom_body[a]] : nbody;
+    const int pb = bed.atom_body[b] >= 0 ? place[bed.atom_body[b]] : nbody;
+    ASSERT_TRUE(pa < pb || (pa == pb && a < b)) << "atoms " << a << ", " << b;
+  }
+  // any 100 clumps in a row lie in a small part of the bed (at random: in most of it)
+  const double part = window_volume(bed, out.bodies, 100);
+  EXPECT_LT(part, 0.2) << "100 clumps in a row span " << part << " of the bed's box, at random "
+                       << window_volume(bed, identity, 100);
+  const int changes = count_changes(bed, out.bodies), random_changes = count_changes(bed, identity);
+  EXPECT_LT(changes, random_changes / 5)
+      << "sphere count changes " << changes << " times, at random " << random_changes;
+}
+
+TEST(OrderClumps, FewOrNoClumps) {
+  MortonOrder morton;
+  ClumpOrder out;
+  const int free_atoms[3] = {-1, -1, -1};
+  order_clumps(nullptr, nullptr, 0, free_atoms, 3, morton, out);
+  EXPECT_TRUE(out.bodies.empty());
+  EXPECT_EQ(out.atoms, (std::vector<int>{0, 1, 2}));
+  const double centre[3] = {0.1, 0.2, 0.3};
+  const int count = 4, atoms[2] = {0, -1};
+  order_clumps(centre, &count, 1, atoms, 2, morton, out);
+  EXPECT_EQ(out.bodies, (std::vector<int>{0}));
+  EXPECT_EQ(out.atoms, (std::vector<int>{0, 1}));
+}
+
+}  // namespace
+}  // namespace movbed::clump
