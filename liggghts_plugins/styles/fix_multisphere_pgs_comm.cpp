@@ -206,9 +206,9 @@ void FixMultispherePgs::pre_exchange() {
 // table, the atom arrays and the sorted spheres of the pair loop then follow one spatial order:
 // the stages read them nearly in sequence, and threads that split them in equal ranges work in
 // the same part of space in every stage (docs/theory/clump_contacts.md, "Clump order"). Done
-// on a reneighbouring step before the exchange, as LIGGGHTS sorts its atoms (ghosts are built
-// again after it); the atom map is renewed for the fixes that follow. Nothing physical
-// changes: each clump's sums add its spheres in the same order; only the order in which a
+// on a reneighbouring step before the exchange (LIGGGHTS sorts its own atoms just after it;
+// the ghosts are built again after it); the atom map is renewed for the fixes that follow. Nothing
+// physical changes: each clump's sums add its spheres in the same order; only the order in which a
 // sphere's pair forces are added may change, at round-off.
 void FixMultispherePgs::sort_clumps() {
   StageTimer stage(stage_seconds_[kSort]);
@@ -221,15 +221,11 @@ void FixMultispherePgs::sort_clumps() {
   std::vector<int>& count = pair_scratch_;
   count.resize(nbody);
   for (int b = 0; b < nbody; ++b) count[b] = multisphere_.nrigid(b);
-  LAMMPS_NS::CustomValueTracker& p = multisphere_.prop();
-  auto** xcm = p.getElementProperty<LAMMPS_NS::VectorContainer<double, 3>>("xcm")->begin();
-  if (nbody > 1 && xcm[nbody - 1] != xcm[0] + 3 * (nbody - 1))
-    error->one(FLERR,
-               "fix multisphere/pgs: internal error: the body table's 'xcm' is not one "
-               "contiguous block (use sort 0)");
-  clump::order_clumps(xcm[0], count.data(), nbody, local_body.data(), nlocal, clump_morton_,
-                      clump_order_);
+  // the centres as one block (stock_bodies checks the layout)
+  clump::order_clumps(stock_bodies().x, count.data(), nbody, local_body.data(), nlocal,
+                      clump_morton_, clump_order_);
   // the clump table, with one element added as scratch (copy_body keeps the tag map right)
+  LAMMPS_NS::CustomValueTracker& p = multisphere_.prop();
   p.addUninitializedElement();
   clump::apply_order(clump_order_.bodies, nbody,
                      [&](int from, int to) { multisphere_.copy_body(from, to); });

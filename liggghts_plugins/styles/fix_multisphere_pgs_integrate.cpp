@@ -41,7 +41,7 @@ clump::BodySet FixMultispherePgs::stock_bodies() {
     auto** rows = container->begin();
     if (rows[o.n - 1] != rows[0] + static_cast<std::ptrdiff_t>(width) * (o.n - 1))
       error->one(FLERR, (std::string("fix multisphere/pgs: internal error: the body table's '") +
-                         name + "' is not one contiguous block (use integrator stock)")
+                         name + "' is not one contiguous block (use integrator stock and sort 0)")
                             .c_str());
     return rows[0];
   };

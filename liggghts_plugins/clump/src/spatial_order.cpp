@@ -70,6 +70,12 @@ void order_clumps(const double* centres, const int* count, int nbody, const int*
       }
     for (int a = 0; a < 3; ++a) extent[a] = hi[a] - lo[a];
   }
+  // NOTE: the sphere count is in the key because fix multisphere/pgs loops over each clump's
+  // spheres (placement, clump sums), and the end of that loop is mispredicted whenever the
+  // count changes. In a pure Morton order of the centres (hand runs 2026-12-23, bench bed, 1000
+  // steps, one pinned core) the placement took 0.195 s against 0.171 s in insertion order and
+  // the clump sums 0.146 against 0.134 s; with the count inside cells of 8 (or 64) per axis,
+  // 0.171-0.173 and 0.134-0.136 s, the gather (0.061 against 0.070 s) and contacts gains kept.
   // 2^levels coarse cells per axis, 8^levels about nbody / 100; the key: the coarse cell's
   // Morton code (the top 3 levels bits of the point's), the sphere count (8 bits, larger counts
   // as 255), then the rest of the point's code.
