@@ -6,7 +6,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "movbed/clump/counting_sort.h"
 #include "movbed/clump/thread_range.h"
 
 #ifdef _OPENMP
