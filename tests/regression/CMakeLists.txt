@@ -468,11 +468,16 @@ movbed_add_test(NAME coupler.resting_bed NP 1 2 LABELS quick TIMEOUT 900
 # the same bed settled and watched in a fluid grid that leaves out its lowest layer and the
 # air below the box top (fix movbed/fluid zrange 0.01 0.34: the floor through the clumps lying
 # on the box floor, below their centres; the lid above the water at 0.3 m). With the floor at
-# 0.02 m, above most of those clumps, one of them moves 1.3 mm in the 1 s (likely the spin on
-# one floor contact that dry settling leaves, which no water below the grid stops)
+# 0.02 m, above most of those clumps, the bed stays at rest to 1e-8 m (before the walls resisted
+# rolling, a rod rolling on the floor there moved 1.3 mm in the 1 s: bed_walls.in)
 movbed_add_test(NAME coupler.resting_bed_zrange NP 1 2 LABELS quick TIMEOUT 900
   DRIVER ${_coupled} bed --time 1 --limit 1e-3 --umax 1e-4 --buoyancy 0.005
   --zrange "0.01 0.34")
+# a rod lying on the floor of still water, free to roll: 0.010 D at 1 rank and 0.016 D at 2 in 1 s
+# (the virtual fluid's weight at the centroid of each face's solid); 0.098 D and 0.051 D with the
+# face centres as its arms
+movbed_add_test(NAME coupler.rod_floor NP 1 2 LABELS quick
+  DRIVER ${_coupled} rod_floor --time 1 --limit 0.025)
 movbed_add_test(NAME coupler.shear_rotation NP 1 2 LABELS quick
   DRIVER ${_coupled} shear --n 6 --time 4 --limit 0.05)
 movbed_add_test(NAME coupler.momentum NP 1 2 LABELS quick

@@ -11,6 +11,13 @@ them (issue 8). Each case prints its numbers; a failed check exits non-zero with
   bed         a bed of gravel clumps settled under its submerged weight (DEM only), flooded and
               coupled under full gravity for --time s: no clump moves more than --limit times the
               smallest nominal size, and the largest fluid velocity stays below --umax m/s.
+  rod_floor   tests/regression/inputs/in.rod_floor: a 40 mm rod lying on the floor of still water
+              (touching it with its middle sphere, free to roll about its axis), off the grid's
+              symmetry, D/dx = 4, for --time s: its centre stays within --limit times its
+              nominal size of where it landed. The buoyancy has no torque about the clump's
+              centroid; the virtual fluid's weight applied at the centroid of each face's solid
+              keeps the discrete one at the quadrature's error (coupler.solid_fraction); with
+              the face centres as its arms the rod rolled 3.9 mm in 1 s, at up to 7.6 mm/s.
   settling    cases/settling_sphere/run.sh --case at --n cells per diameter: the peak settling
               velocity within --limit of ten Cate et al.'s measured u_max
               (tests/reference/tencate2002_settling.csv).
@@ -168,6 +175,24 @@ def bed(args):
     bad |= fail_if(not umax <= args.umax, "largest fluid velocity (water and air) %.2e m/s "
                    "(limit %.0e)" % (umax, args.umax))
     return bad
+
+
+def rod_floor(args):
+    work = os.path.join(args.work, "rod_floor_np%d" % args.np)
+    os.makedirs(work, exist_ok=True)
+    shutil.copy(os.path.join(INPUTS, "rod.multisphere"), work)
+    run(args, os.path.join(INPUTS, "in.rod_floor"), args.np, {"T": args.time or 1.0}, work)
+    snaps = clump_snapshots(os.path.join(work, "rod.txt"))  # id xcm(3) vcm(3)
+    steps = sorted(s for s in snaps if len(snaps[s]))
+    path = np.array([snaps[s][0] for s in steps])
+    landed = path[1, 1:4]  # 0.05 s: after the landing (the insertion's overlap with the floor)
+    moved = np.linalg.norm(path[1:, 1:4] - landed, axis=1).max()
+    speed = np.linalg.norm(path[1:, 4:7], axis=1).max()
+    d = 0.040  # m, the rod's nominal size
+    print("rod on the floor: %d snapshots over %g s, largest displacement %.3e m (%.4f D), "
+          "largest speed %.2e m/s" % (len(steps), steps[-1] * 5e-5, moved, moved / d, speed))
+    return fail_if(not moved <= args.limit * d, "the rod stays within %g D (%.1e m) of where it "
+                   "landed" % (args.limit, args.limit * d))
 
 
 def settling(args):
@@ -424,8 +449,8 @@ def channel_physics(args):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("case", choices=["archimedes", "bed", "settling", "shear", "momentum",
-                                     "restart", "hard", "channel", "channel_physics"])
+    ap.add_argument("case", choices=["archimedes", "bed", "rod_floor", "settling", "shear",
+                                     "momentum", "restart", "hard", "channel", "channel_physics"])
     ap.add_argument("--movbed", required=True)
     ap.add_argument("--mpiexec", default="mpiexec")
     ap.add_argument("--np", type=int, default=1)
@@ -452,7 +477,8 @@ def main():
     ap.add_argument("--dx", type=float, default=0, help="channel_physics: fluid cells (m)")
     args = ap.parse_args()
     args.work = os.path.abspath(args.work)
-    cases = {"archimedes": archimedes, "bed": bed, "settling": settling, "shear": shear,
+    cases = {"archimedes": archimedes, "bed": bed, "rod_floor": rod_floor, "settling": settling,
+             "shear": shear,
              "momentum": momentum, "restart": restart, "hard": hard, "channel": channel,
              "channel_physics": channel_physics}
     sys.exit(1 if cases[args.case](args) else 0)

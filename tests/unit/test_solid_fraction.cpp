@@ -4,7 +4,8 @@
 // properties, round-off accurate) — the summed fraction within 0.5 % of it for the smallest
 // sphere at D/dx >= 4 (issue 8), at random positions against the grid (3 % at one cell per
 // diameter); the face fractions sum
-// to the cell fractions per axis; torques by the cross product written out; periodic images
+// to the cell fractions per axis; a uniform body force without torque about the exact union
+// centroid; torques by the cross product written out; periodic images
 // of one body mapped as separate clumps; the owner of a cell inside a sphere is that sphere.
 #include <gtest/gtest.h>
 
@@ -172,6 +173,9 @@ TEST(CoveredFaces, FaceFractionsSumToCellFractionsAndTargetsAreRigid) {
     faces[a] += cf.faces.alpha[q] * g.cell_volume();
     const Vec3 x{cf.position[3 * q], cf.position[3 * q + 1], cf.position[3 * q + 2]};
     EXPECT_DOUBLE_EQ(cf.faces.target[q], s.rigid_velocity(0, x)[a]);
+    if (cf.faces.alpha[q] == 1.0) {  // between two cells inside the sphere: centroid = centre
+      for (int b = 0; b < 3; ++b) EXPECT_NEAR(cf.centroid[3 * q + b], x[b], 1e-15);
+    }
   }
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(faces[a] / cells, 1.0, 1e-12) << "axis " << a;
 }
@@ -201,23 +205,103 @@ TEST(CoveredFaces, FacesHoldAllTheSolidOfASphereOnTheFloorInACorner) {
   EXPECT_LE(largest, 1.5);
 }
 
-TEST(CoveredFaces, ForceAndTorqueAboutEachSphereCentre) {
+// A uniform body force on the solid (M_q = B_q = alpha_q dV e_a: the buoyancy in still water,
+// along any axis a) has no torque about the mapped solid's centroid when each face applies its
+// weight at its solid's centroid. Oracle: the exact union centroid (movbed::clump). The
+// lever |tau| / |F| left is the quadrature's error in the first moment; at the face centres it
+// was 0.015-0.04 cells for these shapes (and a 40 mm rod lying in 10 mm cells rolled on the
+// floor of still water, coupler.rod_on_floor). Measured (worst lever / dx, printed): 3.1e-3
+// (rod), 8.5e-4 and 5.2e-3 (spheres); at the face centres 3.4e-2, 1.5e-2 and 3.9e-2.
+TEST(CoveredFaces, UniformBodyForceHasNoTorqueAboutTheCentroid) {
+  const fluid::BlockGeometry g = cube(32, 1.0);
+  const double dx = 1.0 / 32;
+  struct Shape {
+    const char* name;
+    std::vector<clump::Sphere> spheres;  // in units of dx
+    double limit;                        // worst lever / dx
+  };
+  // the rod of the resting-bed scene (tests/regression/inputs/rod.multisphere, 40 mm in cells
+  // of 10 mm), a resolved sphere, and an unresolved one
+  const double d = 4.0;  // rod length scale D / dx
+  const std::vector<Shape> shapes = {{"rod at D/dx = 4",
+                                      {{{-0.30 * d, 0, 0}, 0.190 * d},
+                                       {{-0.15 * d, 0, 0}, 0.220 * d},
+                                       {{0, 0, 0}, 0.225 * d},
+                                       {{0.15 * d, 0, 0}, 0.220 * d},
+                                       {{0.30 * d, 0, 0}, 0.190 * d}},
+                                      0.005},
+                                     {"sphere D/dx = 3", {{{0, 0, 0}, 1.5}}, 0.002},
+                                     {"sphere D/dx = 1.8", {{{0, 0, 0}, 0.9}}, 0.008}};
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> shift(0.4, 0.6), turn(-1.0, 1.0);
+  for (const Shape& shape : shapes) {
+    double worst = 0;
+    for (int trial = 0; trial < 12; ++trial) {
+      // a random orientation (the rod's axis along a random unit vector) and position
+      Vec3 axis{turn(rng), turn(rng), turn(rng)};
+      const double norm = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+      for (double& c : axis) c /= norm;
+      const Vec3 o{shift(rng), shift(rng), shift(rng)};
+      Spheres s;
+      std::vector<clump::Sphere> placed;
+      for (const clump::Sphere& sp : shape.spheres) {
+        const double along = sp.centre[0] * dx;  // the shapes lie along their x axis
+        const clump::Vec3 x{o[0] + along * axis[0], o[1] + along * axis[1], o[2] + along * axis[2]};
+        s.add({x[0], x[1], x[2]}, sp.radius * dx, {}, {}, 1);
+        placed.push_back({x, sp.radius * dx});
+      }
+      const clump::Vec3 c = clump::union_mass_properties(placed).centroid;
+      SolidFraction sf;
+      map_solid_fraction(g, s, sf);
+      CoveredFaces cf;
+      build_covered_faces(g, sf, s, cf);
+      for (int a = 0; a < 3; ++a) {
+        cf.faces.momentum.assign(cf.size(), 0.0);
+        for (std::size_t q = 0; q < cf.size(); ++q)
+          if (cf.faces.axis[q] == a) cf.faces.momentum[q] = cf.faces.alpha[q] * g.cell_volume();
+        cf.faces.body = cf.faces.momentum;  // all of it the virtual fluid's weight
+        std::vector<double> force, torque;
+        sphere_forces(cf, s, 1.0, force, torque);
+        Vec3 f{0, 0, 0}, tau{0, 0, 0};
+        for (std::size_t i = 0; i < s.size(); ++i) {
+          const Vec3 arm{s.x[i] - c[0], s.y[i] - c[1], s.z[i] - c[2]};
+          const double* fi = &force[3 * i];
+          tau[0] += arm[1] * fi[2] - arm[2] * fi[1] + torque[3 * i];
+          tau[1] += arm[2] * fi[0] - arm[0] * fi[2] + torque[3 * i + 1];
+          tau[2] += arm[0] * fi[1] - arm[1] * fi[0] + torque[3 * i + 2];
+          for (int b = 0; b < 3; ++b) f[b] += fi[b];
+        }
+        const double lever =
+            std::sqrt(tau[0] * tau[0] + tau[1] * tau[1] + tau[2] * tau[2]) / std::fabs(f[a]);
+        worst = std::max(worst, lever / dx);
+      }
+    }
+    std::printf("%s: worst lever of a uniform body force %.2e dx\n", shape.name, worst);
+    EXPECT_LT(worst, shape.limit) << shape.name;
+  }
+}
+
+TEST(CoveredFaces, ForceAndTorqueAboutEachSphereCentreWithTheWeightAtTheCentroid) {
   Spheres s;
   s.add({1, 2, 3}, 0.5, {}, {}, 1);
   CoveredFaces cf;
-  // an x-face 1 m above the centre and a z-face 1 m along +y, momentum 2 N s over 0.5 s
+  // an x-face 1 m above the centre and a z-face 1 m along +y, momentum 2 N s over 0.5 s; the
+  // z-face's momentum is its solid's weight (body), whose centroid lies 0.5 m along +y
   cf.faces.add(0, 0, 1.0, 0.0);
   cf.faces.add(2, 1, 1.0, 0.0);
   cf.faces.momentum = {2.0, 2.0};
+  cf.faces.body = {0.0, 2.0};
   cf.owner = {0, 0};
   cf.position = {1, 2, 4, 1, 3, 3};
+  cf.centroid = {1, 2, 3.5, 1, 2.5, 3};
   std::vector<double> force, torque;
   sphere_forces(cf, s, 0.5, force, torque);
   EXPECT_DOUBLE_EQ(force[0], 4.0);
   EXPECT_DOUBLE_EQ(force[1], 0.0);
   EXPECT_DOUBLE_EQ(force[2], 4.0);
-  // (0, 0, 1) x (4, 0, 0) = (0, 4, 0);  (0, 1, 0) x (0, 0, 4) = (4, 0, 0)
-  EXPECT_DOUBLE_EQ(torque[0], 4.0);
+  // at the face centre (0, 0, 1) x (4, 0, 0) = (0, 4, 0); at the centroid (0, 0.5, 0) x (0, 0, 4)
+  // = (2, 0, 0)
+  EXPECT_DOUBLE_EQ(torque[0], 2.0);
   EXPECT_DOUBLE_EQ(torque[1], 4.0);
   EXPECT_DOUBLE_EQ(torque[2], 0.0);
 }

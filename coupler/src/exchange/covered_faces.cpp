@@ -8,6 +8,7 @@ void build_covered_faces(const fluid::BlockGeometry& g, const SolidFraction& sf,
   out.faces.clear();
   out.owner.clear();
   out.position.clear();
+  out.centroid.clear();
   const fluid::Field& alpha = sf.alpha;
   for (int a = 0; a < 3; ++a) {
     if (!g.active[a]) continue;
@@ -20,16 +21,23 @@ void build_covered_faces(const fluid::BlockGeometry& g, const SolidFraction& sf,
       // to 1.5 face volumes of solid; it is kept whole (the forcing caps its weight at 1).
       const double lo = g.physical[a][0] && ia == 1 ? 1.0 : 0.5;
       const double hi = g.physical[a][1] && ia == g.n[a] - 1 ? 1.0 : 0.5;
-      const double alpha_q = lo * alpha[c - sa] + hi * alpha[c];
+      const double below = lo * alpha[c - sa], above = hi * alpha[c], alpha_q = below + above;
       if (alpha_q <= 0.0) return;
       const std::ptrdiff_t cell = sf.share[c] >= sf.share[c - sa] ? c : c - sa;
       const int owner = sf.owner[static_cast<std::size_t>(cell)];
       if (owner < 0) return;  // unreachable: a cell with solid has an owner
       fluid::Real3 x = g.centre(i, j, k);
       x[a] -= 0.5 * g.grid.spacing[a];  // the lower a-face of cell (i, j, k)
+      // the centroid of the face's solid: each cell's solid at its own centroid, split between
+      // its two a-faces as alpha_q splits it
+      fluid::Real3 y = x;
+      for (int b = 0; b < 3; ++b)
+        y[b] += (lo * sf.moment[b][c - sa] + hi * sf.moment[b][c]) / alpha_q;
+      y[a] += 0.5 * g.grid.spacing[a] * (above - below) / alpha_q;
       out.faces.add(a, c, alpha_q, spheres.rigid_velocity(owner, x)[a]);
       out.owner.push_back(owner);
       out.position.insert(out.position.end(), x.begin(), x.end());
+      out.centroid.insert(out.centroid.end(), y.begin(), y.end());
     });
   }
 }
@@ -41,14 +49,16 @@ void sphere_forces(const CoveredFaces& cf, const Spheres& spheres, double durati
   const double inv_t = 1.0 / duration;
   for (std::size_t q = 0; q < cf.size(); ++q) {
     const int i = cf.owner[q], a = cf.faces.axis[q];
-    const double m = cf.faces.momentum[q] * inv_t;
-    const Vec3 arm{cf.position[3 * q] - spheres.x[i], cf.position[3 * q + 1] - spheres.y[i],
-                   cf.position[3 * q + 2] - spheres.z[i]};
+    const double m = cf.faces.momentum[q] * inv_t, body = cf.faces.body[q] * inv_t;
     force[3 * i + a] += m;
-    // (arm x e_a) m: components b = a + 1 and c = a + 2 (cyclic) are arm_c m and -arm_b m
+    // (arm x e_a) f: components b = a + 1 and c = a + 2 (cyclic) are arm_c f and -arm_b f; the
+    // exchange with the fluid at the face centre, the weight at the solid's centroid
     const int b = (a + 1) % 3, c = (a + 2) % 3;
-    torque[3 * i + b] += arm[c] * m;
-    torque[3 * i + c] -= arm[b] * m;
+    const double* face = &cf.position[3 * q];
+    const double* solid = &cf.centroid[3 * q];
+    const double centre[3] = {spheres.x[i], spheres.y[i], spheres.z[i]};
+    torque[3 * i + b] += (face[c] - centre[c]) * (m - body) + (solid[c] - centre[c]) * body;
+    torque[3 * i + c] -= (face[b] - centre[b]) * (m - body) + (solid[b] - centre[b]) * body;
   }
 }
 

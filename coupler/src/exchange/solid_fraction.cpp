@@ -44,32 +44,44 @@ void find_clumps(const Spheres& s, std::vector<int>& members, std::vector<int>& 
   start.push_back(n);
 }
 
-// Total length of the union of intervals [lo, hi) (sorted in place by lo; usually one or two).
-double union_length(std::vector<std::pair<double, double>>& iv) {
-  if (iv.size() == 1) return iv[0].second - iv[0].first;
+// The union of intervals [lo, hi) (sorted in place by lo; usually one or two): its total
+// length and its first moment, the integral of z over it.
+struct Covered {
+  double length = 0, moment = 0;
+  void add(double lo, double hi) { length += hi - lo, moment += 0.5 * (hi - lo) * (hi + lo); }
+};
+
+Covered union_of(std::vector<std::pair<double, double>>& iv) {
+  Covered u;
+  if (iv.size() == 1) {
+    u.add(iv[0].first, iv[0].second);
+    return u;
+  }
   for (std::size_t i = 1; i < iv.size(); ++i)  // insertion sort: a handful of intervals
     for (std::size_t j = i; j > 0 && iv[j].first < iv[j - 1].first; --j)
       std::swap(iv[j], iv[j - 1]);
-  double length = 0, lo = 0, hi = -INFINITY;
+  double lo = 0, hi = -INFINITY;
   for (const auto& [a, b] : iv) {
     if (a > hi) {
-      if (hi > lo) length += hi - lo;
+      if (hi > lo) u.add(lo, hi);
       lo = a, hi = b;
     } else {
       hi = std::max(hi, b);
     }
   }
-  if (hi > lo) length += hi - lo;
-  return length;
+  if (hi > lo) u.add(lo, hi);
+  return u;
 }
 
-// Fraction of the cell [x0, x0 + h) covered by the union of the spheres `cut`: exact chords
-// along z, midpoint rule on m x m columns in x and y.
+// Fraction of the cell [x0, x0 + h) covered by the union of the spheres `cut`, and in `moment`
+// the first moment of that solid about the cell centre per cell volume (m): exact chords along
+// z, midpoint rule on m x m columns in x and y.
 double cut_cell_fraction(const Spheres& s, const std::vector<int>& cut, const fluid::Real3& x0,
                          const fluid::Real3& h, int m,
-                         std::vector<std::pair<double, double>>& intervals) {
-  double covered = 0;
+                         std::vector<std::pair<double, double>>& intervals, fluid::Real3& moment) {
+  double covered = 0, mx = 0, my = 0, mz = 0;
   const double z0 = x0[2], z1 = x0[2] + h[2];
+  const fluid::Real3 centre{x0[0] + 0.5 * h[0], x0[1] + 0.5 * h[1], x0[2] + 0.5 * h[2]};
   for (int p = 0; p < m; ++p) {
     const double x = x0[0] + (p + 0.5) * h[0] / m;
     for (int q = 0; q < m; ++q) {
@@ -83,10 +95,17 @@ double cut_cell_fraction(const Spheres& s, const std::vector<int>& cut, const fl
         const double a = std::max(z0, s.z[i] - half), b = std::min(z1, s.z[i] + half);
         if (b > a) intervals.emplace_back(a, b);
       }
-      if (!intervals.empty()) covered += union_length(intervals);
+      if (intervals.empty()) continue;
+      const Covered u = union_of(intervals);
+      covered += u.length;
+      mx += u.length * (x - centre[0]);
+      my += u.length * (y - centre[1]);
+      mz += u.moment - u.length * centre[2];
     }
   }
-  return covered / (m * m * h[2]);
+  const double per_volume = 1.0 / (m * m * h[2]);
+  moment = {mx * per_volume, my * per_volume, mz * per_volume};
+  return covered * per_volume;
 }
 
 // Local cell range [lo, hi) that the spheres of one clump can touch, clipped to the block and
@@ -144,6 +163,11 @@ double own_fraction_below(const Spheres& s, const std::vector<int>& clump, int s
   return all > 0 ? own / all : 1.0;
 }
 
+// NOTE: the cap of 8 columns per axis bounds the mapping's cost on coarse grids, and sets the
+// error of the first moment there (the torque arms, covered_faces.h). Hand runs of the rod of
+// coupler.rod_floor held still (density 1e10) on the floor: buoyancy torque about its centroid
+// 2.15e-6 N m with 8 columns, 9.8e-8 N m with 32 (1.9e-5 N m with the face centres as arms);
+// the free rod's first-interval torque 3.6e-6 N m (1.88e-5 N m with the face centres).
 int columns_per_axis(double r_min, double dx) {
   return std::clamp(static_cast<int>(std::ceil(14.0 * dx / r_min)), 1, 8);
 }
@@ -153,9 +177,11 @@ MappingStats map_solid_fraction(const fluid::BlockGeometry& g, const Spheres& s,
   if (out.alpha.n() != g.n) {
     out.alpha = fluid::Field(g.n, fluid::kHalo);
     out.share = fluid::Field(g.n, fluid::kHalo);
+    for (fluid::Field& m : out.moment) m = fluid::Field(g.n, fluid::kHalo);
   }
   out.alpha.fill(0.0);
   out.share.fill(0.0);
+  for (fluid::Field& m : out.moment) m.fill(0.0);
   out.owner.assign(out.alpha.size(), -1);
   MappingStats stats;
   std::vector<int> members, start, cut;
@@ -193,14 +219,16 @@ MappingStats map_solid_fraction(const fluid::BlockGeometry& g, const Spheres& s,
       }
       if (!inside && cut.empty()) return;
       double a = 1.0;
+      fluid::Real3 moment{0, 0, 0};  // a cell inside a sphere: its solid's centroid is its centre
       if (!inside) {
         const fluid::Real3 x0{xc[0] - 0.5 * h[0], xc[1] - 0.5 * h[1], xc[2] - 0.5 * h[2]};
-        a = cut_cell_fraction(s, cut, x0, h, m, intervals);
+        a = cut_cell_fraction(s, cut, x0, h, m, intervals, moment);
         ++stats.cut_cells;
         stats.columns += m * m;
       }
       if (a <= 0) return;
       out.alpha[c] = std::min(1.0, out.alpha[c] + a);
+      for (int b = 0; b < 3; ++b) out.moment[b][c] += moment[b];
       if (a > out.share[c]) out.share[c] = a, out.owner[static_cast<std::size_t>(c)] = deepest;
     });
   }

@@ -19,7 +19,9 @@ void subtract_solid_body_force(const Real3& gravity, const Vec& accel, const Vec
   for (std::size_t q = 0; q < s.size(); ++q) {
     const int a = s.axis[q];
     const std::ptrdiff_t c = s.index[q];
-    s.momentum[q] -= dt * s.alpha[q] * (gravity[a] + accel[a][c]) / beta[a][c] * dV;
+    const double weight = dt * s.alpha[q] * (gravity[a] + accel[a][c]) / beta[a][c] * dV;
+    s.momentum[q] -= weight;
+    s.body[q] -= weight;
   }
 }
 
@@ -48,6 +50,8 @@ void solid_force_density(const BlockGeometry& g, const Field& p, const Vec& rhs,
     const double rate = rhs[a][c] - gravity[a] - accel[a][c];  // advection and viscous, m/s^2
     const double dp = (p[c] - p[c - sa]) / g.grid.spacing[a];
     s.momentum[q] = s.alpha[q] * (rate / beta[a][c] - dp) * dV;
+    // the T -> 0 limit of B_q / T: rho alpha du/dt (at the face) less the weight (at the solid)
+    s.body[q] = -s.alpha[q] * (gravity[a] + accel[a][c]) / beta[a][c] * dV;
   }
 }
 

@@ -83,7 +83,8 @@ VofVolumes vof_sweep(const BlockGeometry& g, VofScheme scheme, double beta_thinc
 
 // Immersed solids (immersed.h). The face density is rho_q = 1/beta_q; dV the cell volume.
 // M_q += sign rho_q alpha_q u_q dV (the solid part's momentum at the start, sign -1, and the
-// end, +1, of a step) and M_q -= dt rho_q alpha_q (g_a + accel_a) dV (its weight in the step).
+// end, +1, of a step) and M_q -= dt rho_q alpha_q (g_a + accel_a) dV (its weight in the step;
+// B_q, the body-force part, takes the same).
 void add_solid_momentum(const Vec& u, const Vec& beta, double dV, double sign, SolidFaces& s);
 void subtract_solid_body_force(const Real3& gravity, const Vec& accel, const Vec& beta, double dV,
                                double dt, SolidFaces& s);
@@ -98,7 +99,8 @@ void apply_direct_forcing(const BlockGeometry& g, const Field& p, const Vec& bet
 
 // The force density on the solid part at the current state, for a coupling interval that
 // starts without a step behind it: M_q = alpha_q (rho_q (rhs_q - g_a - accel_a) - dp/dx_a) dV
-// (N), rhs the momentum right-hand side with gravity (L(u) + g + accel), p with ghosts filled.
+// (N), rhs the momentum right-hand side with gravity (L(u) + g + accel), p with ghosts filled;
+// B_q = -alpha_q rho_q (g_a + accel_a) dV, its body-force part.
 void solid_force_density(const BlockGeometry& g, const Field& p, const Vec& rhs, const Vec& beta,
                          const Real3& gravity, const Vec& accel, SolidFaces& s);
 

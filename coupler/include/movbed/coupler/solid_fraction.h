@@ -10,9 +10,17 @@
 // cut. A cut cell is integrated exactly along z and by the midpoint rule on m x m columns in
 // x and y: the union of the spheres' chords in each column is a union of intervals. m is
 // chosen from the smallest radius r of the clump, m = ceil(14 dx / r) in [1, 8] (tests: a
-// clump's summed volume within 0.5 % of its exact volume at D/dx >= 4).
+// clump's summed volume within 0.5 % of its exact volume at D/dx >= 4). The same quadrature
+// gives the first moment of each cell's solid about the cell centre,
+//
+//   m(cell) = sum over clumps B of  int_{cell ∩ U_B} (x - x_c) dV / |cell|     (m; 0 inside),
+//
+// so that x_c + m / alpha is the centroid of the solid in the cell: the covered faces apply the
+// weight of their virtual fluid there (covered_faces.h), which makes the torque of the buoyancy
+// in still water vanish about the mapped solid's centroid.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -29,6 +37,7 @@ struct SolidFraction {
                            // clump with the largest fraction there, the sphere whose centre is
                            // deepest inside (smallest d_i)
   fluid::Field share;      // the owner clump's own fraction of the cell (scratch)
+  std::array<fluid::Field, 3> moment;  // per axis: the first moment m(cell) above (m)
 };
 
 struct MappingStats {
