@@ -2,6 +2,7 @@
 
 # movbed::clump: the LIGGGHTS-free clump core (no MPI, no LIGGGHTS headers).
 add_library(movbed_clump STATIC
+  clump/src/candidate_pairs.cpp
   clump/src/contact_batch.cpp
   clump/src/disc_union.cpp
   clump/src/mass_properties.cpp

@@ -41,6 +41,8 @@ movbed_add_serial_gtest(clump.mass_properties SOURCES unit/test_mass_properties.
 movbed_add_serial_gtest(clump.sorted_grid SOURCES unit/test_sorted_grid.cpp LIBS movbed::clump)
 movbed_add_serial_gtest(clump.pair_table SOURCES unit/test_pair_table.cpp LIBS movbed::clump)
 movbed_add_serial_gtest(clump.spatial_order SOURCES unit/test_spatial_order.cpp LIBS movbed::clump)
+movbed_add_serial_gtest(clump.candidate_pairs SOURCES unit/test_candidate_pairs.cpp
+  LIBS movbed::clump)
 # the clump integrator against the Debian library's own MathExtra (linked as the oracle)
 movbed_add_serial_gtest(clump.rigid_body SOURCES unit/test_rigid_body.cpp
   LIBS movbed::clump LIGGGHTS::LIGGGHTS)

@@ -88,6 +88,8 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
         wake_force_ = r.number_in(key, 0.0, 1.0, true);
       else if (key == "sort")
         sort_every_ = r.integer(key, 0, 1000000000);
+      else if (key == "search")
+        search_moved_ = r.choice<bool>(key, {{"moved", true}, {"full", false}});
       else if (key == "allow_group_and_set")
         allow_group_and_set_ = r.yes_no(key);
       else if (key == "allow_heatsource")
@@ -96,7 +98,7 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
         throw std::invalid_argument("unknown keyword '" + key +
                                     "' (allowed: history, lost, lost_limit, max_overlap, "
                                     "mass_properties, threads, integrator, sleep, "
-                                    "sleep_speed, sleep_time, wake_force, sort, "
+                                    "sleep_speed, sleep_time, wake_force, sort, search, "
                                     "allow_group_and_set, allow_heatsource)");
     }
   } catch (const std::invalid_argument& e) {
@@ -375,8 +377,9 @@ clump::SphereData FixMultispherePgs::atom_data() const {
   return s;
 }
 
-// On neighbour-rebuild steps: sort the spheres into the PGS grid, find candidate pairs and
-// start a new pair table from the per-sphere history.
+// On neighbour-rebuild steps: sort the spheres into the PGS grid, find candidate pairs (again
+// only where spheres moved, if the atoms are those of the last full search:
+// clump::CandidatePairs) and start a new pair table from the per-sphere history.
 void FixMultispherePgs::rebuild_contacts() {
   const clump::SphereData s = atom_data();
   clump::SphereSet set;
@@ -385,15 +388,21 @@ void FixMultispherePgs::rebuild_contacts() {
   set.body = body_;
   set.n = s.n;
   set.n_owned = s.n_owned;
-  grid_.build(set, neighbor->skin);
-  candidates_.clear();
-  grid_.find_pairs(candidates_, threads_);
+  const bool same =
+      !update->setupflag && atom->nlocal == searched_nlocal_ &&
+      s.n == static_cast<int>(searched_tags_.size()) &&
+      (s.n == 0 || std::memcmp(s.tag, searched_tags_.data(), sizeof(LAMMPS_NS::tagint) * s.n) == 0);
+  candidate_pairs_.find(set, neighbor->skin, same, grid_, candidates_, threads_, !search_moved_);
+  if (candidate_pairs_.last_full()) {
+    searched_nlocal_ = atom->nlocal;
+    searched_tags_.assign(s.tag, s.tag + s.n);
+  }
   // Spheres and pairs in Morton order, so that both ends of a pair sit in nearby memory.
   const std::vector<int>& morton = grid_.locality_order();
   rank_.resize(s.n);
   for (int k = 0; k < s.n; ++k) rank_[morton[k]] = k;
-  for (int& c : candidates_) c = rank_[grid_.order()[c]];
-  sort_pairs_by_first(candidates_, s.n);
+  for (int& c : candidates_) c = rank_[c];
+  sort_pairs_by_ends(candidates_, s.n);
   sorted_.reorder(morton, s.radius, s.mass, s.type, s.tag, s.n_owned);
   if (s.n > 0) sorted_.gather(s.x, threads_);
   pairs_.rebuild(candidates_, sorted_.view(), history_, history_mode_, threads_);
@@ -403,19 +412,29 @@ void FixMultispherePgs::rebuild_contacts() {
   ++rebuilds_;
 }
 
-// Counting sort of interleaved pairs (a, b) by min(a, b), stable.
-void FixMultispherePgs::sort_pairs_by_first(std::vector<int>& pairs, int n) {
-  std::vector<int> start(n + 1, 0);
+// Interleaved pairs (a, b) in the order of (min(a, b), max(a, b)): two stable counting sorts,
+// by the larger end, then by the smaller. The pair table's order (and so the order in which a
+// sphere's pair forces are added) then depends only on the set of pairs, not on how the search
+// found them (a full search or one from the moving spheres only give the same bits).
+void FixMultispherePgs::sort_pairs_by_ends(std::vector<int>& pairs, int n) {
   const std::size_t npairs = pairs.size() / 2;
-  for (std::size_t p = 0; p < npairs; ++p) ++start[std::min(pairs[2 * p], pairs[2 * p + 1]) + 1];
-  for (int k = 0; k < n; ++k) start[k + 1] += start[k];
+  std::vector<int> start(n + 1);
   pair_scratch_.resize(pairs.size());
-  for (std::size_t p = 0; p < npairs; ++p) {
-    const int at = start[std::min(pairs[2 * p], pairs[2 * p + 1])]++;
-    pair_scratch_[2 * at] = pairs[2 * p];
-    pair_scratch_[2 * at + 1] = pairs[2 * p + 1];
+  for (const bool by_smaller : {false, true}) {
+    const auto key = [&](std::size_t p) {
+      const int a = pairs[2 * p], b = pairs[2 * p + 1];
+      return by_smaller ? std::min(a, b) : std::max(a, b);
+    };
+    std::fill(start.begin(), start.end(), 0);
+    for (std::size_t p = 0; p < npairs; ++p) ++start[key(p) + 1];
+    for (int k = 0; k < n; ++k) start[k + 1] += start[k];
+    for (std::size_t p = 0; p < npairs; ++p) {
+      const int at = start[key(p)]++;
+      pair_scratch_[2 * at] = pairs[2 * p];
+      pair_scratch_[2 * at + 1] = pairs[2 * p + 1];
+    }
+    pairs.swap(pair_scratch_);
   }
-  pairs.swap(pair_scratch_);
 }
 
 // Local body -> its spheres on this rank (owned, or the first ghost image), in atom order.
@@ -480,6 +499,7 @@ FixMultispherePgs::StageTimer::~StageTimer() {
 void FixMultispherePgs::post_run() {
   FixMultisphere::post_run();
   print_stage_times();
+  print_rebuilds();
   if (sleep_) print_sleep_summary();
 }
 
@@ -505,6 +525,25 @@ void FixMultispherePgs::print_stage_times() {
   line += "\n";
   if (screen) std::fputs(line.c_str(), screen);
   if (logfile) std::fputs(line.c_str(), logfile);
+}
+
+// One line per run: the pair-table rebuilds and how many of them searched every sphere (the
+// others only the spheres that moved: clump::CandidatePairs), summed over the ranks.
+void FixMultispherePgs::print_rebuilds() {
+  double mine[2] = {static_cast<double>(rebuilds_ - rebuilds_reported_),
+                    static_cast<double>(candidate_pairs_.full_searches() - full_reported_)};
+  rebuilds_reported_ = rebuilds_;
+  full_reported_ = candidate_pairs_.full_searches();
+  double all[2];
+  MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_SUM, world);
+  if (comm->me != 0) return;
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "fix multisphere/pgs: %.0f pair-table rebuilds (summed over the ranks), %.0f of "
+                "them with a search of every sphere\n",
+                all[0], all[1]);
+  if (screen) std::fputs(line, screen);
+  if (logfile) std::fputs(line, logfile);
 }
 
 // keyword sleep: one line per run, how many clumps sleep at its end and how many fell asleep

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fix_multisphere.h"
+#include "movbed/clump/candidate_pairs.h"
 #include "movbed/clump/contact_history.h"
 #include "movbed/clump/pair_table.h"
 #include "movbed/clump/rigid_body.h"
@@ -69,7 +70,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void correct_templates();  // fix_multisphere_pgs_templates.cpp
   clump::SphereData atom_data() const;
   void rebuild_contacts();
-  void sort_pairs_by_first(std::vector<int>& pairs, int n);
+  void sort_pairs_by_ends(std::vector<int>& pairs, int n);
   void index_bodies();
   void check_contacts(const clump::ContactStats& stats);
   void check_overlap(const clump::ContactStats& stats);
@@ -116,6 +117,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   int sort_every_ = 1000;           // keyword sort: steps between clump sorts (0: none)
   long next_sort_ = 0;              // the first step at which the next sort is due
   bool warned_sort_ = false;        // about LIGGGHTS' own atom sort
+  bool search_moved_ = true;        // keyword search moved|full (clump::CandidatePairs)
 
   std::vector<double> youngs_, poisson_;  // per atom type (index type - 1)
   double rayleigh_time_ = 0;              // s, smallest of the spheres and templates (0: none)
@@ -127,6 +129,9 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
 
   clump::CoefficientTable coefficients_;
   clump::SortedGrid grid_;
+  clump::CandidatePairs candidate_pairs_;
+  int searched_nlocal_ = -1;  // the atoms of the last full candidate search (tags in order)
+  std::vector<LAMMPS_NS::tagint> searched_tags_;
   clump::SortedSpheres sorted_;  // spheres in locality (Morton) order, gathered every step
   clump::PairTable pairs_;
   clump::ContactHistory history_;
@@ -188,12 +193,14 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
     double start_;
   };
   void print_stage_times();
+  void print_rebuilds();
   void print_sleep_summary();
 
   // Totals for thermo output (f_ID[1..8]).
   double bodies_removed_ = 0;
   long woken_ = 0, slept_ = 0;  // clumps woken and put to sleep on this rank (the run so far)
   long rebuilds_ = 0;
+  long rebuilds_reported_ = 0, full_reported_ = 0;  // at the last run's end
   clump::ContactStats last_stats_;
 };
 

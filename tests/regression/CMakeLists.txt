@@ -139,14 +139,18 @@ movbed_add_test(NAME styles.multisphere_pgs.bed_periodic NP 2 LABELS quick
   --agree "pgs_threads2=pgs:1e-10"
   --agree "pgs_np2=pgs_stockint_np2:0" --agree "pgs_np4=pgs_stockint_np4:0")
 
-# Sleeping clumps (keyword sleep yes): the 500 clumps of in.bed.setup settle for 1 s (many of
-# them fall asleep: 353 in this machine's run), then 40 more are poured onto the sleeping bed,
-# whose impacts must wake it (in.sleep). Checks: threads give the serial run's trajectories to
-# the bit; the bed's bulk measures (mean clump height, solid fraction, mean kinetic energy) at 1
-# and 2 ranks agree with the run without sleep within 3 %, the spread of equivalent
-# realizations of such a bed (measured for bed_settled below: up to 3.0 % in mean clump
-# height); the end-of-run lines show at least half the clumps asleep before the pour and at
-# least 100 woken by it (716 measured). With periodic side boundaries at 2 ranks
+# Sleeping clumps (keyword sleep yes): the 500 clumps of in.bed.setup settle for 1.5 s (nearly
+# all of them fall asleep), then 40 more are poured onto the sleeping bed, whose impacts must
+# wake it (in.sleep). Checks: threads give the serial run's trajectories to the bit; the bed's
+# bulk measures (mean clump height, solid fraction, mean kinetic energy) at 1 and 2 ranks agree
+# with the run without sleep within 3 %, the spread of equivalent realizations of such a bed
+# (measured for bed_settled below: up to 3.0 % in mean clump height); the end-of-run lines show
+# at least half the clumps asleep before the pour and at least 100 woken by it. The settling
+# was 1 s until 2026-12-23: then how many slept depended on the realization, still creeping
+# there (runs that differ only at round-off, in the order in which pair forces are added, gave
+# 353, 499 and 246 of 500 at 1 rank); after 1.5 s the 246 realization has 499 asleep. The
+# candidate search only from the spheres that moved (the default) gives the bits of a full
+# search at every rebuild (search full). With periodic side boundaries at 2 ranks
 # (sleep_periodic) sleeping clumps lie across the boundary between the ranks.
 set(_pgs_sleep "clumpfix=multisphere/pgs,options=sleep yes")
 movbed_add_test(NAME styles.multisphere_pgs.sleep NP 2 LABELS quick
@@ -154,7 +158,9 @@ movbed_add_test(NAME styles.multisphere_pgs.sleep NP 2 LABELS quick
     --case "setup:1:script=in.bed.setup,pairstyle=gran"
     --case "pgs:1:clumpfix=multisphere/pgs" --case "sleep:1:${_pgs_sleep}"
     --case "sleep_threads2:1:${_pgs_sleep} threads 2" --case "sleep_np2:2:${_pgs_sleep}"
+    --case "pgs_searchfull:1:clumpfix=multisphere/pgs,options=search full"
     --agree "sleep_threads2=sleep:0" --bulk "sleep=pgs:0.03" --bulk "sleep_np2=pgs:0.03"
+    --agree "pgs_searchfull=pgs:0"
     --expect "sleep:sleep: (2[5-9][0-9]|[34][0-9][0-9]|500) of 500 clumps asleep at the end of the run"
     --expect "sleep:sleep: [0-9]+ of 540 clumps asleep at the end of the run. [0-9]+ put to sleep and [1-9][0-9][0-9]+ woken"
     --expect "sleep_np2:sleep: (2[5-9][0-9]|[34][0-9][0-9]|500) of 500 clumps asleep")

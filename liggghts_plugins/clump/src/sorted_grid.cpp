@@ -217,6 +217,32 @@ void SortedGrid::search_coarser_levels(int fine, int begin, int end,
   }
 }
 
+void SortedGrid::find_pairs_of(const std::vector<char>& moving, int begin, int end,
+                               std::vector<int>& pairs) const {
+  for (const Level& home : levels_)
+    for (int p = std::max(home.begin, begin); p < std::min(home.end, end); ++p) {
+      if (!moving[order_[p]]) continue;
+      const double* xp = &xs_[3 * static_cast<std::size_t>(p)];
+      for (const Level& L : levels_) {  // every level, finer ones too (reach over more cells)
+        if (L.end == L.begin) continue;
+        int lo[3], hi[3];
+        reach_box(L, xp, rs_[p] + L.r_max + skin_, lo, hi);
+        for (int nz = lo[2]; nz <= hi[2]; ++nz)
+          for (int ny = lo[1]; ny <= hi[1]; ++ny) {
+            const std::pair<int, int> r = L.row_range(lo[0], hi[0], ny, nz);
+            for (int q = r.first; q < r.second; ++q) {
+              // a pair of two moving spheres from the lower sorted position only
+              if (q == p || (q < p && moving[order_[q]])) continue;
+              if (candidate(p, q)) {
+                pairs.push_back(order_[p]);
+                pairs.push_back(order_[q]);
+              }
+            }
+          }
+      }
+    }
+}
+
 // The searches in a fixed order of phases (each level on its own, then each level against the
 // coarser ones), each phase over its spheres in sorted order. With threads, each thread takes
 // a contiguous part of every phase's spheres into its own list, and the parts are joined phase

@@ -48,6 +48,13 @@ class SortedGrid {
   // The pairs and their order do not depend on the number of OpenMP threads.
   void find_pairs(std::vector<int>& pairs, int threads = 1) const;
 
+  // As find_pairs, only the pairs with at least one sphere i with moving[i] set (sphere
+  // indices), each once: each such sphere searched against every level. The spheres at sorted
+  // positions [begin, end) only (threads: each a contiguous part, the parts joined in order
+  // give the pairs of [0, n) in the same order).
+  void find_pairs_of(const std::vector<char>& moving, int begin, int end,
+                     std::vector<int>& pairs) const;
+
   // Sphere indices in sorted order (level by level, cell by cell).
   const std::vector<int>& order() const { return order_; }
   // Sphere indices along a Morton (Z-order) curve through all levels: neighbours in space

@@ -1,0 +1,103 @@
+// Candidate pairs found again only where spheres moved (see candidate_pairs.h).
+#include "movbed/clump/candidate_pairs.h"
+
+#include <cstddef>
+
+#include "movbed/clump/thread_range.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace movbed::clump {
+
+void CandidatePairs::find(const SphereSet& s, double skin, bool same_spheres, SortedGrid& grid,
+                          std::vector<int>& pairs, int threads, bool only_full) {
+  pairs.clear();
+  if (only_full) {
+    ++full_searches_;
+    last_full_ = true;
+    kept_.clear();
+    kept_skin_ = -1;
+    grid.build(s, skin);
+    grid.find_pairs(pairs, threads);
+    for (int& p : pairs) p = grid.order()[p];
+    return;
+  }
+  const double wide = skin * (1.0 + 2.0 * kMargin);
+  bool full =
+      !same_spheres || kept_skin_ != wide || anchor_.size() != 3 * static_cast<std::size_t>(s.n);
+  int still_moving = 0;
+  if (!full) {
+    // moved kMargin x skin or more (with a margin for rounding): searched again
+    const double limit = kMargin * skin * (1.0 - 1e-9), limit_sq = limit * limit;
+    moving_.assign(s.n, 0);
+    for (int i = 0; i < s.n; ++i) {
+      double d2 = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        const double d = s.x[3 * i + a] - anchor_[3 * static_cast<std::size_t>(i) + a];
+        d2 += d * d;
+      }
+      if (!(d2 < limit_sq)) moving_[i] = 1, ++still_moving;
+    }
+    full = still_moving > kMovingLimit * s.n;
+  }
+  last_full_ = full;
+  if (full) {
+    ++full_searches_;
+    grid.build(s, wide);
+    std::vector<int> found;
+    grid.find_pairs(found, threads);
+    kept_.resize(found.size());
+    for (std::size_t k = 0; k < found.size(); ++k) kept_[k] = grid.order()[found[k]];
+    anchor_.assign(s.x, s.x + 3 * static_cast<std::size_t>(s.n));
+    kept_skin_ = wide;
+    moving_.assign(s.n, 0);
+  } else {
+    grid.build(s, skin);
+  }
+  // The kept pairs of two still spheres (all of them after a full search) within reach now,
+  // then (not after a full search) the pairs of the moving spheres: with threads each a
+  // contiguous part of each, the parts joined in order.
+  const int nkept = static_cast<int>(kept_.size() / 2);
+  if (static_cast<int>(parts_.size()) < 2 * threads) parts_.resize(2 * threads);
+  int team = 1;
+#pragma omp parallel num_threads(threads)
+  {
+    int me = 0;
+#ifdef _OPENMP
+    me = omp_get_thread_num();
+#pragma omp single
+    team = omp_get_num_threads();
+#endif
+    std::vector<int>& still = parts_[2 * me];
+    still.clear();
+    const auto [first, last] = thread_range(nkept);
+    for (int k = first; k < last; ++k) {
+      const int i = kept_[2 * static_cast<std::size_t>(k)];
+      const int j = kept_[2 * static_cast<std::size_t>(k) + 1];
+      if (moving_[i] || moving_[j]) continue;
+      double d2 = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        const double d = s.x[3 * i + a] - s.x[3 * j + a];
+        d2 += d * d;
+      }
+      const double reach = s.radius[i] + s.radius[j] + skin;
+      if (d2 < reach * reach) {
+        still.push_back(i);
+        still.push_back(j);
+      }
+    }
+    std::vector<int>& moved = parts_[2 * me + 1];
+    moved.clear();
+    if (!full) {
+      const auto [begin, end] = thread_range(s.n);
+      grid.find_pairs_of(moving_, begin, end, moved);
+    }
+  }
+  for (int part = 0; part < 2; ++part)
+    for (int t = 0; t < team; ++t)
+      pairs.insert(pairs.end(), parts_[2 * t + part].begin(), parts_[2 * t + part].end());
+}
+
+}  // namespace movbed::clump
