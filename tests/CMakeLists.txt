@@ -32,6 +32,8 @@ function(movbed_add_serial_gtest name)
   endif()
   add_executable(test_${name} ${G_SOURCES})
   target_link_libraries(test_${name} PRIVATE GTest::gtest_main ${G_LIBS})
+  # the header-only oracles of support/ (pair_oracle.h), not its LIGGGHTS library
+  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   movbed_target_warnings(test_${name})
   movbed_add_test(NAME ${name} NP 1 LABELS ${G_LABELS} TARGET test_${name})
 endfunction()

@@ -8,7 +8,8 @@ speed against stock at 1 rank per repeat with median and spread, neighbour rebui
 counts of multisphere/pgs, 2-rank and 2-thread scaling, bulk results) and writes them, with the set-up and the profiles (profile_S.txt, if present), to
 --out. The last line printed is `speedup_vs_stock_serial: S X (lo-hi), ...`: per scene, the
 median over repeats of the stock 1-rank loop time over the multisphere/pgs 1-rank loop time of
-the same repeat (history liggghts, the mode that reproduces stock), with its range.
+the same repeat (history liggghts, the mode that reproduces stock), with its range; the line
+before it gives the same with keyword search moved (the default with history reset).
 """
 import argparse
 import datetime
@@ -28,6 +29,9 @@ RUNS = [("stock", "stock fix multisphere + pair gran", "1 x 1"),
         ("pgs_stockint", "multisphere/pgs, history liggghts, integrator stock", "1 x 1"),
         ("pgs_nosort", "multisphere/pgs, history liggghts, sort 0", "1 x 1"),
         ("pgs_threads2_nosort", "multisphere/pgs, history liggghts, sort 0", "1 x 2"),
+        ("pgs_moved", "multisphere/pgs, history liggghts, search moved", "1 x 1"),
+        ("pgs_moved_np2", "multisphere/pgs, history liggghts, search moved", "2 x 1"),
+        ("pgs_moved_threads2", "multisphere/pgs, history liggghts, search moved", "1 x 2"),
         ("pgs_core0", "multisphere/pgs, history liggghts, pinned to core 0", "1 x 1"),
         ("pgs_core1", "multisphere/pgs, history liggghts, pinned to core 1", "1 x 1")]
 SCENES = {"bed": "the settled bed (bed.restart)",
@@ -210,6 +214,18 @@ def scene_table(tools, workdir, scene, repeats):
             scaling.append("multisphere/pgs, keyword sort (the default, every 1000 steps) over "
                            "sort 0, %s: %s" % (label, spread([a / t for a, t in zip(
                                runs[ref]["times"], runs[name]["times"])])))
+    # keyword search moved (the default with history reset) over the full search, and its scaling
+    for name, ref, label in (("pgs_moved", "pgs", "1 rank"), ("pgs_moved_np2", "pgs_np2", "2 ranks"),
+                             ("pgs_moved_threads2", "pgs_threads2", "2 threads")):
+        if name in runs and ref in runs:
+            scaling.append("multisphere/pgs, keyword search moved over search full, %s: %s"
+                           % (label, spread([a / t for a, t in zip(runs[ref]["times"],
+                                                                   runs[name]["times"])])))
+    for name, label in (("pgs_moved_np2", "2 ranks / 1 rank"),
+                        ("pgs_moved_threads2", "2 threads / 1 thread")):
+        if name in runs and "pgs_moved" in runs:
+            scaling.append("multisphere/pgs with search moved, %s: %s" % (label, spread(
+                [a / t for a, t in zip(runs["pgs_moved"]["times"], runs[name]["times"])])))
     if "pgs_core0" in runs and "pgs_core1" in runs:
         # An even split over both cores finishes when the slower half does: at most
         # 2 x fast / slow over the fast core's serial time, per repeat.
@@ -221,10 +237,12 @@ def scene_table(tools, workdir, scene, repeats):
                                                          for c in (c0, c1)), spread(ceiling)))
     scaling += bounds(workdir, scene, runs)
     speedup = [a / t for a, t in zip(stock["times"], pgs)]
+    moved = ([a / t for a, t in zip(stock["times"], runs["pgs_moved"]["times"])]
+             if "pgs_moved" in runs else None)
     b0 = stock["bulk"]
     head = ("%s: %d clumps, %d spheres, %d steps of 5e-5 s, %d repeats"
             % (SCENES.get(scene, scene), b0["clumps"], b0["spheres"], stock["steps"], repeats))
-    return head, "\n".join(lines), scaling, speedup
+    return head, "\n".join(lines), scaling, speedup, moved
 
 
 def main():
@@ -249,14 +267,17 @@ def main():
         if os.path.exists(path):
             text = open(path).read().strip().replace("cross_core: ", "")
             cores.append("at the %s of the bench, %s" % (when, text))
-    sections, headline = [], []
+    sections, headline, headline_moved = [], [], []
     for scene in args.scenes:
-        head, table, scaling, speedup = scene_table(tools, args.workdir, scene, args.repeats)
+        head, table, scaling, speedup, moved = scene_table(tools, args.workdir, scene,
+                                                           args.repeats)
         print(head)
         print(table)
         for line in scaling:
             print(line)
         headline.append("%s %s" % (scene, spread(speedup)))
+        if moved:
+            headline_moved.append("%s %s" % (scene, spread(moved)))
         share = stock_contact_share(os.path.join(args.workdir, "log.%s_stock_1" % scene))
         bound = ""
         if share is not None and share < 1.0:
@@ -300,7 +321,13 @@ def main():
                 "styles.multisphere_pgs.bed_settled); on the raining scene they compare where "
                 "the cloud came to rest and how fast it lost its energy.\n\n")
         f.write("".join(sections))
-        f.write(result + " (median over repeats, range in brackets)\n")
+        if headline_moved:
+            f.write("with keyword search moved (the default with history reset): "
+                    + ", ".join(headline_moved) + "\n\n")
+        f.write(result + " (history liggghts, the mode that gives stock's numbers; median over "
+                "repeats, range in brackets)\n")
+    if headline_moved:
+        print("speedup_vs_stock_serial with search moved: " + ", ".join(headline_moved))
     print(result)
 
 

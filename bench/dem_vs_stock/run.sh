@@ -68,6 +68,9 @@ runs=(
   "pgs_stockint   1 multisphere/pgs none history_liggghts_integrator_stock"
   "pgs_nosort     1 multisphere/pgs none history_liggghts_sort_0"
   "pgs_threads2_nosort 1 multisphere/pgs none history_liggghts_threads_2_sort_0"
+  "pgs_moved      1 multisphere/pgs none history_liggghts_search_moved"
+  "pgs_moved_np2  2 multisphere/pgs none history_liggghts_search_moved"
+  "pgs_moved_threads2 1 multisphere/pgs none history_liggghts_search_moved_threads_2"
 )
 if command -v taskset > /dev/null && [[ $(getconf _NPROCESSORS_ONLN) -ge 2 ]]; then
   runs+=("pgs_core0      1 multisphere/pgs none history_liggghts 0"

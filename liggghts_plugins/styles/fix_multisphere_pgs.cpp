@@ -89,7 +89,7 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
       else if (key == "sort")
         sort_every_ = r.integer(key, 0, 1000000000);
       else if (key == "search")
-        search_moved_ = r.choice<bool>(key, {{"moved", true}, {"full", false}});
+        search_moved_ = r.choice<int>(key, {{"moved", 1}, {"full", 0}});
       else if (key == "allow_group_and_set")
         allow_group_and_set_ = r.yes_no(key);
       else if (key == "allow_heatsource")
@@ -104,6 +104,9 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
   } catch (const std::invalid_argument& e) {
     error->all(FLERR, (std::string("Illegal fix multisphere/pgs command: ") + e.what()).c_str());
   }
+  // history liggghts is the mode that gives stock's numbers: its pairs come from a full search
+  // in the search's order, as stock's neighbour lists give them (NOTE at rebuild_contacts)
+  if (search_moved_ < 0) search_moved_ = history_mode_ == clump::HistoryMode::liggghts ? 0 : 1;
 }
 
 // fix_modify ID freeze yes|no: hold every clump present now at rest (its force and torque
@@ -392,7 +395,8 @@ void FixMultispherePgs::rebuild_contacts() {
       !update->setupflag && atom->nlocal == searched_nlocal_ &&
       s.n == static_cast<int>(searched_tags_.size()) &&
       (s.n == 0 || std::memcmp(s.tag, searched_tags_.data(), sizeof(LAMMPS_NS::tagint) * s.n) == 0);
-  candidate_pairs_.find(set, neighbor->skin, same, grid_, candidates_, threads_, !search_moved_);
+  candidate_pairs_.find(set, neighbor->skin, same, grid_, candidates_, threads_,
+                        search_moved_ == 0);
   if (candidate_pairs_.last_full()) {
     searched_nlocal_ = atom->nlocal;
     searched_tags_.assign(s.tag, s.tag + s.n);
@@ -402,7 +406,14 @@ void FixMultispherePgs::rebuild_contacts() {
   rank_.resize(s.n);
   for (int k = 0; k < s.n; ++k) rank_[morton[k]] = k;
   for (int& c : candidates_) c = rank_[c];
-  sort_pairs_by_ends(candidates_, s.n);
+  // NOTE: in the order of the ranks of both ends, the table (and the order in which a sphere's
+  // pair forces are added) follows from the set of pairs alone, so search moved and search full
+  // give the same bits. With history liggghts and a full search the pairs keep the search's
+  // order within each first end: the order that gives stock's numbers per clump (omega equal to
+  // the bit over the 200 steps of styles.multisphere_pgs.bed, where both ends' order gave
+  // 4.1e-17, and after 1 s of settling 1500 clumps a bed that differs from stock's by 2.0 % in
+  // solid fraction, another realization, where the search's order gives stock's bed).
+  sort_pairs(candidates_, s.n, search_moved_ == 1 || history_mode_ != clump::HistoryMode::liggghts);
   sorted_.reorder(morton, s.radius, s.mass, s.type, s.tag, s.n_owned);
   if (s.n > 0) sorted_.gather(s.x, threads_);
   pairs_.rebuild(candidates_, sorted_.view(), history_, history_mode_, threads_);
@@ -412,15 +423,15 @@ void FixMultispherePgs::rebuild_contacts() {
   ++rebuilds_;
 }
 
-// Interleaved pairs (a, b) in the order of (min(a, b), max(a, b)): two stable counting sorts,
-// by the larger end, then by the smaller. The pair table's order (and so the order in which a
-// sphere's pair forces are added) then depends only on the set of pairs, not on how the search
-// found them (a full search or one from the moving spheres only give the same bits).
-void FixMultispherePgs::sort_pairs_by_ends(std::vector<int>& pairs, int n) {
+// Interleaved pairs (a, b) in the order of min(a, b), stable: by_both_ends, in the order of
+// (min(a, b), max(a, b)) (two stable counting sorts, by the larger end, then by the smaller), so
+// that the order depends only on the set of pairs, not on how the search found them.
+void FixMultispherePgs::sort_pairs(std::vector<int>& pairs, int n, bool by_both_ends) {
   const std::size_t npairs = pairs.size() / 2;
   std::vector<int> start(n + 1);
   pair_scratch_.resize(pairs.size());
   for (const bool by_smaller : {false, true}) {
+    if (!by_smaller && !by_both_ends) continue;
     const auto key = [&](std::size_t p) {
       const int a = pairs[2 * p], b = pairs[2 * p + 1];
       return by_smaller ? std::min(a, b) : std::max(a, b);

@@ -70,7 +70,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void correct_templates();  // fix_multisphere_pgs_templates.cpp
   clump::SphereData atom_data() const;
   void rebuild_contacts();
-  void sort_pairs_by_ends(std::vector<int>& pairs, int n);
+  void sort_pairs(std::vector<int>& pairs, int n, bool by_both_ends);
   void index_bodies();
   void check_contacts(const clump::ContactStats& stats);
   void check_overlap(const clump::ContactStats& stats);
@@ -117,7 +117,8 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   int sort_every_ = 1000;           // keyword sort: steps between clump sorts (0: none)
   long next_sort_ = 0;              // the first step at which the next sort is due
   bool warned_sort_ = false;        // about LIGGGHTS' own atom sort
-  bool search_moved_ = true;        // keyword search moved|full (clump::CandidatePairs)
+  int search_moved_ = -1;  // keyword search moved (1) | full (0) (clump::CandidatePairs); -1:
+                           // the default, moved, or full with history liggghts
 
   std::vector<double> youngs_, poisson_;  // per atom type (index type - 1)
   double rayleigh_time_ = 0;              // s, smallest of the spheres and templates (0: none)

@@ -15,17 +15,12 @@
 #include <vector>
 
 #include "movbed/clump/candidate_pairs.h"
+#include "pair_oracle.h"
 
 namespace movbed::clump {
 namespace {
 
-struct Bed {
-  std::vector<double> x, r;
-  std::vector<int> body;
-  SphereSet view(int n_owned) const {
-    return {x.data(), r.data(), body.data(), static_cast<int>(r.size()), n_owned};
-  }
-};
+using Bed = movbed::testing::SphereArrays;
 
 Bed make_bed(int n, unsigned seed) {
   std::mt19937 rng(seed);
@@ -44,25 +39,17 @@ Bed make_bed(int n, unsigned seed) {
   return b;
 }
 
+// the brute-force set as a multiset, to compare with as_set's (which keeps duplicates)
+std::multiset<std::pair<int, int>> brute_force(const SphereSet& s, double skin) {
+  const std::set<std::pair<int, int>> pairs = movbed::testing::brute_force_pairs(s, skin);
+  return {pairs.begin(), pairs.end()};
+}
+
 std::multiset<std::pair<int, int>> as_set(const std::vector<int>& pairs) {
   std::multiset<std::pair<int, int>> s;
   for (std::size_t k = 0; k < pairs.size(); k += 2)
     s.insert({std::min(pairs[k], pairs[k + 1]), std::max(pairs[k], pairs[k + 1])});
   return s;
-}
-
-std::multiset<std::pair<int, int>> brute_force(const SphereSet& s, double skin) {
-  std::multiset<std::pair<int, int>> pairs;
-  for (int i = 0; i < s.n; ++i)
-    for (int j = i + 1; j < s.n; ++j) {
-      if (i >= s.n_owned && j >= s.n_owned) continue;
-      if (s.body[i] >= 0 && s.body[i] == s.body[j]) continue;
-      double d2 = 0;
-      for (int a = 0; a < 3; ++a) d2 += std::pow(s.x[3 * i + a] - s.x[3 * j + a], 2);
-      const double reach = s.radius[i] + s.radius[j] + skin;
-      if (d2 < reach * reach) pairs.insert({i, j});
-    }
-  return pairs;
 }
 
 TEST(CandidatePairs, RebuildsWithFewMovingSpheresGiveTheFullSearchSet) {
@@ -101,10 +88,20 @@ TEST(CandidatePairs, RebuildsWithFewMovingSpheresGiveTheFullSearchSet) {
   c.find(bed.view(n_owned), skin, true, grid, pairs);
   EXPECT_TRUE(c.last_full());
   EXPECT_TRUE(as_set(pairs) == brute_force(bed.view(n_owned), skin));
-  // other spheres (the caller says so): a full search
+  // other spheres (the caller says so): a full search, with the skin itself (the spheres are
+  // likely to change again); the next rebuild on the same spheres searches everything again,
+  // widened, and the one after it only the moving spheres
   c.find(bed.view(n_owned), skin, false, grid, pairs);
   EXPECT_TRUE(c.last_full());
   EXPECT_EQ(c.full_searches(), 3);
+  EXPECT_TRUE(as_set(pairs) == brute_force(bed.view(n_owned), skin));
+  for (int round = 0; round < 2; ++round) {
+    for (std::size_t k = 0; k < bed.x.size(); ++k) bed.x[k] += velocity[k];
+    c.find(bed.view(n_owned), skin, true, grid, pairs);
+    EXPECT_EQ(c.last_full(), round == 0) << "after the change, rebuild " << round + 1;
+    EXPECT_TRUE(as_set(pairs) == brute_force(bed.view(n_owned), skin)) << round + 1;
+  }
+  EXPECT_EQ(c.full_searches(), 4);
   // only full searches (a cross-check): the set of the plain grid search
   std::vector<int> plain;
   grid.build(bed.view(n_owned), skin);

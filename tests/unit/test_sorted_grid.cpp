@@ -11,17 +11,12 @@
 #include <utility>
 
 #include "movbed/clump/sorted_grid.h"
+#include "pair_oracle.h"
 
 namespace movbed::clump {
 namespace {
 
-struct RandomSpheres {
-  std::vector<double> x, r;
-  std::vector<int> body;
-  SphereSet view(int n_owned) const {
-    return {x.data(), r.data(), body.data(), static_cast<int>(r.size()), n_owned};
-  }
-};
+using RandomSpheres = movbed::testing::SphereArrays;
 
 // n spheres with radii log-uniform in [r_min, r_min * ratio], in a box sized for a dense
 // packing, grouped in bodies of 1..8 neighbouring spheres.
@@ -48,20 +43,6 @@ RandomSpheres make_spheres(int n, double r_min, double ratio, unsigned seed) {
   return s;
 }
 
-std::set<std::pair<int, int>> brute_force(const SphereSet& s, double skin) {
-  std::set<std::pair<int, int>> pairs;
-  for (int i = 0; i < s.n; ++i)
-    for (int j = i + 1; j < s.n; ++j) {
-      if (i >= s.n_owned && j >= s.n_owned) continue;
-      if (s.body[i] >= 0 && s.body[i] == s.body[j]) continue;
-      double d2 = 0;
-      for (int a = 0; a < 3; ++a) d2 += std::pow(s.x[3 * i + a] - s.x[3 * j + a], 2);
-      const double reach = s.radius[i] + s.radius[j] + skin;
-      if (d2 < reach * reach) pairs.insert({i, j});
-    }
-  return pairs;
-}
-
 void expect_same_pairs(const RandomSpheres& spheres, int n_owned, double skin,
                        const std::string& what) {
   const SphereSet s = spheres.view(n_owned);
@@ -73,7 +54,7 @@ void expect_same_pairs(const RandomSpheres& spheres, int n_owned, double skin,
   for (std::size_t k = 0; k < found.size(); k += 2)
     got.insert({std::min(grid.order()[found[k]], grid.order()[found[k + 1]]),
                 std::max(grid.order()[found[k]], grid.order()[found[k + 1]])});
-  const std::set<std::pair<int, int>> want = brute_force(s, skin);
+  const std::set<std::pair<int, int>> want = movbed::testing::brute_force_pairs(s, skin);
   EXPECT_EQ(got.size(), want.size()) << what << ": duplicates or misses";
   EXPECT_TRUE(std::equal(got.begin(), got.end(), want.begin(), want.end())) << what;
   EXPECT_GT(want.size(), 0u) << what << ": the test set has no pairs";

@@ -5,10 +5,6 @@
 
 #include "movbed/clump/thread_range.h"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 namespace movbed::clump {
 
 void CandidatePairs::find(const SphereSet& s, double skin, bool same_spheres, SortedGrid& grid,
@@ -45,13 +41,18 @@ void CandidatePairs::find(const SphereSet& s, double skin, bool same_spheres, So
   last_full_ = full;
   if (full) {
     ++full_searches_;
-    grid.build(s, wide);
+    // After a change of the spheres the next rebuild will likely see another change (at 2
+    // ranks the ghosts of a raining cloud change at most rebuilds): search with the skin itself,
+    // as a plain search would, and widen again once a rebuild sees the same spheres (NOTE in
+    // candidate_pairs.h).
+    const double search_skin = same_spheres || anchor_.empty() ? wide : skin;
+    grid.build(s, search_skin);
     std::vector<int> found;
     grid.find_pairs(found, threads);
     kept_.resize(found.size());
     for (std::size_t k = 0; k < found.size(); ++k) kept_[k] = grid.order()[found[k]];
     anchor_.assign(s.x, s.x + 3 * static_cast<std::size_t>(s.n));
-    kept_skin_ = wide;
+    kept_skin_ = search_skin;
     moving_.assign(s.n, 0);
   } else {
     grid.build(s, skin);
@@ -64,12 +65,9 @@ void CandidatePairs::find(const SphereSet& s, double skin, bool same_spheres, So
   int team = 1;
 #pragma omp parallel num_threads(threads)
   {
-    int me = 0;
-#ifdef _OPENMP
-    me = omp_get_thread_num();
+    const int me = thread_index();
 #pragma omp single
-    team = omp_get_num_threads();
-#endif
+    team = team_size();
     std::vector<int>& still = parts_[2 * me];
     still.clear();
     const auto [first, last] = thread_range(nkept);

@@ -8,10 +8,6 @@
 
 #include "movbed/clump/thread_range.h"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 namespace movbed::clump {
 namespace {
 
@@ -269,12 +265,9 @@ void SortedGrid::find_pairs(std::vector<int>& pairs, int threads) const {
   int team = 1;
 #pragma omp parallel num_threads(threads)
   {
-    int me = 0;
-#ifdef _OPENMP
-    me = omp_get_thread_num();
+    const int me = thread_index();
 #pragma omp single
-    team = omp_get_num_threads();
-#endif
+    team = team_size();
     std::vector<int>& mine = thread_pairs_[me];
     mine.clear();
     for (int k = 0; k < phases; ++k) {

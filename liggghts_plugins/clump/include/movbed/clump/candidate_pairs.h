@@ -9,6 +9,12 @@
 // them by their ends' ranks, so the pair table is the same). A full search again when
 // more than kMovingLimit of the spheres moved, or the spheres changed. On a bed with a few
 // clumps moving (the bench's raining cloud) the search then costs a fraction of a full one.
+// NOTE: a full search because the spheres changed uses the skin itself, not the wide one, and
+// the next rebuild on the same spheres searches everything again, widened. At 2 ranks the
+// ghosts of the bench's raining cloud change at most rebuilds (266 of 312 searched every
+// sphere), and with every such search widened 2 ranks gained 1.27 over 1 rank (1.73 with the
+// full search in the bench run before; bench/dem_vs_stock/run.sh, 2026-12-23); with the plain
+// skin after a change, search moved gains 1.04 over the full search at 2 ranks (dem.md).
 #pragma once
 
 #include <vector>
