@@ -57,6 +57,7 @@ FixMultispherePgs::~FixMultispherePgs() = default;
 
 void FixMultispherePgs::parse_arguments(int narg, char** arg) {
   KeywordReader r(narg, arg, 3);
+  int search = -1;  // keyword search: moved 1, full 0, not given -1
   try {
     while (!r.done()) {
       const std::string key = r.word();
@@ -89,7 +90,7 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
       else if (key == "sort")
         sort_every_ = r.integer(key, 0, 1000000000);
       else if (key == "search")
-        search_moved_ = r.choice<int>(key, {{"moved", 1}, {"full", 0}});
+        search = r.choice<int>(key, {{"moved", 1}, {"full", 0}});
       else if (key == "allow_group_and_set")
         allow_group_and_set_ = r.yes_no(key);
       else if (key == "allow_heatsource")
@@ -106,7 +107,7 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
   }
   // history liggghts is the mode that gives stock's numbers: its pairs come from a full search
   // in the search's order, as stock's neighbour lists give them (NOTE at rebuild_contacts)
-  if (search_moved_ < 0) search_moved_ = history_mode_ == clump::HistoryMode::liggghts ? 0 : 1;
+  search_moved_ = search < 0 ? history_mode_ != clump::HistoryMode::liggghts : search == 1;
 }
 
 // fix_modify ID freeze yes|no: hold every clump present now at rest (its force and torque
@@ -395,8 +396,7 @@ void FixMultispherePgs::rebuild_contacts() {
       !update->setupflag && atom->nlocal == searched_nlocal_ &&
       s.n == static_cast<int>(searched_tags_.size()) &&
       (s.n == 0 || std::memcmp(s.tag, searched_tags_.data(), sizeof(LAMMPS_NS::tagint) * s.n) == 0);
-  candidate_pairs_.find(set, neighbor->skin, same, grid_, candidates_, threads_,
-                        search_moved_ == 0);
+  candidate_pairs_.find(set, neighbor->skin, same, grid_, candidates_, threads_, !search_moved_);
   if (candidate_pairs_.last_full()) {
     searched_nlocal_ = atom->nlocal;
     searched_tags_.assign(s.tag, s.tag + s.n);
@@ -413,7 +413,7 @@ void FixMultispherePgs::rebuild_contacts() {
   // the bit over the 200 steps of styles.multisphere_pgs.bed, where both ends' order gave
   // 4.1e-17, and after 1 s of settling 1500 clumps a bed that differs from stock's by 2.0 % in
   // solid fraction, another realization, where the search's order gives stock's bed).
-  sort_pairs(candidates_, s.n, search_moved_ == 1 || history_mode_ != clump::HistoryMode::liggghts);
+  sort_pairs(candidates_, s.n, search_moved_ || history_mode_ != clump::HistoryMode::liggghts);
   sorted_.reorder(morton, s.radius, s.mass, s.type, s.tag, s.n_owned);
   if (s.n > 0) sorted_.gather(s.x, threads_);
   pairs_.rebuild(candidates_, sorted_.view(), history_, history_mode_, threads_);

@@ -117,8 +117,8 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   int sort_every_ = 1000;           // keyword sort: steps between clump sorts (0: none)
   long next_sort_ = 0;              // the first step at which the next sort is due
   bool warned_sort_ = false;        // about LIGGGHTS' own atom sort
-  int search_moved_ = -1;  // keyword search moved (1) | full (0) (clump::CandidatePairs); -1:
-                           // the default, moved, or full with history liggghts
+  bool search_moved_ = true;        // keyword search moved|full (clump::CandidatePairs; the
+                                    // default: moved, full with history liggghts)
 
   std::vector<double> youngs_, poisson_;  // per atom type (index type - 1)
   double rayleigh_time_ = 0;              // s, smallest of the spheres and templates (0: none)

@@ -209,8 +209,9 @@ void FixMultispherePgs::pre_exchange() {
 // on a reneighbouring step before the exchange (LIGGGHTS sorts its own atoms just after it;
 // the ghosts are built again after it); the atom map is renewed for the fixes that follow. Nothing
 // physical changes: each clump's sums add its spheres in the same order, and the pair table
-// follows the positions (sort_pairs_by_ends), so the atom order matters only where two spheres
-// share a Morton code.
+// follows the positions (sort_pairs), so the atom order matters only where two spheres share a
+// Morton code (with history liggghts and its full search, also in the search's order: at
+// round-off).
 void FixMultispherePgs::sort_clumps() {
   StageTimer stage(stage_seconds_[kSort]);
   next_sort_ = update->ntimestep + sort_every_;

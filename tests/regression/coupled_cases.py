@@ -181,7 +181,8 @@ def rod_floor(args):
     work = os.path.join(args.work, "rod_floor_np%d" % args.np)
     os.makedirs(work, exist_ok=True)
     shutil.copy(os.path.join(INPUTS, "rod.multisphere"), work)
-    run(args, os.path.join(INPUTS, "in.rod_floor"), args.np, {"T": args.time or 1.0}, work)
+    watch = args.time or 1.0
+    run(args, os.path.join(INPUTS, "in.rod_floor"), args.np, {"T": watch}, work)
     snaps = clump_snapshots(os.path.join(work, "rod.txt"))  # id xcm(3) vcm(3)
     steps = sorted(s for s in snaps if len(snaps[s]))
     path = np.array([snaps[s][0] for s in steps])
@@ -190,7 +191,7 @@ def rod_floor(args):
     speed = np.linalg.norm(path[1:, 4:7], axis=1).max()
     d = 0.040  # m, the rod's nominal size
     print("rod on the floor: %d snapshots over %g s, largest displacement %.3e m (%.4f D), "
-          "largest speed %.2e m/s" % (len(steps), steps[-1] * 5e-5, moved, moved / d, speed))
+          "largest speed %.2e m/s" % (len(steps), watch, moved, moved / d, speed))
     return fail_if(not moved <= args.limit * d, "the rod stays within %g D (%.1e m) of where it "
                    "landed" % (args.limit, args.limit * d))
 
