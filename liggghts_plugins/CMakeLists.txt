@@ -6,6 +6,7 @@ add_library(movbed_clump STATIC
   clump/src/contact_batch.cpp
   clump/src/disc_union.cpp
   clump/src/mass_properties.cpp
+  clump/src/near_mask.cpp
   clump/src/sorted_grid.cpp
   clump/src/contact_history.cpp
   clump/src/pair_table.cpp

@@ -2,14 +2,21 @@
 // Oracle: brute force over all pairs. On random polydisperse sets (size ratios 1, 5, 10, 100),
 // with spheres grouped into bodies and only some owned, the grid must return exactly the
 // brute-force set of pairs (different bodies, at least one owned, |dx| < r_i + r_j + skin),
-// each pair once.
+// each pair once. The distance test over runs of spheres (near_mask.h): every kernel this CPU
+// has gives the bits of the scalar loop and of the formula written out, for every run length,
+// with spheres exactly at reach and non-finite ones.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include <algorithm>
 #include <random>
 #include <set>
 #include <utility>
 
+#include "movbed/clump/near_mask.h"
 #include "movbed/clump/sorted_grid.h"
 #include "pair_oracle.h"
 
@@ -133,6 +140,61 @@ TEST(SortedGrid, EmptyAndSingle) {
     grid.find_pairs(pairs, threads);
     EXPECT_TRUE(pairs.empty()) << threads << " threads";
   }
+}
+
+TEST(NearMask, EveryKernelGivesTheBitsOfTheFormula) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-0.03, 0.03);
+  const int n = 200;
+  std::vector<double> x(n), y(n), z(n), r(n);
+  // binary fractions: the spheres placed at reach below are at reach to the bit
+  const NearQuery query{0.0, 0.0, 0.0, 0.0078125, 0.001953125};
+  for (int q = 0; q < n; ++q) {
+    x[q] = u(rng), y[q] = u(rng), z[q] = u(rng);
+    r[q] = 0.004 + 0.1 * std::abs(u(rng));
+  }
+  // exactly at reach along x (not within: the test is strict), just inside, and not finite
+  for (int q = 5; q < n; q += 23) {
+    y[q] = query.y, z[q] = query.z;
+    r[q] = 0.00390625;
+    x[q] = query.x - (query.r + r[q] + query.skin);
+  }
+  for (int q = 9; q < n; q += 31) {
+    y[q] = query.y, z[q] = query.z;
+    x[q] = query.x + std::nextafter(query.r + r[q] + query.skin, 0.0);
+  }
+  x[40] = std::numeric_limits<double>::quiet_NaN();
+  y[41] = std::numeric_limits<double>::infinity();
+  const SphereColumns columns{x.data(), y.data(), z.data(), r.data()};
+  const auto formula = [&](int q0, int count) {
+    std::uint64_t mask = 0;
+    for (int k = 0; k < count; ++k) {
+      const int q = q0 + k;
+      const double dx = query.x - x[q], dy = query.y - y[q], dz = query.z - z[q];
+      const double reach = query.r + r[q] + query.skin;
+      if (dx * dx + dy * dy + dz * dz < reach * reach) mask |= std::uint64_t{1} << k;
+    }
+    return mask;
+  };
+  int kernels = 0, hits = 0;
+  for (const NearMaskIsa isa : {NearMaskIsa::scalar, NearMaskIsa::avx2, NearMaskIsa::avx512}) {
+    const NearMaskFn kernel = near_mask_kernel(isa);
+    if (!kernel) continue;
+    ++kernels;
+    for (int q0 = 0; q0 + 64 <= n; q0 += 7)
+      for (int count = 1; count <= 64; ++count) {
+        const std::uint64_t want = formula(q0, count);
+        ASSERT_EQ(kernel(columns, q0, count, query), want)
+            << "kernel " << static_cast<int>(isa) << ", spheres " << q0 << " + " << count;
+        hits += __builtin_popcountll(want);
+      }
+  }
+  EXPECT_GE(kernels, 1);
+  EXPECT_GT(hits, 0);
+  EXPECT_NE(near_mask(), nullptr);
+  // the spheres exactly at reach are out, those just inside in
+  EXPECT_EQ(formula(5, 1), 0u);
+  EXPECT_EQ(formula(9, 1), 1u);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include "movbed/clump/sorted_grid.h"
 
 #include <algorithm>
+#include <initializer_list>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -134,44 +135,56 @@ void SortedGrid::sort_level(Level& L, const std::vector<std::int64_t>& cell) {
   L.cell_start.push_back(L.end);
 }
 
-// Copies positions, radii, bodies and ownership into sorted order for the search loops.
+// Copies positions (one array per axis), radii, bodies and ownership into sorted order for the
+// search loops.
 void SortedGrid::gather_sorted(const SphereSet& s) {
-  xs_.resize(3 * static_cast<std::size_t>(s.n));
-  rs_.resize(s.n);
+  for (std::vector<double>* column : {&xs_, &ys_, &zs_, &rs_}) column->resize(s.n);
   bodies_.resize(s.n);
   owned_.resize(s.n);
   for (int p = 0; p < s.n; ++p) {
     const int i = order_[p];
-    for (int a = 0; a < 3; ++a) xs_[3 * p + a] = s.x[3 * i + a];
+    xs_[p] = s.x[3 * i];
+    ys_[p] = s.x[3 * i + 1];
+    zs_[p] = s.x[3 * i + 2];
     rs_[p] = s.radius[i];
     bodies_[p] = s.body ? s.body[i] : -1;
     owned_[p] = i < s.n_owned;
   }
+  columns_ = {xs_.data(), ys_.data(), zs_.data(), rs_.data()};
 }
 
-// True if the sorted spheres p, q form a candidate pair (see find_pairs).
-inline bool SortedGrid::candidate(int p, int q) const {
-  // the distance first: most spheres tested are too far apart
-  const double* xp = &xs_[3 * static_cast<std::size_t>(p)];
-  const double* xq = &xs_[3 * static_cast<std::size_t>(q)];
-  const double dx = xp[0] - xq[0], dy = xp[1] - xq[1], dz = xp[2] - xq[2];
-  const double reach = rs_[p] + rs_[q] + skin_;
-  if (!(dx * dx + dy * dy + dz * dz < reach * reach)) return false;
+NearQuery SortedGrid::query(int p) const { return {xs_[p], ys_[p], zs_[p], rs_[p], skin_}; }
+
+// Of two sorted spheres within reach: a candidate pair (see find_pairs) unless both are ghosts
+// or both belong to one body.
+inline bool SortedGrid::pairable(int p, int q) const {
   if (!(owned_[p] || owned_[q])) return false;
   return bodies_[p] < 0 || bodies_[p] != bodies_[q];
 }
 
-inline void SortedGrid::test_range(int p, std::pair<int, int> r, std::vector<int>& pairs) const {
-  for (int q = r.first; q < r.second; ++q)
-    if (candidate(p, q)) {
+// Calls hit(q) for each sorted sphere q in [first, last) within reach of the query, in
+// increasing q (the distance test 64 spheres at a time: near_mask.h).
+template <class Hit>
+inline void SortedGrid::for_near(const NearQuery& query, int first, int last, Hit&& hit) const {
+  for (int q0 = first; q0 < last; q0 += 64)
+    for (std::uint64_t m = near_(columns_, q0, std::min(64, last - q0), query); m != 0; m &= m - 1)
+      hit(q0 + __builtin_ctzll(m));
+}
+
+inline void SortedGrid::test_range(int p, const NearQuery& query, std::pair<int, int> r,
+                                   std::vector<int>& pairs) const {
+  for_near(query, r.first, r.second, [&](int q) {
+    if (pairable(p, q)) {
       pairs.push_back(p);
       pairs.push_back(q);
     }
+  });
 }
 
 // Cells of `level` that can hold the centre of a sphere within `reach` of x, per axis.
-inline void SortedGrid::reach_box(const Level& level, const double* x, double reach, int lo[3],
-                                  int hi[3]) const {
+inline void SortedGrid::reach_box(const Level& level, const NearQuery& centre, double reach,
+                                  int lo[3], int hi[3]) const {
+  const double x[3] = {centre.x, centre.y, centre.z};
   for (int a = 0; a < 3; ++a) {
     lo[a] = cell_coord(level, a, x[a] - reach);
     hi[a] = cell_coord(level, a, x[a] + reach);
@@ -184,13 +197,13 @@ inline void SortedGrid::reach_box(const Level& level, const double* x, double re
 void SortedGrid::search_own_level(const Level& L, int begin, int end,
                                   std::vector<int>& pairs) const {
   for (int p = begin; p < end; ++p) {
-    const double* xp = &xs_[3 * static_cast<std::size_t>(p)];
+    const NearQuery centre = query(p);
     int lo[3], hi[3];
-    reach_box(L, xp, rs_[p] + L.r_max + skin_, lo, hi);
+    reach_box(L, centre, rs_[p] + L.r_max + skin_, lo, hi);
     for (int nz = lo[2]; nz <= hi[2]; ++nz)
       for (int ny = lo[1]; ny <= hi[1]; ++ny) {
         const std::pair<int, int> r = L.row_range(lo[0], hi[0], ny, nz);
-        test_range(p, {std::max(r.first, p + 1), r.second}, pairs);
+        test_range(p, centre, {std::max(r.first, p + 1), r.second}, pairs);
       }
   }
 }
@@ -200,15 +213,15 @@ void SortedGrid::search_own_level(const Level& L, int begin, int end,
 void SortedGrid::search_coarser_levels(int fine, int begin, int end,
                                        std::vector<int>& pairs) const {
   for (int p = begin; p < end; ++p) {
-    const double* xp = &xs_[3 * static_cast<std::size_t>(p)];
+    const NearQuery centre = query(p);
     for (int m = 0; m < fine; ++m) {
       const Level& C = levels_[m];
       if (C.end == C.begin) continue;
       int lo[3], hi[3];
-      reach_box(C, xp, rs_[p] + C.r_max + skin_, lo, hi);
+      reach_box(C, centre, rs_[p] + C.r_max + skin_, lo, hi);
       for (int nz = lo[2]; nz <= hi[2]; ++nz)
         for (int ny = lo[1]; ny <= hi[1]; ++ny)
-          test_range(p, C.row_range(lo[0], hi[0], ny, nz), pairs);
+          test_range(p, centre, C.row_range(lo[0], hi[0], ny, nz), pairs);
     }
   }
 }
@@ -218,22 +231,22 @@ void SortedGrid::find_pairs_of(const std::vector<char>& moving, int begin, int e
   for (const Level& home : levels_)
     for (int p = std::max(home.begin, begin); p < std::min(home.end, end); ++p) {
       if (!moving[order_[p]]) continue;
-      const double* xp = &xs_[3 * static_cast<std::size_t>(p)];
+      const NearQuery centre = query(p);
       for (const Level& L : levels_) {  // every level, finer ones too (reach over more cells)
         if (L.end == L.begin) continue;
         int lo[3], hi[3];
-        reach_box(L, xp, rs_[p] + L.r_max + skin_, lo, hi);
+        reach_box(L, centre, rs_[p] + L.r_max + skin_, lo, hi);
         for (int nz = lo[2]; nz <= hi[2]; ++nz)
           for (int ny = lo[1]; ny <= hi[1]; ++ny) {
             const std::pair<int, int> r = L.row_range(lo[0], hi[0], ny, nz);
-            for (int q = r.first; q < r.second; ++q) {
+            for_near(centre, r.first, r.second, [&](int q) {
               // a pair of two moving spheres from the lower sorted position only
-              if (q == p || (q < p && moving[order_[q]])) continue;
-              if (candidate(p, q)) {
+              if (q == p || (q < p && moving[order_[q]])) return;
+              if (pairable(p, q)) {
                 pairs.push_back(order_[p]);
                 pairs.push_back(order_[q]);
               }
-            }
+            });
           }
       }
     }

@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "movbed/clump/near_mask.h"
 #include "movbed/clump/spatial_order.h"
 
 namespace movbed::clump {
@@ -84,9 +85,14 @@ class SortedGrid {
   void sort_level(Level& level, const std::vector<std::int64_t>& cell);
   void gather_sorted(const SphereSet& s);
   int cell_coord(const Level& level, int axis, double x) const;
-  bool candidate(int p, int q) const;
-  void test_range(int p, std::pair<int, int> range, std::vector<int>& pairs) const;
-  void reach_box(const Level& level, const double* x, double reach, int lo[3], int hi[3]) const;
+  NearQuery query(int p) const;  // sorted sphere p as the centre of a search
+  bool pairable(int p, int q) const;
+  template <class Hit>
+  void for_near(const NearQuery& query, int first, int last, Hit&& hit) const;
+  void test_range(int p, const NearQuery& query, std::pair<int, int> range,
+                  std::vector<int>& pairs) const;
+  void reach_box(const Level& level, const NearQuery& centre, double reach, int lo[3],
+                 int hi[3]) const;
   // The searches from sorted positions [begin, end) of the level (of level `fine`).
   void search_own_level(const Level& level, int begin, int end, std::vector<int>& pairs) const;
   void search_coarser_levels(int fine, int begin, int end, std::vector<int>& pairs) const;
@@ -97,7 +103,9 @@ class SortedGrid {
   std::vector<int> order_;             // sorted position -> sphere index
   MortonOrder morton_;                 // locality order: Morton rank -> sphere index
   std::vector<std::int64_t> cell_of_;  // sorted position -> cell on its level
-  std::vector<double> xs_, rs_;        // positions (3 per sphere) and radii, sorted
+  std::vector<double> xs_, ys_, zs_, rs_;  // positions (one array per axis) and radii, sorted
+  SphereColumns columns_;                  // views of them
+  NearMaskFn near_ = near_mask();          // the distance test over a run of them
   std::vector<int> bodies_;            // body ids, sorted
   std::vector<char> owned_;            // 1 if owned, sorted
   mutable std::vector<std::vector<int>> thread_pairs_;  // find_pairs' per-thread lists
