@@ -381,9 +381,39 @@ clump::SphereData FixMultispherePgs::atom_data() const {
   return s;
 }
 
+// Each atom's index among the atoms of the last full candidate search (clump::CandidatePairs
+// keeps that search's pairs), or nullptr at the set-up of a run: the same index while LIGGGHTS
+// keeps the atoms in order; after a migration, new ghosts or an atom sort, the index of the atom
+// with the same tag and body then (-1: none, or a tag with several images then: periodic
+// ghosts; CandidatePairs searches those atoms again).
+const int* FixMultispherePgs::previous_spheres(const clump::SphereData& s) {
+  if (update->setupflag) return nullptr;
+  const int n_then = static_cast<int>(searched_tags_.size());
+  previous_.resize(s.n);
+  if (s.n == n_then &&
+      (s.n == 0 || std::memcmp(s.tag, searched_tags_.data(), sizeof(LAMMPS_NS::tagint) * s.n) == 0)) {
+    for (int i = 0; i < s.n; ++i) previous_[i] = i;
+    return previous_.data();
+  }
+  LAMMPS_NS::tagint max_tag = 0;
+  for (const LAMMPS_NS::tagint t : searched_tags_) max_tag = std::max(max_tag, t);
+  for (int i = 0; i < s.n; ++i) max_tag = std::max(max_tag, s.tag[i]);
+  if (static_cast<LAMMPS_NS::tagint>(tag_slot_.size()) <= max_tag) tag_slot_.resize(max_tag + 1, -1);
+  for (int k = 0; k < n_then; ++k) {
+    int& slot = tag_slot_[searched_tags_[k]];
+    slot = slot == -1 ? k : -2;
+  }
+  for (int i = 0; i < s.n; ++i) {
+    const int k = s.tag[i] >= 0 ? tag_slot_[s.tag[i]] : -1;
+    previous_[i] = k >= 0 && searched_bodies_[k] == body_[i] ? k : -1;
+  }
+  for (const LAMMPS_NS::tagint t : searched_tags_) tag_slot_[t] = -1;
+  return previous_.data();
+}
+
 // On neighbour-rebuild steps: sort the spheres into the PGS grid, find candidate pairs (again
-// only where spheres moved, if the atoms are those of the last full search:
-// clump::CandidatePairs) and start a new pair table from the per-sphere history.
+// only where spheres moved: clump::CandidatePairs, the atoms matched to those of its last full
+// search by previous_spheres) and start a new pair table from the per-sphere history.
 void FixMultispherePgs::rebuild_contacts() {
   const clump::SphereData s = atom_data();
   clump::SphereSet set;
@@ -392,14 +422,12 @@ void FixMultispherePgs::rebuild_contacts() {
   set.body = body_;
   set.n = s.n;
   set.n_owned = s.n_owned;
-  const bool same =
-      !update->setupflag && atom->nlocal == searched_nlocal_ &&
-      s.n == static_cast<int>(searched_tags_.size()) &&
-      (s.n == 0 || std::memcmp(s.tag, searched_tags_.data(), sizeof(LAMMPS_NS::tagint) * s.n) == 0);
-  candidate_pairs_.find(set, neighbor->skin, same, grid_, candidates_, threads_, !search_moved_);
-  if (candidate_pairs_.last_full()) {
-    searched_nlocal_ = atom->nlocal;
+  const int* previous = search_moved_ ? previous_spheres(s) : nullptr;
+  candidate_pairs_.find(set, neighbor->skin, previous, grid_, candidates_, threads_,
+                        !search_moved_);
+  if (search_moved_ && candidate_pairs_.last_full()) {
     searched_tags_.assign(s.tag, s.tag + s.n);
+    searched_bodies_.assign(body_, body_ + s.n);
   }
   // Spheres and pairs in Morton order, so that both ends of a pair sit in nearby memory.
   const std::vector<int>& morton = grid_.locality_order();
@@ -734,7 +762,9 @@ double FixMultispherePgs::memory_usage() {
          sizeof(int) * static_cast<double>(candidates_.capacity() + pair_scratch_.capacity() +
                                            rank_.capacity() + body_members_.capacity() +
                                            calm_steps_.capacity() + rest_tag_.capacity() +
-                                           sphere_body_.capacity()) +
+                                           sphere_body_.capacity() + searched_bodies_.capacity() +
+                                           previous_.capacity() + tag_slot_.capacity()) +
+         sizeof(LAMMPS_NS::tagint) * static_cast<double>(searched_tags_.capacity()) +
          static_cast<double>(rest_.capacity() + sphere_rest_.capacity());
 }
 

@@ -70,6 +70,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void correct_templates();  // fix_multisphere_pgs_templates.cpp
   clump::SphereData atom_data() const;
   void rebuild_contacts();
+  const int* previous_spheres(const clump::SphereData& s);
   void sort_pairs(std::vector<int>& pairs, int n, bool by_both_ends);
   void index_bodies();
   void check_contacts(const clump::ContactStats& stats);
@@ -131,8 +132,10 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   clump::CoefficientTable coefficients_;
   clump::SortedGrid grid_;
   clump::CandidatePairs candidate_pairs_;
-  int searched_nlocal_ = -1;  // the atoms of the last full candidate search (tags in order)
+  // the atoms of the last full candidate search (tags and body tags in order), and each atom's
+  // index among them at a later rebuild (previous_spheres; tag_slot_: scratch by tag)
   std::vector<LAMMPS_NS::tagint> searched_tags_;
+  std::vector<int> searched_bodies_, previous_, tag_slot_;
   clump::SortedSpheres sorted_;  // spheres in locality (Morton) order, gathered every step
   clump::PairTable pairs_;
   clump::ContactHistory history_;

@@ -150,8 +150,10 @@ movbed_add_test(NAME styles.multisphere_pgs.bed_periodic NP 2 LABELS quick
 # there (runs that differ only at round-off, in the order in which pair forces are added, gave
 # 353, 499 and 246 of 500 at 1 rank); after 1.5 s the 246 realization has 499 asleep. The
 # candidate search only from the spheres that moved (the default) gives the bits of a full
-# search at every rebuild (search full). With periodic side boundaries at 2 ranks
-# (sleep_periodic) sleeping clumps lie across the boundary between the ranks.
+# search at every rebuild (search full), at 1 and 2 ranks (there the atoms of a rebuild are
+# matched to those of the last full search by tag: migrations and new ghosts). With periodic
+# side boundaries at 2 ranks (sleep_periodic) sleeping clumps lie across the boundary between
+# the ranks, and ghosts are periodic images (tags with several images).
 set(_pgs_sleep "clumpfix=multisphere/pgs,options=sleep yes")
 movbed_add_test(NAME styles.multisphere_pgs.sleep NP 2 LABELS quick
   DRIVER ${_clumps} --script in.sleep
@@ -159,8 +161,10 @@ movbed_add_test(NAME styles.multisphere_pgs.sleep NP 2 LABELS quick
     --case "pgs:1:clumpfix=multisphere/pgs" --case "sleep:1:${_pgs_sleep}"
     --case "sleep_threads2:1:${_pgs_sleep} threads 2" --case "sleep_np2:2:${_pgs_sleep}"
     --case "pgs_searchfull:1:clumpfix=multisphere/pgs,options=search full"
+    --case "pgs_np2:2:clumpfix=multisphere/pgs"
+    --case "pgs_searchfull_np2:2:clumpfix=multisphere/pgs,options=search full"
     --agree "sleep_threads2=sleep:0" --bulk "sleep=pgs:0.03" --bulk "sleep_np2=pgs:0.03"
-    --agree "pgs_searchfull=pgs:0"
+    --agree "pgs_searchfull=pgs:0" --agree "pgs_searchfull_np2=pgs_np2:0"
     --expect "sleep:sleep: (2[5-9][0-9]|[34][0-9][0-9]|500) of 500 clumps asleep at the end of the run"
     --expect "sleep:sleep: [0-9]+ of 540 clumps asleep at the end of the run. [0-9]+ put to sleep and [1-9][0-9][0-9]+ woken"
     --expect "sleep_np2:sleep: (2[5-9][0-9]|[34][0-9][0-9]|500) of 500 clumps asleep")
@@ -168,7 +172,9 @@ movbed_add_test(NAME styles.multisphere_pgs.sleep_periodic NP 2 LABELS quick
   DRIVER ${_clumps} --script in.sleep
     --case "setup:1:script=in.bed.setup,pairstyle=gran,boundary=p p f"
     --case "pgs:1:clumpfix=multisphere/pgs" --case "sleep_np2:2:${_pgs_sleep}"
-    --bulk "sleep_np2=pgs:0.03"
+    --case "pgs_np2:2:clumpfix=multisphere/pgs"
+    --case "pgs_searchfull_np2:2:clumpfix=multisphere/pgs,options=search full"
+    --bulk "sleep_np2=pgs:0.03" --agree "pgs_searchfull_np2=pgs_np2:0"
     --expect "sleep_np2:sleep: (2[5-9][0-9]|[34][0-9][0-9]|500) of 500 clumps asleep")
 
 # Settled bed (1500 clumps, 1 s, about 5 min): bulk measures of movbed (history liggghts)

@@ -4,8 +4,11 @@
 // spheres jitter by less than the margin and a falling few move by more (some by more than the
 // whole skin), through several rebuilds: every rebuild must give exactly the brute-force set,
 // each pair once, from the kept list and the search of the moving spheres (not a full search);
-// many moving spheres, or other spheres, give a full search again. Threads give the same pairs
-// in the same order.
+// many moving spheres, or spheres not known, give a full search again. Threads give the same
+// pairs in the same order. The spheres of a later rebuild may be others in another order (as
+// LIGGGHTS' atoms after a migration, new ghosts or a sort): matched to those of the full
+// search by index, some gone, some new, some claimed twice, ghosts that are owned now and owned
+// spheres that are ghosts now, the pairs are again exactly the brute-force set.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -52,14 +55,21 @@ std::multiset<std::pair<int, int>> as_set(const std::vector<int>& pairs) {
   return s;
 }
 
+std::vector<int> identity(int n) {
+  std::vector<int> index(n);
+  for (int i = 0; i < n; ++i) index[i] = i;
+  return index;
+}
+
 TEST(CandidatePairs, RebuildsWithFewMovingSpheresGiveTheFullSearchSet) {
   Bed bed = make_bed(3000, 21);
+  const std::vector<int> same = identity(3000);
   const int n_owned = 2400;
   const double skin = 0.002;
   CandidatePairs c;
   SortedGrid grid;
   std::vector<int> pairs;
-  c.find(bed.view(n_owned), skin, false, grid, pairs);
+  c.find(bed.view(n_owned), skin, nullptr, grid, pairs);
   EXPECT_TRUE(c.last_full());
   EXPECT_EQ(as_set(pairs), brute_force(bed.view(n_owned), skin));
   std::mt19937 rng(4);
@@ -73,8 +83,8 @@ TEST(CandidatePairs, RebuildsWithFewMovingSpheresGiveTheFullSearchSet) {
     CandidatePairs twin = c;  // the same state, searched with threads
     std::vector<int> threaded;
     SortedGrid grid2;
-    twin.find(bed.view(n_owned), skin, true, grid2, threaded, 3);
-    c.find(bed.view(n_owned), skin, true, grid, pairs);
+    twin.find(bed.view(n_owned), skin, same.data(), grid2, threaded, 3);
+    c.find(bed.view(n_owned), skin, same.data(), grid, pairs);
     EXPECT_FALSE(c.last_full()) << "rebuild " << rebuild;
     EXPECT_EQ(threaded, pairs) << "rebuild " << rebuild << ": 3 threads, other pairs or order";
     const auto got = as_set(pairs), want = brute_force(bed.view(n_owned), skin);
@@ -85,19 +95,18 @@ TEST(CandidatePairs, RebuildsWithFewMovingSpheresGiveTheFullSearchSet) {
   EXPECT_EQ(c.full_searches(), 1);
   // a quarter of the spheres and more moving: a full search again, the same set
   for (int i = 0; i < 3000; i += 3) bed.x[3 * i] += 2.0 * skin;
-  c.find(bed.view(n_owned), skin, true, grid, pairs);
+  c.find(bed.view(n_owned), skin, same.data(), grid, pairs);
   EXPECT_TRUE(c.last_full());
   EXPECT_TRUE(as_set(pairs) == brute_force(bed.view(n_owned), skin));
-  // other spheres (the caller says so): a full search, with the skin itself (the spheres are
-  // likely to change again); the next rebuild on the same spheres searches everything again,
-  // widened, and the one after it only the moving spheres
-  c.find(bed.view(n_owned), skin, false, grid, pairs);
+  // spheres not known (the set-up of a run): a full search, with the skin itself; the next
+  // rebuild searches everything again, widened, and the one after it only the moving spheres
+  c.find(bed.view(n_owned), skin, nullptr, grid, pairs);
   EXPECT_TRUE(c.last_full());
   EXPECT_EQ(c.full_searches(), 3);
   EXPECT_TRUE(as_set(pairs) == brute_force(bed.view(n_owned), skin));
   for (int round = 0; round < 2; ++round) {
     for (std::size_t k = 0; k < bed.x.size(); ++k) bed.x[k] += velocity[k];
-    c.find(bed.view(n_owned), skin, true, grid, pairs);
+    c.find(bed.view(n_owned), skin, same.data(), grid, pairs);
     EXPECT_EQ(c.last_full(), round == 0) << "after the change, rebuild " << round + 1;
     EXPECT_TRUE(as_set(pairs) == brute_force(bed.view(n_owned), skin)) << round + 1;
   }
@@ -107,9 +116,71 @@ TEST(CandidatePairs, RebuildsWithFewMovingSpheresGiveTheFullSearchSet) {
   grid.build(bed.view(n_owned), skin);
   grid.find_pairs(plain);
   for (int& p : plain) p = grid.order()[p];
-  c.find(bed.view(n_owned), skin, true, grid, pairs, 1, true);
+  c.find(bed.view(n_owned), skin, same.data(), grid, pairs, 1, true);
   EXPECT_TRUE(c.last_full());
   EXPECT_EQ(pairs, plain);
+}
+
+TEST(CandidatePairs, SpheresMatchedByIndexAfterAChangeGiveTheFullSearchSet) {
+  const Bed bed = make_bed(3000, 33);
+  const int n_owned = 2400;  // the last 600 are ghosts at the full search
+  const double skin = 0.002;
+  CandidatePairs c;
+  SortedGrid grid;
+  std::vector<int> pairs;
+  c.find(bed.view(n_owned), skin, nullptr, grid, pairs);
+  ASSERT_TRUE(c.last_full());
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Bed moved = bed;
+  for (int round = 1; round <= 3; ++round) {
+    for (std::size_t k = 0; k < moved.x.size(); ++k)  // jitter within the margin
+      moved.x[k] += 0.1 * CandidatePairs::kMargin * skin * (u(rng) - 0.5);
+    for (int i = 0; i < 3000; i += 40) moved.x[3 * i + 2] -= 0.7 * skin;  // a few fall
+    // the spheres now: 4 % gone, the others shuffled; owned now: 2300 of the spheres owned then
+    // and 100 that were ghosts; 40 new spheres, and 10 images of spheres there then
+    std::vector<int> then;
+    for (int i = 0; i < 3000; ++i)
+      if (u(rng) >= 0.04) then.push_back(i);
+    std::shuffle(then.begin(), then.end(), rng);
+    std::stable_partition(then.begin(), then.end(), [](int i) { return i < 2300; });
+    std::stable_partition(then.begin(), then.end(), [&](int i) {
+      return i < 2300 || (i >= n_owned && i < n_owned + 100);
+    });
+    int owned_now = 0;
+    for (const int i : then) owned_now += i < 2300 || (i >= n_owned && i < n_owned + 100);
+    Bed now;
+    std::vector<int> previous;
+    const auto add = [&](const double* x, double r, int body, int index) {
+      now.x.insert(now.x.end(), x, x + 3);
+      now.r.push_back(r);
+      now.body.push_back(body);
+      previous.push_back(index);
+    };
+    for (const int i : then) add(&moved.x[3 * i], moved.r[i], moved.body[i], i);
+    for (int k = 0; k < 40; ++k) {
+      const int near = then[static_cast<std::size_t>(u(rng) * 2000)];
+      const double x[3] = {moved.x[3 * near] + 0.01, moved.x[3 * near + 1], moved.x[3 * near + 2]};
+      add(x, 0.006, 100000 + k, -1);
+    }
+    for (int k = 0; k < 10; ++k) {  // an image one box further: the same index claimed twice
+      const int i = then[static_cast<std::size_t>(k) * 97];
+      const double x[3] = {moved.x[3 * i] + 0.5, moved.x[3 * i + 1], moved.x[3 * i + 2]};
+      add(x, moved.r[i], moved.body[i], i);
+    }
+    CandidatePairs twin = c;
+    std::vector<int> threaded;
+    SortedGrid grid2;
+    twin.find(now.view(owned_now), skin, previous.data(), grid2, threaded, 3);
+    c.find(now.view(owned_now), skin, previous.data(), grid, pairs);
+    EXPECT_FALSE(c.last_full()) << "round " << round;
+    EXPECT_EQ(threaded, pairs) << "round " << round << ": 3 threads, other pairs or order";
+    const auto got = as_set(pairs), want = brute_force(now.view(owned_now), skin);
+    EXPECT_EQ(got.size(), want.size()) << "round " << round << ": duplicates or misses";
+    EXPECT_TRUE(got == want) << "round " << round;
+    ASSERT_GT(want.size(), 1000u);
+  }
+  EXPECT_EQ(c.full_searches(), 1);
 }
 
 }  // namespace

@@ -1,13 +1,14 @@
 // Candidate pairs found again only where spheres moved (see candidate_pairs.h).
 #include "movbed/clump/candidate_pairs.h"
 
+#include <algorithm>
 #include <cstddef>
 
 #include "movbed/clump/thread_range.h"
 
 namespace movbed::clump {
 
-void CandidatePairs::find(const SphereSet& s, double skin, bool same_spheres, SortedGrid& grid,
+void CandidatePairs::find(const SphereSet& s, double skin, const int* previous, SortedGrid& grid,
                           std::vector<int>& pairs, int threads, bool only_full) {
   pairs.clear();
   if (only_full) {
@@ -21,45 +22,57 @@ void CandidatePairs::find(const SphereSet& s, double skin, bool same_spheres, So
     return;
   }
   const double wide = skin * (1.0 + 2.0 * kMargin);
-  bool full =
-      !same_spheres || kept_skin_ != wide || anchor_.size() != 3 * static_cast<std::size_t>(s.n);
-  int still_moving = 0;
+  const int n_kept_spheres = static_cast<int>(anchor_.size() / 3);
+  bool full = previous == nullptr || kept_skin_ != wide;
   if (!full) {
-    // moved kMargin x skin or more (with a margin for rounding): searched again
-    const double limit = kMargin * skin * (1.0 - 1e-9), limit_sq = limit * limit;
-    moving_.assign(s.n, 0);
+    // the spheres of the last full search now: each taken by one sphere at most
+    now_.assign(n_kept_spheres, -1);
     for (int i = 0; i < s.n; ++i) {
+      const int k = previous[i];
+      if (k < 0 || k >= n_kept_spheres) continue;
+      now_[k] = now_[k] == -1 ? i : -2;
+    }
+    for (int& i : now_) i = std::max(i, -1);
+    // not still: new, owned now and a ghost then, or moved kMargin x skin or more (with a
+    // margin for rounding)
+    const double limit = kMargin * skin * (1.0 - 1e-9), limit_sq = limit * limit;
+    moving_.assign(s.n, 1);
+    int still = 0;
+    for (int k = 0; k < n_kept_spheres; ++k) {
+      const int i = now_[k];
+      if (i < 0 || (i < s.n_owned && k >= kept_owned_)) continue;
       double d2 = 0.0;
       for (int a = 0; a < 3; ++a) {
-        const double d = s.x[3 * i + a] - anchor_[3 * static_cast<std::size_t>(i) + a];
+        const double d = s.x[3 * i + a] - anchor_[3 * static_cast<std::size_t>(k) + a];
         d2 += d * d;
       }
-      if (!(d2 < limit_sq)) moving_[i] = 1, ++still_moving;
+      if (d2 < limit_sq) moving_[i] = 0, ++still;
     }
-    full = still_moving > kMovingLimit * s.n;
+    full = s.n - still > kMovingLimit * s.n;
   }
   last_full_ = full;
   if (full) {
     ++full_searches_;
-    // After a change of the spheres the next rebuild will likely see another change (at 2
-    // ranks the ghosts of a raining cloud change at most rebuilds): search with the skin itself,
-    // as a plain search would, and widen again once a rebuild sees the same spheres (NOTE in
-    // candidate_pairs.h).
-    const double search_skin = same_spheres || anchor_.empty() ? wide : skin;
+    // Spheres not known (the set-up of a run): search with the skin itself, as a plain search
+    // would, and widen at the next rebuild (NOTE in candidate_pairs.h).
+    const double search_skin = previous != nullptr || anchor_.empty() ? wide : skin;
     grid.build(s, search_skin);
     std::vector<int> found;
     grid.find_pairs(found, threads);
     kept_.resize(found.size());
     for (std::size_t k = 0; k < found.size(); ++k) kept_[k] = grid.order()[found[k]];
     anchor_.assign(s.x, s.x + 3 * static_cast<std::size_t>(s.n));
+    kept_owned_ = s.n_owned;
     kept_skin_ = search_skin;
+    now_.resize(s.n);
+    for (int i = 0; i < s.n; ++i) now_[i] = i;
     moving_.assign(s.n, 0);
   } else {
     grid.build(s, skin);
   }
-  // The kept pairs of two still spheres (all of them after a full search) within reach now,
-  // then (not after a full search) the pairs of the moving spheres: with threads each a
-  // contiguous part of each, the parts joined in order.
+  // The kept pairs of two still spheres (all of them after a full search) within reach now, at
+  // least one owned now, then (not after a full search) the pairs of the moving spheres: with
+  // threads each a contiguous part of each, the parts joined in order.
   const int nkept = static_cast<int>(kept_.size() / 2);
   if (static_cast<int>(parts_.size()) < 2 * threads) parts_.resize(2 * threads);
   int team = 1;
@@ -72,9 +85,10 @@ void CandidatePairs::find(const SphereSet& s, double skin, bool same_spheres, So
     still.clear();
     const auto [first, last] = thread_range(nkept);
     for (int k = first; k < last; ++k) {
-      const int i = kept_[2 * static_cast<std::size_t>(k)];
-      const int j = kept_[2 * static_cast<std::size_t>(k) + 1];
-      if (moving_[i] || moving_[j]) continue;
+      const int i = now_[kept_[2 * static_cast<std::size_t>(k)]];
+      const int j = now_[kept_[2 * static_cast<std::size_t>(k) + 1]];
+      if (i < 0 || j < 0 || moving_[i] || moving_[j]) continue;
+      if (i >= s.n_owned && j >= s.n_owned) continue;  // both ghosts now
       double d2 = 0.0;
       for (int a = 0; a < 3; ++a) {
         const double d = s.x[3 * i + a] - s.x[3 * j + a];

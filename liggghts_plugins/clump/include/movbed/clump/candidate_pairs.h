@@ -1,20 +1,23 @@
 // The candidate pairs of a pair-table rebuild, found again only where spheres moved. A full
 // search (SortedGrid::find_pairs) with the skin widened by 2 x kMargin x skin is kept with the
-// positions it was made at. At a later rebuild on the same spheres, every sphere that has moved
-// less than kMargin x skin since then is "still": a pair of two still spheres within reach now
-// (|x_i - x_j| < r_i + r_j + skin) was within r_i + r_j + skin + 2 kMargin skin then, so it is
-// in the kept list, and is taken from there after a distance test; the pairs with a sphere
-// that moved more are searched from those spheres on the grid (SortedGrid::find_pairs_of).
-// The result is the full search's set of pairs (in another order: fix multisphere/pgs sorts
-// them by their ends' ranks, so the pair table is the same). A full search again when
-// more than kMovingLimit of the spheres moved, or the spheres changed. On a bed with a few
-// clumps moving (the bench's raining cloud) the search then costs a fraction of a full one.
-// NOTE: a full search because the spheres changed uses the skin itself, not the wide one, and
-// the next rebuild on the same spheres searches everything again, widened. At 2 ranks the
-// ghosts of the bench's raining cloud change at most rebuilds (266 of 312 searched every
-// sphere), and with every such search widened 2 ranks gained 1.27 over 1 rank (1.73 with the
-// full search in the bench run before; bench/dem_vs_stock/run.sh, 2026-12-23); with the plain
-// skin after a change, search moved gains 1.04 over the full search at 2 ranks (dem.md).
+// positions it was made at. At a later rebuild every sphere that was there at that search (the
+// caller says which it was: `previous`) and has moved less than kMargin x skin since is
+// "still": a pair of two still spheres within reach now (|x_i - x_j| < r_i + r_j + skin) was
+// within r_i + r_j + skin + 2 kMargin skin then, so it is in the kept list (unless both were
+// ghosts then: a sphere owned now that was a ghost then is not still), and is taken from there
+// after a distance test; the pairs with a sphere that moved more, or is new, are searched from
+// those spheres on the grid (SortedGrid::find_pairs_of). The result is the full search's set of
+// pairs (in another order: fix multisphere/pgs sorts them by their ends' ranks, so the pair
+// table is the same). A full search again when more than kMovingLimit of the spheres are not
+// still, or the caller does not know the spheres (previous == nullptr). On a bed with a few
+// clumps moving (the bench's raining cloud) the search then costs a fraction of a full one, at
+// 2 ranks too, where the ghosts and the owned atoms change at most rebuilds (the caller maps
+// the spheres by tag).
+// NOTE: a full search because the spheres are not known uses the skin itself, not the wide one,
+// and the next rebuild searches everything again, widened. Before the spheres were mapped by tag,
+// every rebuild at 2 ranks of the bench's raining cloud was such a search (ghosts change at most
+// rebuilds), and widening each had made 2 ranks gain only 1.27 over 1 rank (bench/dem_vs_stock/
+// run.sh, 2026-12-23); now it happens at the set-up of a run only.
 #pragma once
 
 #include <vector>
@@ -30,19 +33,22 @@ class CandidatePairs {
 
   // The candidate pairs of `s` within `skin` (as SortedGrid::find_pairs, as sphere indices
   // interleaved), into `pairs`. `grid` is built on `s` here (its locality order is the caller's
-  // to use). same_spheres: `s` holds the spheres of the last full search, in the same order
-  // (the positions may differ). only_full: every call a full search with `skin` itself, nothing
-  // kept (a cross-check). The pairs and their order do not depend on `threads`. Throws as
-  // SortedGrid::build.
-  void find(const SphereSet& s, double skin, bool same_spheres, SortedGrid& grid,
+  // to use). previous: for each sphere of `s` its index among the spheres of the last full
+  // search (last_full(); -1: not among them; two spheres with one index: neither is taken as
+  // that one), or nullptr if not known. only_full: every call a full search with `skin`
+  // itself, nothing kept (a cross-check). The pairs and their order do not depend on
+  // `threads`. Throws as SortedGrid::build.
+  void find(const SphereSet& s, double skin, const int* previous, SortedGrid& grid,
             std::vector<int>& pairs, int threads = 1, bool only_full = false);
   bool last_full() const { return last_full_; }
   long full_searches() const { return full_searches_; }
 
  private:
-  std::vector<int> kept_;       // pairs of the last full search (sphere indices), wide skin
+  std::vector<int> kept_;       // pairs of the last full search (its sphere indices), wide skin
   std::vector<double> anchor_;  // positions at the last full search (3 per sphere)
-  std::vector<char> moving_;    // per sphere: moved kMargin x skin or more since then
+  int kept_owned_ = 0;          // spheres [0, kept_owned_) of that search were owned
+  std::vector<int> now_;        // per sphere of that search: its index now (-1: none)
+  std::vector<char> moving_;    // per sphere now: not still (moved kMargin x skin or more, new)
   double kept_skin_ = -1;       // the skin the kept list was searched for (its wide skin)
   std::vector<std::vector<int>> parts_;  // per thread
   bool last_full_ = true;
