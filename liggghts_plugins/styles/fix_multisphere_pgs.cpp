@@ -390,15 +390,16 @@ const int* FixMultispherePgs::previous_spheres(const clump::SphereData& s) {
   if (update->setupflag) return nullptr;
   const int n_then = static_cast<int>(searched_tags_.size());
   previous_.resize(s.n);
-  if (s.n == n_then &&
-      (s.n == 0 || std::memcmp(s.tag, searched_tags_.data(), sizeof(LAMMPS_NS::tagint) * s.n) == 0)) {
+  if (s.n == n_then && (s.n == 0 || std::memcmp(s.tag, searched_tags_.data(),
+                                                sizeof(LAMMPS_NS::tagint) * s.n) == 0)) {
     for (int i = 0; i < s.n; ++i) previous_[i] = i;
     return previous_.data();
   }
   LAMMPS_NS::tagint max_tag = 0;
   for (const LAMMPS_NS::tagint t : searched_tags_) max_tag = std::max(max_tag, t);
   for (int i = 0; i < s.n; ++i) max_tag = std::max(max_tag, s.tag[i]);
-  if (static_cast<LAMMPS_NS::tagint>(tag_slot_.size()) <= max_tag) tag_slot_.resize(max_tag + 1, -1);
+  if (static_cast<LAMMPS_NS::tagint>(tag_slot_.size()) <= max_tag)
+    tag_slot_.resize(max_tag + 1, -1);
   for (int k = 0; k < n_then; ++k) {
     int& slot = tag_slot_[searched_tags_[k]];
     slot = slot == -1 ? k : -2;

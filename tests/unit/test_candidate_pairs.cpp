@@ -144,9 +144,8 @@ TEST(CandidatePairs, SpheresMatchedByIndexAfterAChangeGiveTheFullSearchSet) {
       if (u(rng) >= 0.04) then.push_back(i);
     std::shuffle(then.begin(), then.end(), rng);
     std::stable_partition(then.begin(), then.end(), [](int i) { return i < 2300; });
-    std::stable_partition(then.begin(), then.end(), [&](int i) {
-      return i < 2300 || (i >= n_owned && i < n_owned + 100);
-    });
+    std::stable_partition(then.begin(), then.end(),
+                          [&](int i) { return i < 2300 || (i >= n_owned && i < n_owned + 100); });
     int owned_now = 0;
     for (const int i : then) owned_now += i < 2300 || (i >= n_owned && i < n_owned + 100);
     Bed now;

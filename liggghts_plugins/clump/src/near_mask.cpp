@@ -23,7 +23,7 @@ std::uint64_t near_scalar(const SphereColumns& s, int q0, int n, const NearQuery
 
 // Four spheres per step; the last n % 4 one by one.
 __attribute__((target("avx2"))) std::uint64_t near_avx2(const SphereColumns& s, int q0, int n,
-                                                         const NearQuery& p) {
+                                                        const NearQuery& p) {
   const __m256d px = _mm256_set1_pd(p.x), py = _mm256_set1_pd(p.y), pz = _mm256_set1_pd(p.z);
   const __m256d pr = _mm256_set1_pd(p.r), skin = _mm256_set1_pd(p.skin);
   std::uint64_t mask = 0;
@@ -44,8 +44,8 @@ __attribute__((target("avx2"))) std::uint64_t near_avx2(const SphereColumns& s, 
 }
 
 // Eight spheres per step, the last step masked (no load past the run).
-__attribute__((target("avx512f"))) std::uint64_t near_avx512(const SphereColumns& s, int q0,
-                                                             int n, const NearQuery& p) {
+__attribute__((target("avx512f"))) std::uint64_t near_avx512(const SphereColumns& s, int q0, int n,
+                                                             const NearQuery& p) {
   const __m512d px = _mm512_set1_pd(p.x), py = _mm512_set1_pd(p.y), pz = _mm512_set1_pd(p.z);
   const __m512d pr = _mm512_set1_pd(p.r), skin = _mm512_set1_pd(p.skin);
   std::uint64_t mask = 0;
@@ -55,12 +55,11 @@ __attribute__((target("avx512f"))) std::uint64_t near_avx512(const SphereColumns
     const __m512d dx = _mm512_sub_pd(px, _mm512_maskz_loadu_pd(live, s.x + q));
     const __m512d dy = _mm512_sub_pd(py, _mm512_maskz_loadu_pd(live, s.y + q));
     const __m512d dz = _mm512_sub_pd(pz, _mm512_maskz_loadu_pd(live, s.z + q));
-    const __m512d reach = _mm512_add_pd(_mm512_add_pd(pr, _mm512_maskz_loadu_pd(live, s.r + q)),
-                                        skin);
+    const __m512d reach =
+        _mm512_add_pd(_mm512_add_pd(pr, _mm512_maskz_loadu_pd(live, s.r + q)), skin);
     const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
                                      _mm512_mul_pd(dz, dz));
-    const __mmask8 hit =
-        _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
+    const __mmask8 hit = _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
     mask |= static_cast<std::uint64_t>(hit) << k;
   }
   return mask;

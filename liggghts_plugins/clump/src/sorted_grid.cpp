@@ -2,8 +2,8 @@
 #include "movbed/clump/sorted_grid.h"
 
 #include <algorithm>
-#include <initializer_list>
 #include <cmath>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 
@@ -153,7 +153,9 @@ void SortedGrid::gather_sorted(const SphereSet& s) {
   columns_ = {xs_.data(), ys_.data(), zs_.data(), rs_.data()};
 }
 
-NearQuery SortedGrid::query(int p) const { return {xs_[p], ys_[p], zs_[p], rs_[p], skin_}; }
+NearQuery SortedGrid::query(int p) const {
+  return {xs_[p], ys_[p], zs_[p], rs_[p], skin_};
+}
 
 // Of two sorted spheres within reach: a candidate pair (see find_pairs) unless both are ghosts
 // or both belong to one body.

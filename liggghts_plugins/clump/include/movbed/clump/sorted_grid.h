@@ -100,14 +100,14 @@ class SortedGrid {
   double skin_ = 0;
   double lo_[3] = {0, 0, 0}, extent_[3] = {0, 0, 0};
   std::vector<Level> levels_;
-  std::vector<int> order_;             // sorted position -> sphere index
-  MortonOrder morton_;                 // locality order: Morton rank -> sphere index
-  std::vector<std::int64_t> cell_of_;  // sorted position -> cell on its level
+  std::vector<int> order_;                 // sorted position -> sphere index
+  MortonOrder morton_;                     // locality order: Morton rank -> sphere index
+  std::vector<std::int64_t> cell_of_;      // sorted position -> cell on its level
   std::vector<double> xs_, ys_, zs_, rs_;  // positions (one array per axis) and radii, sorted
   SphereColumns columns_;                  // views of them
   NearMaskFn near_ = near_mask();          // the distance test over a run of them
-  std::vector<int> bodies_;            // body ids, sorted
-  std::vector<char> owned_;            // 1 if owned, sorted
+  std::vector<int> bodies_;                // body ids, sorted
+  std::vector<char> owned_;                // 1 if owned, sorted
   mutable std::vector<std::vector<int>> thread_pairs_;  // find_pairs' per-thread lists
 };
 
