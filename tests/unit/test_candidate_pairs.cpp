@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <random>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -61,6 +62,25 @@ std::vector<int> identity(int n) {
   return index;
 }
 
+// One rebuild that must not be a full search: the brute-force set, each pair once, and the same
+// pairs in the same order with 3 threads (a copy of the state, searched with them). Returns the
+// number of pairs.
+std::size_t expect_search_of_moving(CandidatePairs& c, const SphereSet& s, double skin,
+                                    const int* previous, SortedGrid& grid, std::vector<int>& pairs,
+                                    const std::string& what) {
+  CandidatePairs twin = c;
+  std::vector<int> threaded;
+  SortedGrid grid2;
+  twin.find(s, skin, previous, grid2, threaded, 3);
+  c.find(s, skin, previous, grid, pairs);
+  EXPECT_FALSE(c.last_full()) << what;
+  EXPECT_EQ(threaded, pairs) << what << ": 3 threads, other pairs or order";
+  const auto got = as_set(pairs), want = brute_force(s, skin);
+  EXPECT_EQ(got.size(), want.size()) << what << ": duplicates or misses";
+  EXPECT_TRUE(got == want) << what;
+  return want.size();
+}
+
 TEST(CandidatePairs, RebuildsWithFewMovingSpheresGiveTheFullSearchSet) {
   Bed bed = make_bed(3000, 21);
   const std::vector<int> same = identity(3000);
@@ -80,17 +100,9 @@ TEST(CandidatePairs, RebuildsWithFewMovingSpheresGiveTheFullSearchSet) {
   for (int rebuild = 1; rebuild <= 5; ++rebuild) {
     for (std::size_t k = 0; k < bed.x.size(); ++k)  // the others jitter well within the margin
       bed.x[k] += velocity[k] + 0.02 * CandidatePairs::kMargin * skin * u(rng);
-    CandidatePairs twin = c;  // the same state, searched with threads
-    std::vector<int> threaded;
-    SortedGrid grid2;
-    twin.find(bed.view(n_owned), skin, same.data(), grid2, threaded, 3);
-    c.find(bed.view(n_owned), skin, same.data(), grid, pairs);
-    EXPECT_FALSE(c.last_full()) << "rebuild " << rebuild;
-    EXPECT_EQ(threaded, pairs) << "rebuild " << rebuild << ": 3 threads, other pairs or order";
-    const auto got = as_set(pairs), want = brute_force(bed.view(n_owned), skin);
-    EXPECT_EQ(got.size(), want.size()) << "rebuild " << rebuild << ": duplicates or misses";
-    EXPECT_TRUE(got == want) << "rebuild " << rebuild;
-    ASSERT_GT(want.size(), 0u);
+    ASSERT_GT(expect_search_of_moving(c, bed.view(n_owned), skin, same.data(), grid, pairs,
+                                      "rebuild " + std::to_string(rebuild)),
+              0u);
   }
   EXPECT_EQ(c.full_searches(), 1);
   // a quarter of the spheres and more moving: a full search again, the same set
@@ -167,17 +179,9 @@ TEST(CandidatePairs, SpheresMatchedByIndexAfterAChangeGiveTheFullSearchSet) {
       const double x[3] = {moved.x[3 * i] + 0.5, moved.x[3 * i + 1], moved.x[3 * i + 2]};
       add(x, moved.r[i], moved.body[i], i);
     }
-    CandidatePairs twin = c;
-    std::vector<int> threaded;
-    SortedGrid grid2;
-    twin.find(now.view(owned_now), skin, previous.data(), grid2, threaded, 3);
-    c.find(now.view(owned_now), skin, previous.data(), grid, pairs);
-    EXPECT_FALSE(c.last_full()) << "round " << round;
-    EXPECT_EQ(threaded, pairs) << "round " << round << ": 3 threads, other pairs or order";
-    const auto got = as_set(pairs), want = brute_force(now.view(owned_now), skin);
-    EXPECT_EQ(got.size(), want.size()) << "round " << round << ": duplicates or misses";
-    EXPECT_TRUE(got == want) << "round " << round;
-    ASSERT_GT(want.size(), 1000u);
+    ASSERT_GT(expect_search_of_moving(c, now.view(owned_now), skin, previous.data(), grid, pairs,
+                                      "round " + std::to_string(round)),
+              1000u);
   }
   EXPECT_EQ(c.full_searches(), 1);
 }
