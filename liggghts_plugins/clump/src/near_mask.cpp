@@ -8,7 +8,7 @@
 namespace movbed::clump {
 namespace {
 
-// One sphere, as SortedGrid::candidate tests it.
+// One sphere: the test of near_mask.h.
 inline bool near(const SphereColumns& s, int q, const NearQuery& p) {
   const double dx = p.x - s.x[q], dy = p.y - s.y[q], dz = p.z - s.z[q];
   const double reach = p.r + s.r[q] + p.skin;
