@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# bench/fluid_vs_openfoam/slosh.sh: the mechanical energy of a sloshing tank, movbed's fluid
+# against OpenFOAM interFoam (Debian's openfoam 1912), side by side in one command. The tank of
+# in.slosh (0.2 m x 0.15 m, quasi-2-D, open top, still water 0.10 m deep on the left half and
+# 0.11 m on the right, released at rest; water 1000 kg/m^3 and 1e-3 Pa s, air 1 kg/m^3 and
+# 1.48e-5 Pa s, no surface tension) has nothing that drives it: its energy above the flat rest
+# state, E = KE + PE - PE_rest, can only decay. Runs, to T seconds:
+#   - interFoam, the laminar damBreak tutorial's solver settings (maxCo 1, MULES), sigma 0, at
+#     cells of 10 and 5 mm;
+#   - movbed at 10 and 5 mm, `projections 1` (the default for the fluid alone) and 3 (what
+#     coupled runs use), at cfl 1 (interFoam's maxCo, the same definition) and 0.25 (a smaller
+#     step: what depends on it);
+# then slosh_report.py writes twice the mean kinetic energy over windows of 0.6 s (about one
+# sloshing period) over the energy the step makes available to docs/benchmarks/sloshing.md,
+# with a plot, sloshing.png. Wall times are printed
+# for orientation only (this scene is small; the speed comparison is run.sh's).
+# Usage: bench/fluid_vs_openfoam/slosh.sh [work-folder]   (default build/bench/slosh)
+# Environment: T (default 4.8 s), MOVBED (default build/bin/movbed).
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+root=$(cd "$here/../.." && pwd)
+work=${1:-$root/build/bench/slosh}
+movbed=${MOVBED:-$root/build/bin/movbed}
+[[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed  # runs cd into their folders
+t_end=${T:-4.8}
+[[ -x "$movbed" ]] || { echo "slosh.sh: no movbed at $movbed (scripts/build.sh first)" >&2; exit 1; }
+bash "$root/scripts/install-deps.sh" --bench
+export OMP_NUM_THREADS=1
+export WM_PROJECT_DIR=/usr/share/openfoam # enough for the binaries; Debian's etc/bashrc is broken
+tut=$(dpkg -L openfoam-examples | grep '/interFoam/laminar/damBreak/damBreak$' || true)
+[[ -d "$tut" ]] || { echo "slosh.sh: no damBreak tutorial (install-deps.sh --bench)" >&2; exit 1; }
+rm -rf "$work" && mkdir -p "$work"
+
+# interfoam_slosh DIR NX NZ: the tank on NX x NZ cells (one cell thick), from the tutorial
+interfoam_slosh() {
+  local dir=$1 nx=$2 nz=$3
+  cp -r "$tut" "$dir" && chmod -R u+w "$dir"
+  (
+    cd "$dir"
+    rm -f Allrun Allclean
+    cp 0/alpha.water.orig 0/alpha.water
+    cat > system/blockMeshDict <<EOF
+FoamFile { version 2.0; format ascii; class dictionary; object blockMeshDict; }
+vertices ( (0 0 0) (0.2 0 0) (0.2 0.15 0) (0 0.15 0) (0 0 0.01) (0.2 0 0.01) (0.2 0.15 0.01) (0 0.15 0.01) );
+blocks ( hex (0 1 2 3 4 5 6 7) ($nx $nz 1) simpleGrading (1 1 1) );
+edges ();
+boundary
+(
+    leftWall   { type wall;  faces ((0 4 7 3)); }
+    rightWall  { type wall;  faces ((1 2 6 5)); }
+    lowerWall  { type wall;  faces ((0 1 5 4)); }
+    atmosphere { type patch; faces ((3 7 6 2)); }
+);
+mergePatchPairs ();
+EOF
+    # the two water blocks (y is up in the tutorial), no surface tension (movbed has none)
+    /usr/bin/python3 - <<'EOF'
+path = "system/setFieldsDict"
+text = open(path).read()
+head = text[:text.index("regions")]
+open(path, "w").write(head + """regions
+(
+    boxToCell { box (0 0 -1) (0.1 0.10 1); fieldValues ( volScalarFieldValue alpha.water 1 ); }
+    boxToCell { box (0.1 0 -1) (0.2 0.11 1); fieldValues ( volScalarFieldValue alpha.water 1 ); }
+);
+""")
+EOF
+    sed -i 's/^sigma .*/sigma            0;/' constant/transportProperties
+    sed -i -e "s|^endTime .*|endTime         $t_end;|" \
+           -e 's|^writeControl .*|writeControl    adjustableRunTime;|' \
+           -e 's|^writeInterval .*|writeInterval   0.02;|' \
+           -e 's|^#sinclude.*sampling.*|// sampling removed by slosh.sh|' system/controlDict
+    blockMesh > log.blockMesh 2>&1
+    setFields > log.setFields 2>&1
+    postProcess -func writeCellCentres -time 0 > log.writeCellCentres 2>&1
+    local t0 t1
+    t0=$(date +%s.%N)
+    interFoam > log.interFoam 2>&1
+    t1=$(date +%s.%N)
+    grep -q '^End' log.interFoam || { echo "slosh.sh: interFoam did not finish ($dir)" >&2; exit 1; }
+    awk -v a="$t0" -v b="$t1" 'BEGIN {printf "wall_s %.3f\n", b - a}' > summary.txt
+  )
+}
+
+# movbed_slosh DIR DX PROJECTIONS CFL
+movbed_slosh() {
+  local dir=$1 dx=$2 projections=$3 cfl=$4
+  mkdir -p "$dir"
+  local t0 t1
+  t0=$(date +%s.%N)
+  (cd "$dir" && "$movbed" -in "$here/in.slosh" -var dx "$dx" -var T "$t_end" \
+     -var projections "$projections" -var cfl "$cfl" -var out slosh -echo none \
+     -log log.movbed > stdout.txt)
+  t1=$(date +%s.%N)
+  awk -v a="$t0" -v b="$t1" 'BEGIN {printf "wall_s %.3f\n", b - a}' > "$dir/summary.txt"
+}
+
+for cells in "10 20 15" "5 40 30"; do
+  read -r mm nx nz <<< "$cells"
+  dx=$(awk -v m="$mm" 'BEGIN {print m / 1000}')
+  echo "== interFoam, ${mm} mm cells ($nx x $nz), to $t_end s"
+  interfoam_slosh "$work/interfoam_${mm}mm" "$nx" "$nz"
+  for run in "1 1.0" "3 1.0" "1 0.25" "3 0.25"; do
+    read -r projections cfl <<< "$run"
+    echo "== movbed, ${mm} mm cells, projections $projections, cfl $cfl, to $t_end s"
+    movbed_slosh "$work/movbed_${mm}mm_p${projections}_cfl${cfl}" "$dx" "$projections" "$cfl"
+  done
+done
+/usr/bin/python3 "$here/slosh_report.py" --workdir "$work" --out "$root/docs/benchmarks/sloshing.md"
