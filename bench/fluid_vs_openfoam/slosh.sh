@@ -9,7 +9,8 @@
 #     cells of 10 and 5 mm;
 #   - movbed at 10 and 5 mm, `projections 1` (the default for the fluid alone) and 3 (what
 #     coupled runs use), at cfl 1 (interFoam's maxCo, the same definition) and 0.25 (a smaller
-#     step: what depends on it);
+#     step: what depends on it); and at 10 mm and cfl 1 with air 10 and 100 times denser (what
+#     depends on the density ratio);
 # then slosh_report.py writes twice the mean kinetic energy over windows of 0.6 s (about one
 # sloshing period) over the energy the step makes available to docs/benchmarks/sloshing.md,
 # with a plot, sloshing.png. Wall times are printed
@@ -82,14 +83,14 @@ EOF
   )
 }
 
-# movbed_slosh DIR DX PROJECTIONS CFL
+# movbed_slosh DIR DX PROJECTIONS CFL [RHO_AIR]
 movbed_slosh() {
-  local dir=$1 dx=$2 projections=$3 cfl=$4
+  local dir=$1 dx=$2 projections=$3 cfl=$4 rho_air=${5:-1}
   mkdir -p "$dir"
   local t0 t1
   t0=$(date +%s.%N)
   (cd "$dir" && "$movbed" -in "$here/in.slosh" -var dx "$dx" -var T "$t_end" \
-     -var projections "$projections" -var cfl "$cfl" -var out slosh -echo none \
+     -var projections "$projections" -var cfl "$cfl" -var rho_air "$rho_air" -var out slosh -echo none \
      -log log.movbed > stdout.txt)
   t1=$(date +%s.%N)
   awk -v a="$t0" -v b="$t1" 'BEGIN {printf "wall_s %.3f\n", b - a}' > "$dir/summary.txt"
@@ -104,6 +105,12 @@ for cells in "10 20 15" "5 40 30"; do
     read -r projections cfl <<< "$run"
     echo "== movbed, ${mm} mm cells, projections $projections, cfl $cfl, to $t_end s"
     movbed_slosh "$work/movbed_${mm}mm_p${projections}_cfl${cfl}" "$dx" "$projections" "$cfl"
+  done
+done
+for rho_air in 10 100; do
+  for projections in 1 3; do
+    echo "== movbed, 10 mm cells, projections $projections, cfl 1.0, air $rho_air kg/m^3, to $t_end s"
+    movbed_slosh "$work/movbed_10mm_p${projections}_cfl1.0_air$rho_air" 0.01 "$projections" 1.0 "$rho_air"
   done
 done
 /usr/bin/python3 "$here/slosh_report.py" --workdir "$work" --out "$root/docs/benchmarks/sloshing.md"

@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """Report of bench/fluid_vs_openfoam/slosh.sh: the sloshing tank's energy, movbed and interFoam.
 
-For every run folder of the work folder (interfoam_<mm>mm, movbed_<mm>mm_p<P>_cfl<C>) reads the
-written fields (movbed: HDF5 slosh_*.h5, cell-centred f, u, v, w; interFoam: ASCII alpha.water,
-U and the cell centres C) and computes the water's kinetic energy per metre of tank width,
+For every run folder of the work folder (interfoam_<mm>mm, movbed_<mm>mm_p<P>_cfl<C>[_air<R>])
+reads the written fields (movbed: HDF5 slosh_*.h5, cell-centred f, u, v, w; interFoam: ASCII
+alpha.water, U and the cell centres C) and computes the water's kinetic energy per metre of
+tank width,
 KE = sum_cells f rho_w |u|^2 / 2 dV / width. The sloshing energy is measured as twice the mean
 kinetic energy over windows of 0.6 s (about one period of the tank's first mode: an
 oscillation spends half its energy as kinetic on average), as a fraction of the energy the step
@@ -74,9 +75,10 @@ def windows(series, count):
 
 
 def label(name):
-    m = re.fullmatch(r"movbed_(\d+)mm_p(\d)_cfl([0-9.]+)", name)
+    m = re.fullmatch(r"movbed_(\d+)mm_p(\d)_cfl([0-9.]+)(_air(\d+))?", name)
     if m:
-        return "movbed", int(m.group(1)), "projections %s, cfl %s" % (m.group(2), m.group(3))
+        air = ", air %s kg/m^3" % m.group(5) if m.group(5) else ""
+        return "movbed", int(m.group(1)), "projections %s, cfl %s%s" % (m.group(2), m.group(3), air)
     m = re.fullmatch(r"interfoam_(\d+)mm", name)
     return "interFoam", int(m.group(1)), "damBreak tutorial settings (maxCo 1), sigma 0"
 
@@ -104,7 +106,8 @@ def main():
         "A tank 0.2 m x 0.15 m (quasi-2-D), open at the top, still water 0.10 m deep on the left "
         "half and 0.11 m on the right, released at rest (bench/fluid_vs_openfoam/in.slosh; water "
         "1000 kg/m^3 and 1e-3 Pa s, air 1 kg/m^3 and 1.48e-5 Pa s, no surface tension). Nothing "
-        "drives it, so the energy of its sloshing can only decay. The table gives twice the "
+        "drives it, so the energy of its sloshing can only decay (rows with a denser air: the "
+        "same tank, air of 10 or 100 kg/m^3). The table gives twice the "
         "water's mean kinetic energy over windows of %.1f s (about one period of the first "
         "mode; an oscillation holds half its energy as kinetic on average) as a fraction of "
         "the energy the step makes available, E(0) = %.4f J per metre of width: about 1 at "
