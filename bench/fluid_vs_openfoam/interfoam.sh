@@ -11,36 +11,13 @@ set -euo pipefail
 [[ $# -eq 3 ]] || { echo "usage: $0 OUTDIR N END_TIME" >&2; exit 2; }
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 out=$1 n=$2 end=$3
-export WM_PROJECT_DIR=/usr/share/openfoam # enough for the binaries; Debian's etc/bashrc is broken
-tut=$(dpkg -L openfoam-examples | grep '/interFoam/laminar/damBreak/damBreak$' || true)
-[[ -d "$tut" ]] || { echo "interfoam.sh: no damBreak tutorial (install-deps.sh --bench)" >&2; exit 1; }
+source "$here/interfoam_tank.sh"
 
 if [[ -e "$out/system/controlDict" ]]; then rm -rf "$out"; fi # a previous run of this script
 if [[ -d "$out" && -n "$(ls -A "$out")" ]]; then echo "interfoam.sh: $out not empty" >&2; exit 1; fi
-mkdir -p "$out"
-cp -r "$tut"/. "$out"/
-chmod -R u+w "$out"
-cd "$out"
-rm -f Allrun Allclean
-cp 0/alpha.water.orig 0/alpha.water
-
 # One block, scale 0.146 as in the tutorial: 4 x 4 x 0.1 -> 0.584 m x 0.584 m x 0.0146 m.
-# Front and back faces go to the tutorial's defaultFaces patch (type empty).
-cat > system/blockMeshDict <<EOF
-FoamFile { version 2.0; format ascii; class dictionary; object blockMeshDict; }
-scale 0.146;
-vertices ( (0 0 0) (4 0 0) (4 4 0) (0 4 0) (0 0 0.1) (4 0 0.1) (4 4 0.1) (0 4 0.1) );
-blocks ( hex (0 1 2 3 4 5 6 7) ($n $n 1) simpleGrading (1 1 1) );
-edges ();
-boundary
-(
-    leftWall   { type wall;  faces ((0 4 7 3)); }
-    rightWall  { type wall;  faces ((1 2 6 5)); }
-    lowerWall  { type wall;  faces ((0 1 5 4)); }
-    atmosphere { type patch; faces ((3 7 6 2)); }
-);
-mergePatchPairs ();
-EOF
+interfoam_tank "$out" "$n" "$n" 4 4 0.1 0.146
+cd "$out"
 sed -i 's|^\( *box\).*;|\1 (0 0 -1) (0.1461 0.292 1);|' system/setFieldsDict
 # endTime, writes every 0.005 s of simulated time; drop the tutorial's per-step sampling
 # (it writes VTK sets every time step, which is not part of the solver cost).

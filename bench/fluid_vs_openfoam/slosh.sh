@@ -27,33 +27,15 @@ t_end=${T:-4.8}
 [[ -x "$movbed" ]] || { echo "slosh.sh: no movbed at $movbed (scripts/build.sh first)" >&2; exit 1; }
 bash "$root/scripts/install-deps.sh" --bench
 export OMP_NUM_THREADS=1
-export WM_PROJECT_DIR=/usr/share/openfoam # enough for the binaries; Debian's etc/bashrc is broken
-tut=$(dpkg -L openfoam-examples | grep '/interFoam/laminar/damBreak/damBreak$' || true)
-[[ -d "$tut" ]] || { echo "slosh.sh: no damBreak tutorial (install-deps.sh --bench)" >&2; exit 1; }
+source "$here/interfoam_tank.sh"
 rm -rf "$work" && mkdir -p "$work"
 
-# interfoam_slosh DIR NX NZ: the tank on NX x NZ cells (one cell thick), from the tutorial
+# interfoam_slosh DIR NX NZ: the tank on NX x NZ cells (one cell of 0.01 m thick)
 interfoam_slosh() {
   local dir=$1 nx=$2 nz=$3
-  cp -r "$tut" "$dir" && chmod -R u+w "$dir"
+  interfoam_tank "$dir" "$nx" "$nz" 0.2 0.15 0.01 1
   (
     cd "$dir"
-    rm -f Allrun Allclean
-    cp 0/alpha.water.orig 0/alpha.water
-    cat > system/blockMeshDict <<EOF
-FoamFile { version 2.0; format ascii; class dictionary; object blockMeshDict; }
-vertices ( (0 0 0) (0.2 0 0) (0.2 0.15 0) (0 0.15 0) (0 0 0.01) (0.2 0 0.01) (0.2 0.15 0.01) (0 0.15 0.01) );
-blocks ( hex (0 1 2 3 4 5 6 7) ($nx $nz 1) simpleGrading (1 1 1) );
-edges ();
-boundary
-(
-    leftWall   { type wall;  faces ((0 4 7 3)); }
-    rightWall  { type wall;  faces ((1 2 6 5)); }
-    lowerWall  { type wall;  faces ((0 1 5 4)); }
-    atmosphere { type patch; faces ((3 7 6 2)); }
-);
-mergePatchPairs ();
-EOF
     # the two water blocks (y is up in the tutorial), no surface tension (movbed has none)
     /usr/bin/python3 - <<'EOF'
 path = "system/setFieldsDict"
