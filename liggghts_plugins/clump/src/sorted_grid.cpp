@@ -150,7 +150,6 @@ void SortedGrid::gather_sorted(const SphereSet& s) {
     bodies_[p] = s.body ? s.body[i] : -1;
     owned_[p] = i < s.n_owned;
   }
-  columns_ = {xs_.data(), ys_.data(), zs_.data(), rs_.data()};
 }
 
 NearQuery SortedGrid::query(int p) const {
@@ -168,8 +167,9 @@ inline bool SortedGrid::pairable(int p, int q) const {
 // increasing q (the distance test 64 spheres at a time: near_mask.h).
 template <class Hit>
 inline void SortedGrid::for_near(const NearQuery& query, int first, int last, Hit&& hit) const {
+  const SphereColumns columns{xs_.data(), ys_.data(), zs_.data(), rs_.data()};
   for (int q0 = first; q0 < last; q0 += 64)
-    for (std::uint64_t m = near_(columns_, q0, std::min(64, last - q0), query); m != 0; m &= m - 1)
+    for (std::uint64_t m = near_(columns, q0, std::min(64, last - q0), query); m != 0; m &= m - 1)
       hit(q0 + __builtin_ctzll(m));
 }
 

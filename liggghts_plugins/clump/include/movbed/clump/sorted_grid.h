@@ -104,7 +104,6 @@ class SortedGrid {
   MortonOrder morton_;                     // locality order: Morton rank -> sphere index
   std::vector<std::int64_t> cell_of_;      // sorted position -> cell on its level
   std::vector<double> xs_, ys_, zs_, rs_;  // positions (one array per axis) and radii, sorted
-  SphereColumns columns_;                  // views of them
   NearMaskFn near_ = near_mask();          // the distance test over a run of them
   std::vector<int> bodies_;                // body ids, sorted
   std::vector<char> owned_;                // 1 if owned, sorted
