@@ -83,7 +83,8 @@ def stock_contact_share(path):
     return share
 
 
-THREADED = ("integrate", "place spheres", "pair rebuild", "gather", "contacts", "clump sums")
+THREADED = ("integrate", "place spheres", "pair rebuild", "gather", "contacts", "clump sums",
+            "skin check")
 
 
 def stage_seconds(path):

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -25,11 +26,14 @@
 #include "fix_property_global.h"
 #include "fix_template_sphere.h"
 #include "force.h"
+#include "integrate.h"
 #include "keyword_reader.h"
+#include "liggghts_access.h"
 #include "modify.h"
 #include "movbed/clump/counting_sort.h"
 #include "multisphere.h"
 #include "neighbor.h"
+#include "output.h"
 #include "properties.h"
 #include "thread_cores.h"
 #include "update.h"
@@ -150,8 +154,19 @@ int FixMultispherePgs::modify_param(int narg, char** arg) {
 }
 
 int FixMultispherePgs::setmask() {
-  return FixMultisphere::setmask() | LAMMPS_NS::FixConst::PRE_EXCHANGE |
-         LAMMPS_NS::FixConst::PRE_NEIGHBOR | LAMMPS_NS::FixConst::PRE_FORCE;
+  return FixMultisphere::setmask() | LAMMPS_NS::FixConst::POST_INTEGRATE |
+         LAMMPS_NS::FixConst::PRE_EXCHANGE | LAMMPS_NS::FixConst::PRE_NEIGHBOR |
+         LAMMPS_NS::FixConst::PRE_FORCE;
+}
+
+// Called at the end of a run's set-up (Verlet has cleared the forces of the set-up itself and
+// built the neighbour lists): from the first step on, the force clearing and the skin check are
+// done here where allowed. post_run gives them back, so that between runs (unfix, run_style,
+// neigh_modify, minimize) LIGGGHTS' own are in place.
+void FixMultispherePgs::setup(int vflag) {
+  FixMultisphere::setup(vflag);
+  take_force_clearing(may_clear_forces());
+  take_skin_check(may_check_skin());
 }
 
 void FixMultispherePgs::init() {
@@ -188,6 +203,113 @@ void FixMultispherePgs::check_thread_cores() {
   if (msg.empty() || warned_cores_ == cores) return;
   warned_cores_ = cores;
   if (comm->me == 0) error->warning(FLERR, msg.c_str());
+}
+
+// Whether this fix may clear the atoms' forces and torques in its contact pass instead of
+// LIGGGHTS' Verlet (force_clear: a memset of every atom's f and torque before pre_force): each
+// thread then clears the atoms it adds to, so that with threads these lines are written by the
+// core that uses them (and one pass over them is saved when they are first written there).
+// Only where nothing else could be lost or left: run_style verlet, all atoms in the force
+// computation (neigh_modify include off), no other per-atom force arrays (erforce, de, drho),
+// no package omp (it clears them itself), and before this fix's pre_force only fixes that write
+// no atom force there (walls and meshes: their pre_force builds neighbour lists). Otherwise
+// Verlet clears them as before.
+bool FixMultispherePgs::may_clear_forces() const {
+  if (!update->integrate || std::strcmp(update->integrate_style, "verlet") != 0) return false;
+  if (neighbor->includegroup != 0 || !atom->torque_flag || atom->erforce_flag || atom->e_flag ||
+      atom->rho_flag)
+    return false;
+  if (external_force_clear(*update->integrate) && clears_forces_of_ != update->integrate)
+    return false;
+  for (int k = 0; k < modify->nfix && modify->fix[k] != this; ++k) {
+    if (!(modify->fmask[k] & LAMMPS_NS::FixConst::PRE_FORCE)) continue;
+    const char* name = modify->fix[k]->style;
+    const bool harmless = std::strncmp(name, "wall/gran", 9) == 0 ||
+                          std::strncmp(name, "mesh/surface", 12) == 0 ||
+                          std::strncmp(name, "neighlist/mesh", 14) == 0 ||
+                          std::strncmp(name, "contacthistory/mesh", 19) == 0;
+    if (!harmless) return false;
+  }
+  return true;
+}
+
+// Whether this fix may do LIGGGHTS' neighbour skin check (Verlet: Neighbor::decide, then
+// check_distance, a serial pass over every owned atom at every step, whose reads pull the
+// positions that the threads just wrote over to the master thread's core) in its own
+// post_integrate, threaded: the same test on the same positions at the same steps (the user's
+// neigh_modify delay and every, check yes), the same global decision and count of dangerous
+// builds. Only for runs with run_style verlet and the plain check: no box change (fix deform:
+// a shrinking trigger), no radius change, neigh_modify include off, and no fix after this one
+// in post_integrate (that could still move atoms before Verlet's check).
+bool FixMultispherePgs::may_check_skin() const {
+  if (update->whichflag != 1 || std::strcmp(update->integrate_style, "verlet") != 0) return false;
+  if (neighbor->dist_check != 1 || neighbor->build_once || neighbor->includegroup != 0 ||
+      neighbor->every < 1 || atom->radvary_flag || skin_check_view(*neighbor).box_check)
+    return false;
+  bool after = false;
+  for (int k = 0; k < modify->nfix; ++k) {
+    if (after && (modify->fmask[k] & LAMMPS_NS::FixConst::POST_INTEGRATE)) return false;
+    after = after || modify->fix[k] == this;
+  }
+  return true;
+}
+
+// Neighbor::decide checks the distances when ago (steps since the build, counted in decide)
+// reaches delay and is a multiple of every. With every out of reach it never does, and a
+// rebuild happens only when a fix asks for one at the step (next_reneighbor: this fix, as
+// stock's fix multisphere already does to drop lost atoms, and the insertion fixes).
+void FixMultispherePgs::take_skin_check(bool take) {
+  if (checks_skin_) neighbor->every = user_neigh_every_;
+  checks_skin_ = false;
+  if (!take) return;
+  user_neigh_every_ = neighbor->every;
+  neighbor->every = std::numeric_limits<int>::max();
+  checks_skin_ = true;
+}
+
+// LIGGGHTS' check at this step, done here: true if Neighbor::decide would rebuild because an
+// owned atom moved more than half the skin. Not evaluated where decide returns before its check
+// (a restart is written, or a fix asked for a rebuild at this step), as in decide.
+bool FixMultispherePgs::skin_check_fires() {
+  const long long step = update->ntimestep;
+  if (output->restart_requested(step)) return false;
+  for (int k = 0; k < modify->nfix; ++k)
+    if (modify->fix[k]->force_reneighbor && modify->fix[k]->next_reneighbor == step) return false;
+  const int ago = neighbor->ago + 1;  // as decide() will count it
+  if (ago < neighbor->delay || ago % user_neigh_every_ != 0) return false;
+  const SkinCheckView view = skin_check_view(*neighbor);
+  const double* x = atom->x[0];
+  const double* hold = view.xhold[0];
+  const double trigger_sq = view.trigger_sq;
+  const int nlocal = atom->nlocal;
+  int flag = 0;
+  // the same arithmetic as check_distance (no fused multiply-add in this build)
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : flag)
+  for (int i = 0; i < nlocal; ++i) {
+    const double dx = x[3 * i] - hold[3 * i], dy = x[3 * i + 1] - hold[3 * i + 1],
+                 dz = x[3 * i + 2] - hold[3 * i + 2];
+    if (dx * dx + dy * dy + dz * dz > trigger_sq) flag = 1;
+  }
+  int any = 0;
+  MPI_Allreduce(&flag, &any, 1, MPI_INT, MPI_MAX, world);
+  if (any && ago == std::max(user_neigh_every_, neighbor->delay)) ++neighbor->ndanger;
+  return any != 0;
+}
+
+void FixMultispherePgs::post_integrate() {
+  if (!checks_skin_) return;
+  StageTimer stage(stage_seconds_[kSkinCheck]);
+  if (skin_check_fires()) next_reneighbor = update->ntimestep;
+}
+
+void FixMultispherePgs::take_force_clearing(bool take) {
+  LAMMPS_NS::Integrate* now = update ? update->integrate : nullptr;
+  if (clears_forces_of_ && clears_forces_of_ == now) external_force_clear(*now) = 0;
+  clears_forces_of_ = nullptr;
+  if (take && now) {
+    external_force_clear(*now) = 1;
+    clears_forces_of_ = now;
+  }
 }
 
 // Stock commands that read pair gran, which this fix replaces (pair_style none): stop with
@@ -490,11 +612,35 @@ void FixMultispherePgs::index_bodies() {
   index_placement();
 }
 
-void FixMultispherePgs::pre_force(int vflag) {
-  FixMultisphere::pre_force(vflag);  // clears body forces
+// Stock's pre_force (Multisphere::reset_forces(false): each clump's force and torque to zero,
+// the external ones kept), threaded over the clumps as the integrator and the clump sums are.
+void FixMultispherePgs::reset_body_forces() {
+  using V3 = LAMMPS_NS::VectorContainer<double, 3>;
+  LAMMPS_NS::CustomValueTracker& prop = multisphere_.prop();
+  double** fcm = prop.getElementProperty<V3>("fcm")->begin();
+  double** torquecm = prop.getElementProperty<V3>("torque")->begin();
+  const int nbody = multisphere_.n_body();
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (int b = 0; b < nbody; ++b)
+    for (int a = 0; a < 3; ++a) fcm[b][a] = torquecm[b][a] = 0.0;
+}
+
+void FixMultispherePgs::pre_force(int) {
+  reset_body_forces();
   if (neighbor->ago == 0 || !table_valid_) {
     StageTimer stage(stage_seconds_[kRebuild]);
     rebuild_contacts();
+  }
+  // Verlet's clearing, done here (may_clear_forces): by the contact pass over the sorted spheres
+  // (all atoms, owned and ghost, since the last rebuild), or else here
+  bool clear = clears_forces_of_ != nullptr && clears_forces_of_ == update->integrate;
+  const int nall = atom->nlocal + atom->nghost;
+  if (clear && sorted_.size() != nall) {
+    if (nall > 0) {
+      std::fill(atom->f[0], atom->f[0] + 3 * static_cast<std::size_t>(nall), 0.0);
+      std::fill(atom->torque[0], atom->torque[0] + 3 * static_cast<std::size_t>(nall), 0.0);
+    }
+    clear = false;
   }
   if (sorted_.size() == 0) return;
   double moved = 0;
@@ -512,7 +658,7 @@ void FixMultispherePgs::pre_force(int vflag) {
   {
     StageTimer stage(stage_seconds_[kContacts]);
     last_stats_ = pairs_.compute_forces(s, coefficients_, update->dt, update_history, history_mode_,
-                                        threads_, {atom->f[0], atom->torque[0]}, moved);
+                                        threads_, {atom->f[0], atom->torque[0], clear}, moved);
   }
   check_contacts(last_stats_);
   check_overlap(last_stats_);
@@ -537,6 +683,8 @@ FixMultispherePgs::StageTimer::~StageTimer() {
 }
 
 void FixMultispherePgs::post_run() {
+  take_force_clearing(false);
+  take_skin_check(false);
   FixMultisphere::post_run();
   print_stage_times();
   print_rebuilds();
@@ -554,7 +702,7 @@ void FixMultispherePgs::print_stage_times() {
   if (comm->me != 0) return;
   static const char* const names[kStages] = {"integrate",    "place spheres", "body exchange",
                                              "pair rebuild", "gather",        "contacts",
-                                             "clump sums",   "clump sort"};
+                                             "clump sums",   "clump sort",    "skin check"};
   std::string line = "fix multisphere/pgs: seconds per stage (largest over ranks / mean):";
   for (int k = 0; k < kStages; ++k) {
     char item[96];
@@ -669,6 +817,9 @@ void FixMultispherePgs::calc_force(bool) {
   const double* torque = atom->torque[0];
   const LAMMPS_NS::tagint* image = atom->image;
   const int nlocal = atom->nlocal;
+  double grav[3] = {0.0, 0.0, 0.0};
+  const bool gravity = fix_gravity_ != nullptr, drag = add_dragforce_;
+  if (gravity) fix_gravity_->get_gravity(grav);
   // Without periodic axes unmap() is the identity and minimum_image() does nothing.
   const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
   // Each clump's sums in registers, members added in atom order as stock does. The clumps
@@ -707,20 +858,13 @@ void FixMultispherePgs::calc_force(bool) {
       T[1] += dz * fi[0] - dx * fi[2] + ti[1];
       T[2] += dx * fi[1] - dy * fi[0] + ti[2];
     }
+    // stock adds gravity, then the drag, in loops of their own: the same sums in the same order
+    if (gravity)
+      for (int a = 0; a < 3; ++a) F[a] += masstotal[b] * grav[a];
+    if (drag)
+      for (int a = 0; a < 3; ++a) F[a] += dragforce_cm[b][a], T[a] += hdtorque_cm[b][a];
     for (int a = 0; a < 3; ++a) fcm[b][a] = F[a], torquecm[b][a] = T[a];
   }
-  if (fix_gravity_) {
-    double grav[3];
-    fix_gravity_->get_gravity(grav);
-    for (int b = 0; b < nbody; ++b)
-      for (int a = 0; a < 3; ++a) fcm[b][a] += masstotal[b] * grav[a];
-  }
-  if (add_dragforce_)
-    for (int b = 0; b < nbody; ++b)
-      for (int a = 0; a < 3; ++a) {
-        fcm[b][a] += dragforce_cm[b][a];
-        torquecm[b][a] += hdtorque_cm[b][a];
-      }
 }
 
 // f_ID[1] clumps removed (lost policy delete), [2] candidate pairs, [3] touching pairs,

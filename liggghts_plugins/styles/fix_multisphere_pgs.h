@@ -19,6 +19,10 @@
 #include "movbed/clump/sorted_spheres.h"
 #include "movbed/clump/spatial_order.h"
 
+namespace LAMMPS_NS {
+class Integrate;
+}
+
 namespace movbed::styles {
 
 class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
@@ -36,6 +40,8 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void setup_pre_exchange() override;
   void pre_exchange() override;
   void pre_neighbor() override;
+  void setup(int vflag) override;
+  void post_integrate() override;
   void pre_force(int vflag) override;
   void pre_final_integrate() override;
   void post_run() override;
@@ -78,6 +84,12 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void check_time_step();
   void check_thread_cores();
   void check_commands_needing_pair();
+  bool may_clear_forces() const;
+  void take_force_clearing(bool take);
+  bool may_check_skin() const;
+  void take_skin_check(bool take);
+  bool skin_check_fires();
+  void reset_body_forces();
   void store_history();
   void sort_clumps();
   void import_stock_history();
@@ -142,6 +154,14 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   std::vector<int> candidates_, pair_scratch_, rank_;
   std::vector<int> body_start_, body_members_;  // local body -> its owned/first-ghost spheres
   bool table_valid_ = false;                    // the pair table matches the current atom indices
+  // During a run, LIGGGHTS' per-step passes over the atoms that this fix does instead, threaded
+  // (taken in setup, given back in post_run): the integrator whose clearing of the atoms'
+  // forces and torques is done in the contact pass (may_clear_forces), or nullptr; and whether
+  // the neighbour skin check is done here (may_check_skin), with the user's neigh_modify every
+  // (Neighbor's is set out of reach meanwhile).
+  LAMMPS_NS::Integrate* clears_forces_of_ = nullptr;
+  bool checks_skin_ = false;
+  int user_neigh_every_ = 1;
   std::vector<int> place_start_, place_atom_, place_scratch_;  // body -> all sphere images
   std::vector<int> place_image_;  // per atom: periodic image box counts (3)
   int place_nall_ = -1;           // atoms (owned + ghost) when the placement was indexed
@@ -182,6 +202,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
     kContacts,
     kClumpSums,
     kSort,
+    kSkinCheck,
     kStages
   };
   double stage_seconds_[kStages] = {};

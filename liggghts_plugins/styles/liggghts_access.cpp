@@ -8,7 +8,9 @@
 
 #include "comm.h"
 #include "fix_template_multisphere.h"
+#include "integrate.h"
 #include "modify.h"
+#include "neighbor.h"
 
 namespace movbed::styles {
 namespace {
@@ -62,6 +64,10 @@ MOVBED_EXPOSE(SendNum, LAMMPS_NS::Comm, IntPtr, sendnum);
 MOVBED_EXPOSE(RecvNum, LAMMPS_NS::Comm, IntPtr, recvnum);
 MOVBED_EXPOSE(FirstRecv, LAMMPS_NS::Comm, IntPtr, firstrecv);
 MOVBED_EXPOSE(SendList, LAMMPS_NS::Comm, IntPtrPtr, sendlist);
+MOVBED_EXPOSE(ExternalForceClear, LAMMPS_NS::Integrate, int, external_force_clear);
+MOVBED_EXPOSE(TriggerSq, LAMMPS_NS::Neighbor, double, triggersq);
+MOVBED_EXPOSE(XHold, LAMMPS_NS::Neighbor, DoublePtrPtr, xhold);
+MOVBED_EXPOSE(BoxCheck, LAMMPS_NS::Neighbor, int, boxcheck);
 #undef MOVBED_EXPOSE
 
 }  // namespace
@@ -93,6 +99,15 @@ GhostSwaps ghost_swaps(LAMMPS_NS::Comm& comm) {
   return {comm.*member_of(NSwap{}),   comm.*member_of(SendProc{}), comm.*member_of(RecvProc{}),
           comm.*member_of(SendNum{}), comm.*member_of(RecvNum{}),  comm.*member_of(FirstRecv{}),
           comm.*member_of(SendList{})};
+}
+
+int& external_force_clear(LAMMPS_NS::Integrate& integrate) {
+  return integrate.*member_of(ExternalForceClear{});
+}
+
+SkinCheckView skin_check_view(LAMMPS_NS::Neighbor& neighbor) {
+  return {neighbor.*member_of(TriggerSq{}), neighbor.*member_of(XHold{}),
+          neighbor.*member_of(BoxCheck{}) != 0};
 }
 
 }  // namespace movbed::styles

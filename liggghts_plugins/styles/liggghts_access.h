@@ -2,14 +2,18 @@
 // properties of a `fix particletemplate/multisphere` (to replace its Monte Carlo mass
 // properties by exact ones before any clump is inserted) and the per-atom restart records a
 // read_restart left for fixes not (yet) defined (to continue stock pair gran contact history),
-// and the ghost swaps of Comm (for the fix's own clump exchanges between ranks).
+// the ghost swaps of Comm (for the fix's own clump exchanges between ranks), the flag by which
+// an integrator leaves the clearing of the atoms' forces to others, and what Neighbor's skin
+// check reads (for the fix's own, threaded check).
 // The only file of movbed::styles that touches protected LIGGGHTS members (liggghts_access.cpp).
 #pragma once
 
 namespace LAMMPS_NS {
 class Comm;
 class FixTemplateMultisphere;
+class Integrate;
 class Modify;
+class Neighbor;
 }  // namespace LAMMPS_NS
 
 namespace movbed::styles {
@@ -57,5 +61,19 @@ struct GhostSwaps {
   int* const* sendlist;
 };
 GhostSwaps ghost_swaps(LAMMPS_NS::Comm& comm);
+
+// Integrate::external_force_clear: nonzero, Verlet::force_clear() clears nothing (package omp
+// sets it and clears per thread; fix multisphere/pgs sets it and clears in its contact pass).
+int& external_force_clear(LAMMPS_NS::Integrate& integrate);
+
+// What Neighbor::check_distance reads: an atom that moved more than sqrt(trigger_sq) (half the
+// skin) since the last build (positions xhold, owned atoms) triggers a rebuild; box_check: the
+// box changes (the trigger then shrinks with it).
+struct SkinCheckView {
+  double trigger_sq;
+  double** xhold;
+  bool box_check;
+};
+SkinCheckView skin_check_view(LAMMPS_NS::Neighbor& neighbor);
 
 }  // namespace movbed::styles

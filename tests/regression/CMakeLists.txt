@@ -114,7 +114,11 @@ movbed_clump_test(bed LABELS quick ARGS
   --agree "pgs=pgs_stockint:0" --agree "pgs_np2=pgs_stockint_np2:0"
   --agree "pgs_threads2=pgs_stockint_threads2:0"
   --agree "pgs_sort20=stock:1e-10" --agree "pgs_sort20_np2=pgs_sort20:1e-10"
-  --agree "pgs_sort20_threads2=pgs_sort20:0" --agree "pgs_nosort=stock:1e-10")
+  --agree "pgs_sort20_threads2=pgs_sort20:0" --agree "pgs_nosort=stock:1e-10"
+  --same "pgs=stock:^(Neighbor list builds|Dangerous builds) = ([0-9]+)"
+  --same "pgs_np2=stock:^(Neighbor list builds|Dangerous builds) = ([0-9]+)"
+  --same "pgs_threads2=stock:^(Neighbor list builds|Dangerous builds) = ([0-9]+)"
+  --expect "pgs_threads2:seconds per stage.*skin check [0-9]")
 
 # The same scene with periodic side boundaries (clumps touch across them, and have ghost images
 # on their own rank) on 1, 2 and 4 ranks (2 x 2: ghosts of the corner neighbour come through

@@ -24,6 +24,8 @@ Checks (each may be repeated):
   --report A=B                   the same bulk measures printed (INFO), not checked: for
         comparisons between different contact models
   --expect A:REGEX               the screen output of case A contains REGEX
+  --same A=B:REGEX               the screen outputs of A and B both contain REGEX, with the same
+        captured groups at every match (e.g. LIGGGHTS' count of neighbour-list builds)
 Numbers are printed; the exit status is 1 if any check fails.
 """
 import argparse
@@ -212,6 +214,7 @@ def main():
     p.add_argument("--bulk", action="append", default=[])
     p.add_argument("--report", action="append", default=[])
     p.add_argument("--expect", action="append", default=[])
+    p.add_argument("--same", action="append", default=[])
     p.add_argument("--timeout", type=float, default=900)
     args = p.parse_args()
     columns = args.columns.split(",")
@@ -244,6 +247,12 @@ def main():
         found = re.search(rx, screens[name], re.M) is not None
         results.append((found, "output of %s %s /%s/" % (name, "contains" if found else
                                                            "lacks", rx)))
+    for spec in args.same:
+        names, rx = spec.split(":", 1)
+        a, b = names.split("=")
+        got = {n: re.findall(rx, screens[n], re.M) for n in (a, b)}
+        ok = bool(got[a]) and got[a] == got[b]
+        results.append((ok, "/%s/ in %s: %s, in %s: %s" % (rx, a, got[a], b, got[b])))
     for ok, text in results:
         print(("PASS: " if ok else "FAIL: ") + text)
     if not results:

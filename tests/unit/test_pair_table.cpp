@@ -215,6 +215,55 @@ TEST(PairTable, ThreadedBitIdenticalToSerial) {
   }
 }
 
+// SphereForces::clear (fix multisphere/pgs clearing the atoms' forces in its contact pass
+// instead of LIGGGHTS' Verlet): on arrays full of NaN, clearing first gives the bits of adding to
+// zeros, on 1 and 3 threads, with and without spheres at rest (whose kept sums are added before
+// the pair loop); an atom left uncleared stays NaN.
+TEST(PairTable, ClearingFirstGivesTheForcesOnZeros) {
+  Spheres s = make_spheres(600, 31);
+  const std::vector<int> cand = candidates(s, kSkin);
+  const int n = static_cast<int>(s.radius.size());
+  std::vector<unsigned char> rest(n, 0);
+  for (int i = 0; i < n; i += 2) {
+    rest[i] = 1;
+    for (int k = 0; k < 3; ++k) s.v[3 * i + k] = s.omega[3 * i + k] = 0.0;
+  }
+  for (const bool at_rest : {false, true}) {
+    ContactHistory history;
+    history.resize(n);
+    PairTable added, cleared1, cleared3;
+    added.rebuild(cand, s.view(), history, HistoryMode::reset);
+    cleared1.rebuild(cand, s.view(), history, HistoryMode::reset);
+    cleared3.rebuild(cand, s.view(), history, HistoryMode::reset, 3);
+    SphereData view = s.view();
+    if (at_rest) view.rest = rest.data();
+    for (int step = 0; step < 4; ++step) {
+      Sums zeros(n), nan1(n), nan3(n);
+      for (Sums* g : {&nan1, &nan3}) {
+        std::fill(g->f.begin(), g->f.end(), std::nan(""));
+        std::fill(g->torque.begin(), g->torque.end(), std::nan(""));
+      }
+      const ContactStats st =
+          added.compute_forces(view, coefficients(), kDt, true, HistoryMode::reset, 1,
+                               {zeros.f.data(), zeros.torque.data()}, PairTable::kUnknownMotion);
+      cleared1.compute_forces(view, coefficients(), kDt, true, HistoryMode::reset, 1,
+                              {nan1.f.data(), nan1.torque.data(), true}, PairTable::kUnknownMotion);
+      cleared3.compute_forces(view, coefficients(), kDt, true, HistoryMode::reset, 3,
+                              {nan3.f.data(), nan3.torque.data(), true}, PairTable::kUnknownMotion);
+      ASSERT_GT(st.touching, 0) << "no contact: the comparison compares zeros";
+      if (at_rest && step > 0) {
+        ASSERT_GT(st.reused, 0) << "no pair at rest reused";
+      }
+      for (int k = 0; k < 3 * n; ++k) {
+        ASSERT_EQ(zeros.f[k], nan1.f[k]) << "sphere " << k / 3 << " step " << step;
+        ASSERT_EQ(zeros.f[k], nan3.f[k]) << "sphere " << k / 3 << " step " << step;
+        ASSERT_EQ(zeros.torque[k], nan1.torque[k]) << "sphere " << k / 3 << " step " << step;
+        ASSERT_EQ(zeros.torque[k], nan3.torque[k]) << "sphere " << k / 3 << " step " << step;
+      }
+    }
+  }
+}
+
 // Skipping pairs that are apart and cannot have closed their gap (compute_forces with the
 // spheres' largest motion) gives the forces, torques, shear and touching flags of testing every
 // pair, to the bit, while the spheres move fast enough for contacts to start and end; and it

@@ -232,6 +232,13 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
 #ifdef _OPENMP
     parts = omp_get_num_threads(), me = omp_get_thread_num();
 #endif
+    if (out.clear) {  // this thread's atoms: those it adds to below (thread_of)
+      const auto [first, last] = thread_range(s.n);
+      const std::size_t from = 3 * static_cast<std::size_t>(first);
+      const std::size_t bytes = 3 * sizeof(double) * static_cast<std::size_t>(last - first);
+      std::memset(out.f + from, 0, bytes);  // all bits zero: +0.0
+      std::memset(out.torque + from, 0, bytes);
+    }
     const auto [begin, end] = thread_range(npairs);  // the threads' ranges in thread order
     KeptLists* kept = threaded ? &kept_[me].to : nullptr;
     if (kept) {

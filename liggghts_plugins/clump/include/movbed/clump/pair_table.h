@@ -66,9 +66,12 @@ class CoefficientTable {
 };
 
 // Per-atom force and torque (3 values per atom, N and N m) the pair forces are added to.
+// clear: set the n spheres' values to zero first, each thread those of its own range of atoms
+// (the range it adds to), instead of a pass over all of them before the call.
 struct SphereForces {
   double* f = nullptr;
   double* torque = nullptr;
+  bool clear = false;
 };
 
 struct ContactStats {

@@ -1,0 +1,114 @@
+// fix multisphere/pgs does two of LIGGGHTS' per-step passes over the atoms itself during a run,
+// threaded: the clearing of the atoms' forces (Verlet::force_clear) and the neighbour skin check
+// (Neighbor::decide). It takes them at a run's set-up and gives them back at its end, so that
+// between runs, and once the fix is gone, LIGGGHTS clears and checks again.
+// Oracles: the user's neigh_modify settings and Verlet's own clearing after each run, and
+// LIGGGHTS' rule for the steps at which the check may rebuild (the fix cannot be unfixed: stock
+// fix multisphere holds the clump data). That the forces and the rebuild steps are those of
+// LIGGGHTS is checked per clump against stock (styles.multisphere_pgs.* in tests/regression).
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <fstream>
+#include <string>
+
+#include "lammps.h"
+#include "liggghts_instance.h"
+#include "neighbor.h"
+#include "styles/liggghts_access.h"
+#include "update.h"
+
+namespace movbed::testing {
+namespace {
+
+class PgsPasses : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    li_ = new LiggghtsInstance;
+    li_->commands({
+        "units si",
+        "atom_style sphere",
+        "atom_modify map array sort 0 0",
+        "boundary f f f",
+        "newton off",
+        "communicate single vel yes",
+        "processors * 1 1",
+        "region box block -0.5 0.5 -0.5 0.5 -0.5 0.5 units box",
+        "create_box 1 box",
+        "neighbor 0.005 bin",
+        "neigh_modify delay 0 every 1 check yes",
+        "fix m1 all property/global youngsModulus peratomtype 1e7",
+        "fix m2 all property/global poissonsRatio peratomtype 0.3",
+        "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",
+        "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5",
+        "pair_style none",
+        "timestep 1e-4",
+        "fix gravi all gravity 9.81 vector 0 0 -1",
+        "fix floor all wall/gran model hertz tangential history primitive type 1 zplane -0.5",
+        "fix pts all particletemplate/multisphere 15485863 atom_type 1 density constant 2500 "
+        "nspheres 3 ntry 100000 spheres 0 0 0 0.02  0.025 0 0 0.015  0 0.03 0.01 0.012 type 1",
+        "fix pdd all particledistribution/discrete 32452843 1 pts 1.0",
+        "region ins block -0.4 0.4 -0.4 0.4 -0.1 0.4 units box",
+        "fix ins all insert/pack seed 49979687 distributiontemplate pdd insert_every once "
+        "overlapcheck yes vel constant 0.1 -0.2 -1.0 omega constant 3.0 -1.0 2.0 "
+        "region ins particles_in_region 12 ntry_mc 10000",
+        "fix clumps all multisphere/pgs",
+        "run 50",
+    });
+  }
+  static void TearDownTestSuite() {
+    delete li_;
+    li_ = nullptr;
+  }
+  static LiggghtsInstance* li_;
+};
+
+LiggghtsInstance* PgsPasses::li_ = nullptr;
+
+// The last line of the log (rank 0's, shared with every rank) that starts with `prefix`.
+std::string last_log_line(const std::string& prefix) {
+  int me = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &me);
+  std::string found;
+  if (me == 0) {
+    std::ifstream log("log.test");
+    for (std::string line; std::getline(log, line);)
+      if (line.rfind(prefix, 0) == 0) found = line;
+  }
+  int size = static_cast<int>(found.size());
+  MPI_Bcast(&size, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  found.resize(size);
+  MPI_Bcast(found.data(), size, MPI_CHAR, 0, MPI_COMM_WORLD);
+  return found;
+}
+
+TEST_F(PgsPasses, TakenDuringTheRunGivenBackAfter) {
+  LAMMPS_NS::LAMMPS& lmp = li_->lmp();
+  const std::string stages = last_log_line("fix multisphere/pgs: seconds per stage");
+  EXPECT_NE(stages.find("skin check"), std::string::npos)
+      << "the fix did not check the skin during the run: " << stages;
+  EXPECT_EQ(lmp.neighbor->every, 1) << "neigh_modify every not given back";
+  EXPECT_EQ(lmp.neighbor->delay, 0);
+  EXPECT_EQ(lmp.neighbor->dist_check, 1);
+  EXPECT_EQ(styles::external_force_clear(*lmp.update->integrate), 0)
+      << "Verlet's force clearing not given back";
+}
+
+// A later run with other neigh_modify settings: the fix checks with those (rebuilds only at
+// multiples of every since the last build) and gives them back.
+TEST_F(PgsPasses, EachRunChecksWithItsOwnSettings) {
+  LAMMPS_NS::LAMMPS& lmp = li_->lmp();
+  li_->command("neigh_modify delay 0 every 5 check yes");
+  const long start = static_cast<long>(lmp.update->ntimestep);
+  li_->command("run 60");
+  // builds of this run (Neighbor counts per run): the set-up's, and at >= 1 m/s over 6 ms
+  // more than half the 5 mm skin at least once
+  EXPECT_GE(static_cast<long>(lmp.neighbor->ncalls), 2) << "no rebuild in the run";
+  EXPECT_EQ((static_cast<long>(lmp.neighbor->lastcall) - start) % 5, 0)
+      << "a rebuild between the steps neigh_modify every allows: " << lmp.neighbor->lastcall;
+  EXPECT_EQ(lmp.neighbor->every, 5) << "neigh_modify every not given back";
+  EXPECT_EQ(styles::external_force_clear(*lmp.update->integrate), 0);
+}
+
+}  // namespace
+}  // namespace movbed::testing
