@@ -141,7 +141,8 @@ def bounds(workdir, scene, runs):
         # if all else halved exactly and the fix's exchanges cost nothing: T1 / (T1 / 2 + comm)
         alone = [t1 / (0.5 * t1 + c) for t1, c in zip(runs["pgs"]["times"], comm)]
         lines.append("LIGGGHTS' ghost communication alone (forward x, v, omega to the ghosts, "
-                     "and its check of the neighbour skin) bounds 2 ranks at %s over 1 rank: "
+                     "and at rebuilds the migration and the new ghosts: its Comm time) bounds "
+                     "2 ranks at %s over 1 rank: "
                      "the serial loop halved exactly plus that communication" % spread(alone))
     return lines
 

@@ -841,7 +841,7 @@ void FixMultispherePgs::calc_force(bool) {
   // 310-360 ns round trip, 2 threads took 1.50-1.56 s with it against 1.92-1.95 s with sort 0
   // (contacts 0.58-0.61 against 0.88-0.90 s; one thread 1.43 against 1.48 s). dynamic
   // scheduling here was not faster than static.
-#pragma omp parallel for schedule(static) num_threads(threads_)
+#pragma omp parallel for schedule(static) num_threads(threads_) firstprivate(grav)
   for (int b = 0; b < nbody; ++b) {
     double F[3] = {fcm[b][0], fcm[b][1], fcm[b][2]};
     double T[3] = {torquecm[b][0], torquecm[b][1], torquecm[b][2]};
