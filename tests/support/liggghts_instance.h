@@ -37,6 +37,15 @@ class LiggghtsInstance {
 // The test-only styles: `fix test/step_counter`.
 std::vector<coupler::StyleEntry> test_styles();
 
+// A scene for tests that drive clumps command by command: a 1 m box (`boundary f f f`, newton
+// off, ghost velocities, ranks side by side along x), skin 5 mm, the materials of type 1 that
+// pair gran and fix multisphere/pgs read, time step 1e-4 s and gravity 9.81 m/s^2 along -z;
+// `forces` are the lines that come next (pair style, walls); then 12 three-sphere clumps
+// inserted with one common velocity (0.1, -0.2, -1) m/s and spin, which never touch over a few
+// hundred steps, and `integrator` (the clump fix line).
+std::vector<std::string> flying_clumps(const std::vector<std::string>& forces,
+                                       const std::string& integrator);
+
 // Writes `text` to `path` on rank 0 and waits for all ranks.
 void write_file_on_root(const std::string& path, const std::string& text);
 

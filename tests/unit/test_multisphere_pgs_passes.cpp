@@ -25,36 +25,11 @@ class PgsPasses : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     li_ = new LiggghtsInstance;
-    li_->commands({
-        "units si",
-        "atom_style sphere",
-        "atom_modify map array sort 0 0",
-        "boundary f f f",
-        "newton off",
-        "communicate single vel yes",
-        "processors * 1 1",
-        "region box block -0.5 0.5 -0.5 0.5 -0.5 0.5 units box",
-        "create_box 1 box",
-        "neighbor 0.005 bin",
-        "neigh_modify delay 0 every 1 check yes",
-        "fix m1 all property/global youngsModulus peratomtype 1e7",
-        "fix m2 all property/global poissonsRatio peratomtype 0.3",
-        "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",
-        "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5",
-        "pair_style none",
-        "timestep 1e-4",
-        "fix gravi all gravity 9.81 vector 0 0 -1",
-        "fix floor all wall/gran model hertz tangential history primitive type 1 zplane -0.5",
-        "fix pts all particletemplate/multisphere 15485863 atom_type 1 density constant 2500 "
-        "nspheres 3 ntry 100000 spheres 0 0 0 0.02  0.025 0 0 0.015  0 0.03 0.01 0.012 type 1",
-        "fix pdd all particledistribution/discrete 32452843 1 pts 1.0",
-        "region ins block -0.4 0.4 -0.4 0.4 -0.1 0.4 units box",
-        "fix ins all insert/pack seed 49979687 distributiontemplate pdd insert_every once "
-        "overlapcheck yes vel constant 0.1 -0.2 -1.0 omega constant 3.0 -1.0 2.0 "
-        "region ins particles_in_region 12 ntry_mc 10000",
-        "fix clumps all multisphere/pgs",
-        "run 50",
-    });
+    li_->commands(flying_clumps(
+        {"pair_style none",
+         "fix floor all wall/gran model hertz tangential history primitive type 1 zplane -0.5"},
+        "fix clumps all multisphere/pgs"));
+    li_->commands({"run 50"});
   }
   static void TearDownTestSuite() {
     delete li_;
