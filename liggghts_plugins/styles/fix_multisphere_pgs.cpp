@@ -161,7 +161,7 @@ int FixMultispherePgs::setmask() {
 
 // Called at the end of a run's set-up (Verlet has cleared the forces of the set-up itself and
 // built the neighbour lists): from the first step on, the force clearing and the skin check are
-// done here where allowed. post_run gives them back, so that between runs (unfix, run_style,
+// done here where allowed. post_run gives them back, so that between runs (run_style,
 // neigh_modify, minimize) LIGGGHTS' own are in place.
 void FixMultispherePgs::setup(int vflag) {
   FixMultisphere::setup(vflag);
@@ -208,7 +208,7 @@ void FixMultispherePgs::check_thread_cores() {
 // Whether this fix may clear the atoms' forces and torques in its contact pass instead of
 // LIGGGHTS' Verlet (force_clear: a memset of every atom's f and torque before pre_force): each
 // thread then clears the atoms it adds to, so that with threads these lines are written by the
-// core that uses them (and one pass over them is saved when they are first written there).
+// core that uses them, not by the master thread's memset before every step.
 // Only where nothing else could be lost or left: run_style verlet, all atoms in the force
 // computation (neigh_modify include off), no other per-atom force arrays (erforce, de, drho),
 // no package omp (it clears them itself), and before this fix's pre_force only fixes that write
@@ -278,10 +278,10 @@ bool FixMultispherePgs::skin_check_fires() {
   const int ago = neighbor->ago + 1;  // as decide() will count it
   if (ago < neighbor->delay || ago % user_neigh_every_ != 0) return false;
   const SkinCheckView view = skin_check_view(*neighbor);
-  const double* x = atom->x[0];
-  const double* hold = view.xhold[0];
+  const int nlocal = atom->nlocal;  // none: no positions (x and xhold may be unallocated)
+  const double* x = nlocal > 0 ? atom->x[0] : nullptr;
+  const double* hold = nlocal > 0 ? view.xhold[0] : nullptr;
   const double trigger_sq = view.trigger_sq;
-  const int nlocal = atom->nlocal;
   int flag = 0;
   // the same arithmetic as check_distance (no fused multiply-add in this build)
 #pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : flag)
