@@ -214,6 +214,14 @@ void FixMultispherePgs::check_thread_cores() {
 // no package omp (it clears them itself), and before this fix's pre_force only fixes that write
 // no atom force there (walls and meshes: their pre_force builds neighbour lists). Otherwise
 // Verlet clears them as before.
+// NOTE: hand runs, bench bed, 2000 steps, 2026-12-23/24, alternating with the code before (which
+// left both passes to LIGGGHTS): 2 threads 3.09-3.20 s -> 2.78-2.83 s while the cores were far
+// apart (the placement slower on 2 threads than on 1), 2.16-2.18 -> 2.00-2.03 s in a closer
+// state of the host; 1 thread 3.11-3.12 s both; 2 ranks 1.91-2.01 s both; the same kinetic
+// energy, 14 rebuilds and 0 dangerous builds. Without any skin check or rebuild (neigh_modify
+// every 100000 check no, an experiment) 2 threads had taken 1.80-2.10 s against 2.73-2.77 s on
+// one, the placement and gather 0.18-0.26 and 0.08-0.11 s against 0.42 and 0.27 s with
+// LIGGGHTS' check: what pointed at the master's pass over every x.
 bool FixMultispherePgs::may_clear_forces() const {
   if (!update->integrate || std::strcmp(update->integrate_style, "verlet") != 0) return false;
   if (neighbor->includegroup != 0 || !atom->torque_flag || atom->erforce_flag || atom->e_flag ||
