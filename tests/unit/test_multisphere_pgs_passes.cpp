@@ -1,7 +1,7 @@
 // fix multisphere/pgs does two of LIGGGHTS' per-step passes over the atoms itself during a run,
 // threaded: the clearing of the atoms' forces (Verlet::force_clear) and the neighbour skin check
 // (Neighbor::decide). It takes them at a run's set-up and gives them back at its end, so that
-// between runs, and once the fix is gone, LIGGGHTS clears and checks again.
+// between runs LIGGGHTS clears and checks again.
 // Oracles: the user's neigh_modify settings and Verlet's own clearing after each run, and
 // LIGGGHTS' rule for the steps at which the check may rebuild (the fix cannot be unfixed: stock
 // fix multisphere holds the clump data). That the forces and the rebuild steps are those of
