@@ -167,6 +167,10 @@ TEST(PairTable, ForcesEqualDirectKernelLoop) {
   }
 }
 
+// Threads: each sphere's contributions go to the thread whose atom range holds it, or that
+// thread adds them itself where all the sphere's pairs are its own (candidates in the order of
+// their first end give both kinds of sphere); on 2 and 3 threads in turn, so that the flags for
+// each team are made again.
 TEST(PairTable, ThreadedBitIdenticalToSerial) {
   Spheres s = make_spheres(600, 5);
   const std::vector<int> cand = candidates(s, kSkin);
@@ -205,8 +209,9 @@ TEST(PairTable, ThreadedBitIdenticalToSerial) {
       }
     serial.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::liggghts, 1,
                           {a.f.data(), a.torque.data()}, PairTable::kUnknownMotion);
-    threaded.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::liggghts, 2,
-                            {b.f.data(), b.torque.data()}, PairTable::kUnknownMotion);
+    threaded.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::liggghts,
+                            step % 3 == 2 ? 3 : 2, {b.f.data(), b.torque.data()},
+                            PairTable::kUnknownMotion);
     for (int k = 0; k < 3 * n; ++k) {
       ASSERT_EQ(a.f[k], b.f[k]) << "sphere " << k / 3 << " step " << step;
       ASSERT_EQ(a.torque[k], b.torque[k]) << "sphere " << k / 3 << " step " << step;

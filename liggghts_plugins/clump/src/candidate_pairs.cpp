@@ -69,6 +69,7 @@ void CandidatePairs::find(const SphereSet& s, double skin, const int* previous, 
     moving_.assign(s.n, 0);
   } else {
     grid.build(s, skin);
+    grid.moving_positions(moving_, moving_positions_);
   }
   // The kept pairs of two still spheres (all of them after a full search) within reach now, at
   // least one owned now, then (not after a full search) the pairs of the moving spheres: with
@@ -102,9 +103,10 @@ void CandidatePairs::find(const SphereSet& s, double skin, const int* previous, 
     }
     std::vector<int>& moved = parts_[2 * me + 1];
     moved.clear();
-    if (!full) {
-      const auto [begin, end] = thread_range(s.n);
-      grid.find_pairs_of(moving_, begin, end, moved);
+    if (!full) {  // the moving spheres shared out by count (in a raining cloud they are
+                  // together in one part of space, so in one part of the sorted order)
+      const auto [begin, end] = thread_range(static_cast<int>(moving_positions_.size()));
+      grid.find_pairs_of(moving_, moving_positions_.data() + begin, end - begin, moved);
     }
   }
   for (int part = 0; part < 2; ++part)

@@ -30,6 +30,7 @@ void PairTable::rebuild(const std::vector<int>& candidates, const SphereData& s,
   wake_.resize(n);
   at_rest_.assign(n, kRestNone);
   rest_indexed_ = false;
+  direct_parts_ = 0;
   travel_ = 0.0;
   // Every pair on its own (the history is only read): threaded, each entry written once.
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -79,22 +80,78 @@ inline void PairTable::deposit(int p, const ContactForce& c, const SphereForces&
   }
 }
 
-// Keeps what a touching pair adds to its owned ends, each in the list of the thread whose range
-// of atoms (thread_range over all s.n atoms) holds that end. The j end keeps -F: adding it gives
-// the same bits as subtracting F.
-inline void PairTable::keep(int p, const ContactForce& c, const SphereData& s,
-                            KeptLists& to) const {
+// Several threads: adds what a touching pair adds to its owned ends straight into the sums of
+// the ends marked direct_ (no other thread adds to them), and keeps the others, each in the list
+// of the thread whose range of atoms (thread_range over all s.n atoms) holds that end. The j end
+// keeps -F: adding it gives the same bits as subtracting F.
+inline void PairTable::keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to,
+                            const SphereForces& out) const {
   const int parts = static_cast<int>(to.size());
   const auto owner = [&](int atom) { return thread_of(atom, s.n, parts); };
   const int ai = atom_i_[p], aj = atom_j_[p];
+  const unsigned direct = direct_[p];
   if (ai >= 0) {
-    to[owner(ai)].push_back(
-        {ai, {c.F[0], c.F[1], c.F[2]}, {c.torque_i[0], c.torque_i[1], c.torque_i[2]}});
+    if (direct & 1u) {
+      for (int a = 0; a < 3; ++a) {
+        out.f[3 * static_cast<std::size_t>(ai) + a] += c.F[a];
+        out.torque[3 * static_cast<std::size_t>(ai) + a] += c.torque_i[a];
+      }
+    } else {
+      to[owner(ai)].push_back(
+          {ai, {c.F[0], c.F[1], c.F[2]}, {c.torque_i[0], c.torque_i[1], c.torque_i[2]}});
+    }
   }
   if (aj >= 0) {
-    to[owner(aj)].push_back(
-        {aj, {-c.F[0], -c.F[1], -c.F[2]}, {c.torque_j[0], c.torque_j[1], c.torque_j[2]}});
+    if (direct & 2u) {
+      for (int a = 0; a < 3; ++a) {
+        out.f[3 * static_cast<std::size_t>(aj) + a] -= c.F[a];
+        out.torque[3 * static_cast<std::size_t>(aj) + a] += c.torque_j[a];
+      }
+    } else {
+      to[owner(aj)].push_back(
+          {aj, {-c.F[0], -c.F[1], -c.F[2]}, {c.torque_j[0], c.torque_j[1], c.torque_j[2]}});
+    }
   }
+}
+
+// direct_ for `parts` threads (the pair loop's thread_range over the pairs, the atoms'
+// thread_range over n_spheres): an owned end is direct where every pair of its sphere lies in
+// the range of the thread that holds its atom. Its sums then get, from that thread alone and in
+// pair order, what the kept lists would give them in pair order. Once per rebuild (and thread
+// count), threaded: each thread marks the atoms of other threads that its pairs reach, then
+// flags its pairs' ends that are its own and unmarked.
+void PairTable::index_direct(int n_spheres, int parts) {
+  const int npairs = size();
+  reached_.assign(static_cast<std::size_t>(std::max(n_spheres, 0)), 0);
+  direct_.resize(npairs);
+  int team = parts;
+#pragma omp parallel num_threads(parts)
+  {
+    const auto [first, last] = thread_range(n_spheres);
+    const auto [begin, end] = thread_range(npairs);
+    const auto mine = [first = first, last = last](int atom) {
+      return atom >= first && atom < last;
+    };
+    const int *atom_i = atom_i_.data(), *atom_j = atom_j_.data();
+    char* reached = reached_.data();
+    for (int p = begin; p < end; ++p)
+      for (const int atom : {atom_i[p], atom_j[p]})
+        if (atom >= 0 && !mine(atom)) {
+#pragma omp atomic write
+          reached[atom] = 1;
+        }
+#pragma omp barrier
+    for (int p = begin; p < end; ++p) {
+      // an end not in this thread's atom range was marked just above
+      const auto direct_end = [&](int atom) { return atom >= 0 && !reached[atom]; };
+      direct_[p] = static_cast<unsigned char>((direct_end(atom_i[p]) ? 1u : 0u) |
+                                              (direct_end(atom_j[p]) ? 2u : 0u));
+    }
+#pragma omp single nowait
+    team = team_size();
+  }
+  direct_parts_ = team;  // a smaller team than asked for indexes again at the next call
+  direct_n_ = n_spheres;
 }
 
 // Pairs at rest follow the spheres at rest incrementally (no pass over all pairs when a few
@@ -188,11 +245,17 @@ void PairTable::finish_rest(const SphereData& s) {
 
 // Each thread walks its pairs in order: the ones that touch go into a batch for the vectorised
 // kernel (contact_law.h). With one thread a full batch is deposited lane by lane; with several,
-// each thread keeps its pairs' contributions (in increasing pair order, its pairs a contiguous
-// range) in one list per thread that will add them, by atom range, and after the loop each
-// thread adds the lists for its range, thread after thread: in both, every sphere gets its
-// pairs' forces one by one in increasing pair order, whatever the number of threads. Spheres at
-// rest first get the sums of their pairs at rest (each thread those of its atom range).
+// each thread deposits so the ends whose spheres have all their pairs in its range and are in
+// its atom range (direct_, most of them: pairs and atoms are both in spatial order), and keeps
+// the other ends' contributions (in increasing pair order, its pairs a contiguous range) in one
+// list per thread that will add them, by atom range, and after the loop each thread adds the
+// lists for its range, thread after thread: in both, every sphere gets its pairs' forces one by
+// one in increasing pair order, whatever the number of threads. Spheres at rest first get the
+// sums of their pairs at rest (each thread those of its atom range).
+// NOTE: keeping every end (before direct_) made the contact stage of the bench's settled bed
+// 1.00-1.07 s on 2 threads against 0.89-0.92 s with it (hand runs 2026-12-24, 2000 steps,
+// history reset, alternating with the binary before); 87 % of the owned ends there, 89 % on the
+// raining scene, are deposited directly.
 ContactStats PairTable::compute_forces(const SphereData& s, const CoefficientTable& coefficients,
                                        double dt, bool update_history, HistoryMode mode,
                                        int threads, const SphereForces& out, double moved) {
@@ -219,6 +282,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
   const long reused = kRest ? rest_touching_ : 0;  // pairs at rest not evaluated in this call
   const int npairs = size();
   if (threaded && static_cast<int>(kept_.size()) < threads) kept_.resize(threads);
+  if (threaded && (direct_parts_ != threads || direct_n_ != s.n)) index_direct(s.n, threads);
   // Two spheres approach each other by at most twice the largest motion (a margin of 1e-9
   // covers the rounding of the distances).
   travel_ += std::isfinite(moved) ? 2.0 * moved * (1.0 + 1e-9) : kUnknownMotion;
@@ -241,6 +305,13 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
     }
     const auto [begin, end] = thread_range(npairs);  // the threads' ranges in thread order
     KeptLists* kept = threaded ? &kept_[me].to : nullptr;
+    if (kept && parts != direct_parts_) {  // a smaller team than asked for: keep every end
+#pragma omp single
+      {
+        std::fill(direct_.begin(), direct_.end(), 0);
+        direct_parts_ = 0;  // indexed again at the next call
+      }                     // (its barrier: no thread reads the flags before they are all cleared)
+    }
     if (kept) {
       kept->resize(parts);
       for (std::vector<KeptForce>& list : *kept) list.clear();
@@ -276,7 +347,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
           c.torque_j[a] = batch.torque_j[a][l];
         }
         if (kept)
-          keep(p, c, s, *kept);
+          keep(p, c, s, *kept, out);
         else
           deposit(p, c, out);
         if constexpr (kRest)

@@ -228,30 +228,36 @@ void SortedGrid::search_coarser_levels(int fine, int begin, int end,
   }
 }
 
-void SortedGrid::find_pairs_of(const std::vector<char>& moving, int begin, int end,
+void SortedGrid::moving_positions(const std::vector<char>& moving,
+                                  std::vector<int>& positions) const {
+  positions.clear();
+  for (int p = 0; p < static_cast<int>(order_.size()); ++p)
+    if (moving[order_[p]]) positions.push_back(p);
+}
+
+void SortedGrid::find_pairs_of(const std::vector<char>& moving, const int* positions, int count,
                                std::vector<int>& pairs) const {
-  for (const Level& home : levels_)
-    for (int p = std::max(home.begin, begin); p < std::min(home.end, end); ++p) {
-      if (!moving[order_[p]]) continue;
-      const NearQuery centre = query(p);
-      for (const Level& L : levels_) {  // every level, finer ones too (reach over more cells)
-        if (L.end == L.begin) continue;
-        int lo[3], hi[3];
-        reach_box(L, centre, rs_[p] + L.r_max + skin_, lo, hi);
-        for (int nz = lo[2]; nz <= hi[2]; ++nz)
-          for (int ny = lo[1]; ny <= hi[1]; ++ny) {
-            const std::pair<int, int> r = L.row_range(lo[0], hi[0], ny, nz);
-            for_near(centre, r.first, r.second, [&](int q) {
-              // a pair of two moving spheres from the lower sorted position only
-              if (q == p || (q < p && moving[order_[q]])) return;
-              if (pairable(p, q)) {
-                pairs.push_back(order_[p]);
-                pairs.push_back(order_[q]);
-              }
-            });
-          }
-      }
+  for (int k = 0; k < count; ++k) {
+    const int p = positions[k];
+    const NearQuery centre = query(p);
+    for (const Level& L : levels_) {  // every level, finer ones too (reach over more cells)
+      if (L.end == L.begin) continue;
+      int lo[3], hi[3];
+      reach_box(L, centre, rs_[p] + L.r_max + skin_, lo, hi);
+      for (int nz = lo[2]; nz <= hi[2]; ++nz)
+        for (int ny = lo[1]; ny <= hi[1]; ++ny) {
+          const std::pair<int, int> r = L.row_range(lo[0], hi[0], ny, nz);
+          for_near(centre, r.first, r.second, [&](int q) {
+            // a pair of two moving spheres from the lower sorted position only
+            if (q == p || (q < p && moving[order_[q]])) return;
+            if (pairable(p, q)) {
+              pairs.push_back(order_[p]);
+              pairs.push_back(order_[q]);
+            }
+          });
+        }
     }
+  }
 }
 
 // The searches in a fixed order of phases (each level on its own, then each level against the

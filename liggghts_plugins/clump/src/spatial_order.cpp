@@ -44,6 +44,7 @@ const std::vector<int>& MortonOrder::sort_keys(const std::vector<std::uint64_t>&
   const int n = static_cast<int>(keys.size());
   constexpr int kDigitBits = 16;
   order_.resize(n);
+  if (n == 0) return order_;
   for (int i = 0; i < n; ++i) order_[i] = i;
   digit_.resize(n);
   next_.resize(n);

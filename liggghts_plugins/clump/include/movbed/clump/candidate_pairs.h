@@ -49,7 +49,8 @@ class CandidatePairs {
   int kept_owned_ = 0;          // spheres [0, kept_owned_) of that search were owned
   std::vector<int> now_;        // per sphere of that search: its index now (-1: none)
   std::vector<char> moving_;    // per sphere now: not still (moved kMargin x skin or more, new)
-  double kept_skin_ = -1;       // the skin the kept list was searched for (its wide skin)
+  std::vector<int> moving_positions_;    // their sorted positions on the grid, increasing
+  double kept_skin_ = -1;                // the skin the kept list was searched for (its wide skin)
   std::vector<std::vector<int>> parts_;  // per thread
   bool last_full_ = true;
   long full_searches_ = 0;

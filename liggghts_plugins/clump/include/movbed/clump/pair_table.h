@@ -2,10 +2,11 @@
 // history, touching flags), the per-step Hertz-Mindlin loop over the table, and the per-sphere
 // force sum. The pair loop runs over contiguous ranges of pairs, one per thread. With one
 // thread it adds each pair's force and torques straight into the per-atom force and torque;
-// with several, each thread keeps its touching pairs' forces, and after the loop each thread
-// adds all of them, thread after thread, to its own range of atoms. Either way a sphere gets its
-// contributions one by one in increasing pair order: results do not depend on the thread count
-// (and no loop writes where another writes).
+// with several, a thread adds straight to the spheres of its own range of atoms whose pairs all
+// lie in its range of pairs, and keeps the other ends' forces; after the loop each thread adds
+// what all threads kept, thread after thread, to its own range of atoms. Either way a sphere
+// gets its contributions one by one in increasing pair order: results do not depend on the
+// thread count (and no loop writes where another writes).
 #pragma once
 
 #include <cstddef>
@@ -129,7 +130,9 @@ class PairTable {
   };
   using KeptLists = std::vector<std::vector<KeptForce>>;  // per thread that adds them
   void deposit(int p, const ContactForce& c, const SphereForces& out) const;
-  void keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to) const;
+  void keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to,
+            const SphereForces& out) const;
+  void index_direct(int n_spheres, int parts);
   void update_rest(const SphereData& s);
   void mark_dirty(int sphere);
   void sum_dirty(const SphereData& s);
@@ -176,6 +179,13 @@ class PairTable {
     KeptLists to;            // this thread's pairs' ends, by the thread whose atoms they hit
   };
   std::vector<Kept> kept_;  // several threads: per thread, grow-only
+  // Several threads: per pair, bit 0 (i end) and bit 1 (j end) set where the pair's thread adds
+  // to that end's sphere itself (an owned sphere of its atom range whose pairs are all in its
+  // range of pairs), for direct_parts_ threads and direct_n_ spheres (0: not indexed since the
+  // rebuild).
+  std::vector<unsigned char> direct_;
+  std::vector<char> reached_;  // scratch: per atom, reached by the pairs of another thread
+  int direct_parts_ = 0, direct_n_ = -1;
 };
 
 }  // namespace movbed::clump

@@ -50,11 +50,14 @@ class SortedGrid {
   void find_pairs(std::vector<int>& pairs, int threads = 1) const;
 
   // As find_pairs, only the pairs with at least one sphere i with moving[i] set (sphere
-  // indices), each once: each such sphere searched against every level. The spheres at sorted
-  // positions [begin, end) only (threads: each a contiguous part, the parts joined in order
-  // give the pairs of [0, n) in the same order).
-  void find_pairs_of(const std::vector<char>& moving, int begin, int end,
+  // indices), each once: each such sphere searched against every level. The moving spheres at
+  // the sorted positions positions[0, count) only, increasing (moving_positions; threads: each
+  // a contiguous part of that list, the parts joined in order give the pairs of the whole list
+  // in the same order).
+  void find_pairs_of(const std::vector<char>& moving, const int* positions, int count,
                      std::vector<int>& pairs) const;
+  // The sorted positions of the spheres with moving[i] set, increasing, into `positions`.
+  void moving_positions(const std::vector<char>& moving, std::vector<int>& positions) const;
 
   // Sphere indices in sorted order (level by level, cell by cell).
   const std::vector<int>& order() const { return order_; }
