@@ -573,7 +573,7 @@ void FixMultispherePgs::rebuild_contacts() {
   // 4.1e-17, and after 1 s of settling 1500 clumps a bed that differs from stock's by 2.0 % in
   // solid fraction, another realization, where the search's order gives stock's bed).
   sort_pairs(candidates_, s.n, search_moved_ || history_mode_ != clump::HistoryMode::liggghts);
-  sorted_.reorder(morton, s.radius, s.mass, s.type, s.tag, s.n_owned);
+  sorted_.reorder(morton, s.radius, s.mass, s.type, s.tag, s.n_owned, threads_);
   if (s.n > 0) sorted_.gather(s.x, threads_);
   pairs_.rebuild(candidates_, sorted_.view(), history_, history_mode_, threads_);
   index_bodies();
@@ -611,6 +611,7 @@ void FixMultispherePgs::sort_pairs(std::vector<int>& pairs, int n, bool by_both_
 void FixMultispherePgs::index_bodies() {
   const int nall = atom->nlocal + atom->nghost;
   std::vector<int> member_body(nall, -1);
+#pragma omp parallel for schedule(static) num_threads(threads_)  // lookups only
   for (int i = 0; i < nall; ++i) {
     if (body_[i] < 0) continue;
     const int ibody = multisphere_.map(body_[i]);
@@ -848,7 +849,19 @@ void FixMultispherePgs::calc_force(bool) {
   // clump table and the atoms together: hand runs 2026-12-23, bench bed, 1000 steps, at a
   // 310-360 ns round trip, 2 threads took 1.50-1.56 s with it against 1.92-1.95 s with sort 0
   // (contacts 0.58-0.61 against 0.88-0.90 s; one thread 1.43 against 1.48 s). dynamic
-  // scheduling here was not faster than static.
+  // scheduling here was not faster than static. Hand runs 2026-12-24 (bench bed, 2000 steps,
+  // history reset, cores about 430 ns apart): per stage, 1 thread -> 2 threads, integrate
+  // 0.33 -> 0.18 s and these sums 0.28 -> 0.155 s (the clump table: nearly 2x), but the
+  // placement 0.345 -> 0.30, the gather 0.134 -> 0.12, the contacts 1.22 -> 1.02 s, and the
+  // loop outside the fix's stages 0.35 -> 0.45 s. A second placement right after the first
+  // (an experiment) took 0.18 s on 2 threads and 0.343 s on one, a second gather 0.075 and
+  // 0.13 s: what the first pays for on 2 threads is lines last held by the other core (the
+  // spheres where the Morton order of the gather and the pair loop and the clump order of the
+  // placement split differently: 5.4 % of them; and what LIGGGHTS' walls read on the master).
+  // Without the five walls and gravity (an experiment, clumps lost and deleted) the loop outside
+  // the stages was 0.05 s of 2.05 s on one thread and 0.07 s on two: the walls and gravity's
+  // pass are most of the serial share. Two serial runs at once, one per core, each took what it
+  // takes alone (3.06 / 2.98 against 3.05 / 2.99 s): the cores share no bandwidth limit here.
 #pragma omp parallel for schedule(static) num_threads(threads_) firstprivate(grav)
   for (int b = 0; b < nbody; ++b) {
     double F[3] = {fcm[b][0], fcm[b][1], fcm[b][2]};

@@ -77,6 +77,7 @@ void FixMultispherePgs::index_placement() {
   std::vector<int>& owner = place_scratch_;
   owner.assign(nall, -1);
   const LAMMPS_NS::tagint* image = atom->image;
+#pragma omp parallel for schedule(static) num_threads(threads_)
   for (int i = 0; i < nall; ++i) {
     if (body_[i] < 0) continue;
     owner[i] = multisphere_.map(body_[i]);

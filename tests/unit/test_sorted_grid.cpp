@@ -14,6 +14,8 @@
 #include <algorithm>
 #include <random>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "movbed/clump/near_mask.h"
@@ -101,6 +103,14 @@ TEST(SortedGrid, ThreadsFindTheSamePairsInTheSameOrder) {
       std::vector<int> threaded;
       grid.find_pairs(threaded, threads);
       EXPECT_EQ(threaded, serial) << threads << " threads, " << grid.level_count() << " levels";
+      // a grid built on threads: the same sorted order, locality order and pairs
+      SortedGrid built;
+      built.build(spheres.view(1500), 0.001, threads);
+      EXPECT_EQ(built.order(), grid.order()) << threads << " threads";
+      EXPECT_EQ(built.locality_order(), grid.locality_order()) << threads << " threads";
+      std::vector<int> again;
+      built.find_pairs(again, threads);
+      EXPECT_EQ(again, serial) << threads << " threads, grid built on them";
     }
   }
 }
@@ -122,10 +132,19 @@ TEST(SortedGrid, LevelsKeepCellsSmallForFineSpheres) {
 }
 
 TEST(SortedGrid, RejectsBadSpheres) {
-  RandomSpheres s = make_spheres(10, 0.01, 1.0, 6);
-  s.r[3] = 0.0;
-  SortedGrid grid;
-  EXPECT_THROW(grid.build(s.view(10), 0.001), std::invalid_argument);
+  RandomSpheres s = make_spheres(1000, 0.01, 1.0, 6);
+  s.r[703] = 0.0;
+  s.x[3 * 401 + 1] = std::numeric_limits<double>::quiet_NaN();
+  for (int threads : {1, 2, 3}) {  // the first bad sphere named, whichever thread found it
+    SortedGrid grid;
+    try {
+      grid.build(s.view(1000), 0.001, threads);
+      ADD_FAILURE() << threads << " threads: no error";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("sphere 401 "), std::string::npos)
+          << threads << " threads: " << e.what();
+    }
+  }
 }
 
 TEST(SortedGrid, EmptyAndSingle) {

@@ -16,7 +16,7 @@ void CandidatePairs::find(const SphereSet& s, double skin, const int* previous, 
     last_full_ = true;
     kept_.clear();
     kept_skin_ = -1;
-    grid.build(s, skin);
+    grid.build(s, skin, threads);
     grid.find_pairs(pairs, threads);
     for (int& p : pairs) p = grid.order()[p];
     return;
@@ -56,7 +56,7 @@ void CandidatePairs::find(const SphereSet& s, double skin, const int* previous, 
     // Spheres not known (the set-up of a run): search with the skin itself, as a plain search
     // would, and widen at the next rebuild (NOTE in candidate_pairs.h).
     const double search_skin = previous != nullptr || anchor_.empty() ? wide : skin;
-    grid.build(s, search_skin);
+    grid.build(s, search_skin, threads);
     std::vector<int> found;
     grid.find_pairs(found, threads);
     kept_.resize(found.size());
@@ -68,7 +68,7 @@ void CandidatePairs::find(const SphereSet& s, double skin, const int* previous, 
     for (int i = 0; i < s.n; ++i) now_[i] = i;
     moving_.assign(s.n, 0);
   } else {
-    grid.build(s, skin);
+    grid.build(s, skin, threads);
     grid.moving_positions(moving_, moving_positions_);
   }
   // The kept pairs of two still spheres (all of them after a full search) within reach now, at

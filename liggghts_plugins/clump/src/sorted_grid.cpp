@@ -46,43 +46,53 @@ int SortedGrid::cell_coord(const Level& level, int axis, double x) const {
   return std::clamp(c, 0, level.n[axis] - 1);
 }
 
-double SortedGrid::set_bounds(const SphereSet& s, double skin) {
-  double hi[3], r_max = 0.0;
-  for (int a = 0; a < 3; ++a) lo_[a] = hi[a] = s.x[a];
+double SortedGrid::set_bounds(const SphereSet& s, double skin, int threads) {
+  double lo[3], hi[3], r_max = 0.0;
+  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = s.x[a];
+  int bad = s.n;  // the first sphere with radius <= 0 or a non-finite position
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(min            \
+                                                                         : lo[:3], bad) \
+    reduction(max                                                                       \
+              : hi[:3], r_max)
   for (int i = 0; i < s.n; ++i) {
     const double* xi = s.x + 3 * i;
-    if (!(s.radius[i] > 0.0) || !std::isfinite(xi[0] + xi[1] + xi[2]))
-      throw std::invalid_argument("sorted grid: sphere " + std::to_string(i) +
-                                  " has radius <= 0 or a non-finite position");
+    if (!(s.radius[i] > 0.0) || !std::isfinite(xi[0] + xi[1] + xi[2])) bad = std::min(bad, i);
     r_max = std::max(r_max, s.radius[i]);
     for (int a = 0; a < 3; ++a) {
-      lo_[a] = std::min(lo_[a], xi[a]);
+      lo[a] = std::min(lo[a], xi[a]);
       hi[a] = std::max(hi[a], xi[a]);
     }
   }
-  for (int a = 0; a < 3; ++a) extent_[a] = hi[a] - lo_[a];
+  if (bad < s.n)
+    throw std::invalid_argument("sorted grid: sphere " + std::to_string(bad) +
+                                " has radius <= 0 or a non-finite position");
+  for (int a = 0; a < 3; ++a) {
+    lo_[a] = lo[a];
+    extent_[a] = hi[a] - lo[a];
+  }
   return 2.0 * r_max + skin;
 }
 
-void SortedGrid::build(const SphereSet& s, double skin) {
+void SortedGrid::build(const SphereSet& s, double skin, int threads) {
   skin_ = skin;
   levels_.clear();
   order_.clear();
   morton_.sort(s.x, 0, 3, lo_, extent_);  // empty until the spheres are sorted
   cell_of_.clear();
   if (s.n == 0) return;
-  const double h0 = set_bounds(s, skin);
-  std::vector<int> level(s.n);
+  const double h0 = set_bounds(s, skin, threads);
+  level_.resize(s.n);
   int top = 0;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(max : top)
   for (int i = 0; i < s.n; ++i) {
-    level[i] = level_of(s.radius[i], skin, h0, kMaxLevels);
-    top = std::max(top, level[i]);
+    level_[i] = level_of(s.radius[i], skin, h0, kMaxLevels);
+    top = std::max(top, level_[i]);
   }
   levels_.resize(top + 1);
   std::vector<int> count(top + 1, 0);
   for (int i = 0; i < s.n; ++i) {
-    ++count[level[i]];
-    levels_[level[i]].r_max = std::max(levels_[level[i]].r_max, s.radius[i]);
+    ++count[level_[i]];
+    levels_[level_[i]].r_max = std::max(levels_[level_[i]].r_max, s.radius[i]);
   }
   int offset = 0;
   for (int l = 0; l <= top; ++l) {
@@ -93,22 +103,24 @@ void SortedGrid::build(const SphereSet& s, double skin) {
     L.end = offset += count[l];
     L.dense = L.cells() <= kDenseCellsPerSphere * count[l] + 1024;
   }
-  std::vector<std::int64_t> cell(s.n);
+  cell_.resize(s.n);
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (int i = 0; i < s.n; ++i) {
-    const Level& L = levels_[level[i]];
+    const Level& L = levels_[level_[i]];
     const double* xi = s.x + 3 * i;
-    cell[i] = L.key(cell_coord(L, 0, xi[0]), cell_coord(L, 1, xi[1]), cell_coord(L, 2, xi[2]));
+    cell_[i] = L.key(cell_coord(L, 0, xi[0]), cell_coord(L, 1, xi[1]), cell_coord(L, 2, xi[2]));
   }
   // Level by level: counting sort (dense) or sort by key (sparse) into order_.
   order_.resize(s.n);
   std::vector<int> position(top + 1);
   for (int l = 0; l <= top; ++l) position[l] = levels_[l].begin;
-  for (int i = 0; i < s.n; ++i) order_[position[level[i]]++] = i;
-  for (Level& L : levels_) sort_level(L, cell);
+  for (int i = 0; i < s.n; ++i) order_[position[level_[i]]++] = i;
+  for (Level& L : levels_) sort_level(L, cell_);
   cell_of_.resize(s.n);
-  for (int p = 0; p < s.n; ++p) cell_of_[p] = cell[order_[p]];
-  gather_sorted(s);
-  morton_.sort(s.x, s.n, 3, lo_, extent_);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int p = 0; p < s.n; ++p) cell_of_[p] = cell_[order_[p]];
+  gather_sorted(s, threads);
+  morton_.sort(s.x, s.n, 3, lo_, extent_, threads);
 }
 
 // Sorts order_[L.begin, L.end) by cell and fills the level's cell offsets.
@@ -137,10 +149,11 @@ void SortedGrid::sort_level(Level& L, const std::vector<std::int64_t>& cell) {
 
 // Copies positions (one array per axis), radii, bodies and ownership into sorted order for the
 // search loops.
-void SortedGrid::gather_sorted(const SphereSet& s) {
+void SortedGrid::gather_sorted(const SphereSet& s, int threads) {
   for (std::vector<double>* column : {&xs_, &ys_, &zs_, &rs_}) column->resize(s.n);
   bodies_.resize(s.n);
   owned_.resize(s.n);
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (int p = 0; p < s.n; ++p) {
     const int i = order_[p];
     xs_[p] = s.x[3 * i];

@@ -19,7 +19,7 @@ double* cache_aligned(std::vector<double>& v, std::size_t count) {
 }  // namespace
 
 void SortedSpheres::reorder(const std::vector<int>& order, const double* radius, const double* mass,
-                            const int* type, const int* tag, int n_owned) {
+                            const int* type, const int* tag, int n_owned, int threads) {
   const std::size_t n = order.size();
   atom_ = order;
   type_.resize(n);
@@ -27,6 +27,7 @@ void SortedSpheres::reorder(const std::vector<int>& order, const double* radius,
   owned_.resize(n);
   mass_.resize(n);
   position_base_ = cache_aligned(position_, kPosition * n);
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t k = 0; k < n; ++k) {
     const int a = order[k];
     type_[k] = type[a];

@@ -33,8 +33,9 @@ std::uint64_t MortonOrder::code(const double* x, const double lo[3], const doubl
 }
 
 const std::vector<int>& MortonOrder::sort(const double* x, int n, int stride, const double lo[3],
-                                          const double extent[3]) {
+                                          const double extent[3], int threads) {
   codes_.resize(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (int i = 0; i < n; ++i)
     codes_[i] = code(x + static_cast<std::size_t>(i) * stride, lo, extent);
   return sort_keys(codes_);

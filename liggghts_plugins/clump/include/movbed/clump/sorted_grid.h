@@ -39,9 +39,11 @@ class SortedGrid {
  public:
   static constexpr int kMaxLevels = 10;  // size ratios up to 2^9 get their own level
 
-  // Sorts `spheres` into levels and cells. Throws std::invalid_argument for a radius <= 0 or
-  // a non-finite position (naming the sphere index).
-  void build(const SphereSet& spheres, double skin);
+  // Sorts `spheres` into levels and cells (the per-sphere passes on `threads` OpenMP threads,
+  // the counting sorts on one; the same grid at any thread count). Throws
+  // std::invalid_argument for a radius <= 0 or a non-finite position (naming the first such
+  // sphere index).
+  void build(const SphereSet& spheres, double skin, int threads = 1);
 
   // Appends each pair of spheres of different bodies, at least one owned, with
   // |x_i - x_j| < r_i + r_j + skin to `pairs` exactly once, as two positions in sorted order
@@ -84,9 +86,9 @@ class SortedGrid {
     // sorted positions of the spheres in cells (lo .. hi, cy, cz) of one row
     std::pair<int, int> row_range(int lo, int hi, int cy, int cz) const;
   };
-  double set_bounds(const SphereSet& s, double skin);  // returns h_0
+  double set_bounds(const SphereSet& s, double skin, int threads);  // returns h_0
   void sort_level(Level& level, const std::vector<std::int64_t>& cell);
-  void gather_sorted(const SphereSet& s);
+  void gather_sorted(const SphereSet& s, int threads);
   int cell_coord(const Level& level, int axis, double x) const;
   NearQuery query(int p) const;  // sorted sphere p as the centre of a search
   bool pairable(int p, int q) const;
@@ -104,6 +106,8 @@ class SortedGrid {
   double lo_[3] = {0, 0, 0}, extent_[3] = {0, 0, 0};
   std::vector<Level> levels_;
   std::vector<int> order_;                 // sorted position -> sphere index
+  std::vector<int> level_;                 // build: sphere index -> its level
+  std::vector<std::int64_t> cell_;         // build: sphere index -> its cell on that level
   MortonOrder morton_;                     // locality order: Morton rank -> sphere index
   std::vector<std::int64_t> cell_of_;      // sorted position -> cell on its level
   std::vector<double> xs_, ys_, zs_, rs_;  // positions (one array per axis) and radii, sorted

@@ -20,7 +20,7 @@ class SortedSpheres {
  public:
   // At a rebuild: order[k] = atom index of sorted sphere k; atoms [0, n_owned) are owned.
   void reorder(const std::vector<int>& order, const double* radius, const double* mass,
-               const int* type, const int* tag, int n_owned);
+               const int* type, const int* tag, int n_owned, int threads = 1);
   // Every step: current positions (3 per atom, atom order) into sorted order. Returns the
   // largest distance a sphere moved since the previous gather (since the reorder: from 0).
   double gather(const double* x, int threads);

@@ -15,9 +15,9 @@ class MortonOrder {
   // (a point outside is clamped to it): bit 3 k + a is bit k of the grid coordinate on axis a.
   static std::uint64_t code(const double* x, const double lo[3], const double extent[3]);
   // The indices of n points (x + k * stride: 3 coordinates each) in increasing code, ties in
-  // index order. The result stays valid until the next call.
+  // index order. The result stays valid until the next call. `threads`: for the codes.
   const std::vector<int>& sort(const double* x, int n, int stride, const double lo[3],
-                               const double extent[3]);
+                               const double extent[3], int threads = 1);
   // The indices 0 .. keys.size() - 1 in increasing key, ties in index order: a radix sort, 16
   // bits per pass, each pass a stable counting sort.
   const std::vector<int>& sort_keys(const std::vector<std::uint64_t>& keys);
