@@ -50,10 +50,10 @@ double SortedGrid::set_bounds(const SphereSet& s, double skin, int threads) {
   double lo[3], hi[3], r_max = 0.0;
   for (int a = 0; a < 3; ++a) lo[a] = hi[a] = s.x[a];
   int bad = s.n;  // the first sphere with radius <= 0 or a non-finite position
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(min            \
-                                                                         : lo[:3], bad) \
-    reduction(max                                                                       \
-              : hi[:3], r_max)
+  // clang-format off
+#pragma omp parallel for schedule(static) num_threads(threads) \
+    reduction(min : lo[:3], bad) reduction(max : hi[:3], r_max)
+  // clang-format on
   for (int i = 0; i < s.n; ++i) {
     const double* xi = s.x + 3 * i;
     if (!(s.radius[i] > 0.0) || !std::isfinite(xi[0] + xi[1] + xi[2])) bad = std::min(bad, i);
