@@ -81,15 +81,16 @@ inline void PairTable::deposit(int p, const ContactForce& c, const SphereForces&
 }
 
 // Several threads: adds what a touching pair adds to its owned ends straight into the sums of
-// the ends marked direct_ (no other thread adds to them), and keeps the others, each in the list
-// of the thread whose range of atoms (thread_range over all s.n atoms) holds that end. The j end
-// keeps -F: adding it gives the same bits as subtracting F.
+// the ends marked in `direct` (direct_, made for this team; no other thread adds to them), and
+// keeps the others (all of them where `direct` is null), each in the list of the thread whose
+// range of atoms (thread_range over all s.n atoms) holds that end. The j end keeps -F: adding it
+// gives the same bits as subtracting F.
 inline void PairTable::keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to,
-                            const SphereForces& out) const {
+                            const SphereForces& out, const unsigned char* direct_ends) const {
   const int parts = static_cast<int>(to.size());
   const auto owner = [&](int atom) { return thread_of(atom, s.n, parts); };
   const int ai = atom_i_[p], aj = atom_j_[p];
-  const unsigned direct = direct_[p];
+  const unsigned direct = direct_ends ? direct_ends[p] : 0u;
   if (ai >= 0) {
     if (direct & 1u) {
       for (int a = 0; a < 3; ++a) {
@@ -305,13 +306,8 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
     }
     const auto [begin, end] = thread_range(npairs);  // the threads' ranges in thread order
     KeptLists* kept = threaded ? &kept_[me].to : nullptr;
-    if (kept && parts != direct_parts_) {  // a smaller team than asked for: keep every end
-#pragma omp single
-      {
-        std::fill(direct_.begin(), direct_.end(), 0);
-        direct_parts_ = 0;  // indexed again at the next call
-      }                     // (its barrier: no thread reads the flags before they are all cleared)
-    }
+    // the flags hold for the team they were made for (a smaller team: every end kept)
+    const unsigned char* direct = parts == direct_parts_ ? direct_.data() : nullptr;
     if (kept) {
       kept->resize(parts);
       for (std::vector<KeptForce>& list : *kept) list.clear();
@@ -347,7 +343,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
           c.torque_j[a] = batch.torque_j[a][l];
         }
         if (kept)
-          keep(p, c, s, *kept, out);
+          keep(p, c, s, *kept, out, direct);
         else
           deposit(p, c, out);
         if constexpr (kRest)

@@ -131,7 +131,7 @@ class PairTable {
   using KeptLists = std::vector<std::vector<KeptForce>>;  // per thread that adds them
   void deposit(int p, const ContactForce& c, const SphereForces& out) const;
   void keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to,
-            const SphereForces& out) const;
+            const SphereForces& out, const unsigned char* direct_ends) const;
   void index_direct(int n_spheres, int parts);
   void update_rest(const SphereData& s);
   void mark_dirty(int sphere);
