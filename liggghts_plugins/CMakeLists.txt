@@ -43,10 +43,13 @@ add_library(movbed_styles STATIC
   styles/fix_multisphere_pgs_comm.cpp
   styles/fix_multisphere_pgs_integrate.cpp
   styles/fix_multisphere_pgs_sleep.cpp
+  styles/fix_multisphere_pgs_walls.cpp
   styles/fix_multisphere_pgs_templates.cpp
   styles/liggghts_access.cpp
   styles/thread_cores.cpp)
 add_library(movbed::styles ALIAS movbed_styles)
 target_include_directories(movbed_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# the generated model lists that fix_wall_gran.h needs and Debian does not install
+target_include_directories(movbed_styles PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/styles/liggghts_generated)
 target_link_libraries(movbed_styles PUBLIC LIGGGHTS::LIGGGHTS movbed::clump OpenMP::OpenMP_CXX)
 movbed_target_warnings(movbed_styles)

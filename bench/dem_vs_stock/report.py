@@ -84,7 +84,7 @@ def stock_contact_share(path):
 
 
 THREADED = ("integrate", "place spheres", "pair rebuild", "gather", "contacts", "clump sums",
-            "skin check")
+            "skin check", "walls")
 
 
 def stage_seconds(path):
@@ -109,7 +109,7 @@ def liggghts_comm(path):
 
 def bounds(workdir, scene, runs):
     """What bounds the parallel runs, per repeat: the share of the serial loop outside the
-    fix's threaded stages (LIGGGHTS' step, walls, gravity: one thread) and the 2-thread
+    fix's threaded stages (LIGGGHTS' step, gravity, output: one thread) and the 2-thread
     speed-up it allows (Amdahl), and at 2 ranks the body exchange (with the waits for the
     slower rank) and LIGGGHTS' ghost communication."""
     lines = []
@@ -122,7 +122,7 @@ def bounds(workdir, scene, runs):
         serial.append(100 * rest)
         bound.append(1.0 / (rest + (1.0 - rest) / 2.0))
     lines.append("multisphere/pgs at 1 rank, 1 thread: %s %% of the loop is outside the fix's "
-                 "threaded stages (LIGGGHTS' step, walls, gravity: one thread), so 2 threads can "
+                 "threaded stages (LIGGGHTS' step, gravity, output: one thread), so 2 threads can "
                  "gain at most %s (Amdahl)" % (spread(serial), spread(bound)))
     if "pgs_np2" in runs:
         exch, comm, loop = [], [], []

@@ -156,7 +156,7 @@ int FixMultispherePgs::modify_param(int narg, char** arg) {
 int FixMultispherePgs::setmask() {
   return FixMultisphere::setmask() | LAMMPS_NS::FixConst::POST_INTEGRATE |
          LAMMPS_NS::FixConst::PRE_EXCHANGE | LAMMPS_NS::FixConst::PRE_NEIGHBOR |
-         LAMMPS_NS::FixConst::PRE_FORCE;
+         LAMMPS_NS::FixConst::PRE_FORCE | LAMMPS_NS::FixConst::POST_FORCE;
 }
 
 // Called at the end of a run's set-up (Verlet has cleared the forces of the set-up itself and
@@ -167,6 +167,7 @@ void FixMultispherePgs::setup(int vflag) {
   FixMultisphere::setup(vflag);
   take_force_clearing(may_clear_forces());
   take_skin_check(may_check_skin());
+  take_walls(true);
 }
 
 void FixMultispherePgs::init() {
@@ -694,6 +695,7 @@ FixMultispherePgs::StageTimer::~StageTimer() {
 void FixMultispherePgs::post_run() {
   take_force_clearing(false);
   take_skin_check(false);
+  take_walls(false);
   FixMultisphere::post_run();
   print_stage_times();
   print_rebuilds();
@@ -709,9 +711,9 @@ void FixMultispherePgs::print_stage_times() {
   MPI_Allreduce(stage_seconds_, sum, kStages, MPI_DOUBLE, MPI_SUM, world);
   for (double& t : stage_seconds_) t = 0;
   if (comm->me != 0) return;
-  static const char* const names[kStages] = {"integrate",    "place spheres", "body exchange",
-                                             "pair rebuild", "gather",        "contacts",
-                                             "clump sums",   "clump sort",    "skin check"};
+  static const char* const names[kStages] = {
+      "integrate", "place spheres", "body exchange", "pair rebuild", "gather",
+      "contacts",  "clump sums",    "clump sort",    "skin check",   "walls"};
   std::string line = "fix multisphere/pgs: seconds per stage (largest over ranks / mean):";
   for (int k = 0; k < kStages; ++k) {
     char item[96];

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fix_multisphere.h"
+#include "liggghts_access.h"
 #include "movbed/clump/candidate_pairs.h"
 #include "movbed/clump/contact_history.h"
 #include "movbed/clump/pair_table.h"
@@ -20,8 +21,9 @@
 #include "movbed/clump/spatial_order.h"
 
 namespace LAMMPS_NS {
+class FixWallGran;
 class Integrate;
-}
+}  // namespace LAMMPS_NS
 
 namespace movbed::styles {
 
@@ -43,6 +45,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void setup(int vflag) override;
   void post_integrate() override;
   void pre_force(int vflag) override;
+  void post_force(int vflag) override;  // threaded primitive walls (fix_multisphere_pgs_walls.cpp)
   void pre_final_integrate() override;
   void post_run() override;
   // The clump integrator (fix_multisphere_pgs_integrate.cpp): movbed's, or stock's hooks.
@@ -89,6 +92,9 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   bool may_check_skin() const;
   void take_skin_check(bool take);
   bool skin_check_fires();
+  bool may_thread_wall(LAMMPS_NS::Fix& fix) const;
+  void take_walls(bool take);
+  void wall_contacts();
   void reset_body_forces();
   void store_history();
   void sort_clumps();
@@ -162,6 +168,17 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   LAMMPS_NS::Integrate* clears_forces_of_ = nullptr;
   bool checks_skin_ = false;
   int user_neigh_every_ = 1;
+  // ... and the primitive walls' contacts (may_thread_wall), in their post_force order, with
+  // what their post_force sets (liggghts_access.h), and Modify's post_force list as it was.
+  std::vector<LAMMPS_NS::FixWallGran*> walls_;
+  std::vector<WallGranView> wall_views_;
+  std::vector<std::pair<const int*, int>> wall_lists_;  // each wall's neighbour list, this step
+  // per thread: seconds per wall entry (smoothed; 0: not yet timed), and this step's share of
+  // the entries (targets: the entries before each thread's range), seconds and entries
+  std::vector<double> wall_rate_, wall_seconds_;
+  std::vector<long> wall_target_, wall_entries_;
+  std::vector<int> user_post_force_;
+  std::string walls_reported_;  // the walls named in the log line, last time
   std::vector<int> place_start_, place_atom_, place_scratch_;  // body -> all sphere images
   std::vector<int> place_image_;  // per atom: periodic image box counts (3)
   int place_nall_ = -1;           // atoms (owned + ghost) when the placement was indexed
@@ -203,6 +220,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
     kClumpSums,
     kSort,
     kSkinCheck,
+    kWalls,
     kStages
   };
   double stage_seconds_[kStages] = {};

@@ -8,6 +8,7 @@
 
 #include "comm.h"
 #include "fix_template_multisphere.h"
+#include "fix_wall_gran.h"
 #include "integrate.h"
 #include "modify.h"
 #include "neighbor.h"
@@ -68,6 +69,27 @@ MOVBED_EXPOSE(ExternalForceClear, LAMMPS_NS::Integrate, int, external_force_clea
 MOVBED_EXPOSE(TriggerSq, LAMMPS_NS::Neighbor, double, triggersq);
 MOVBED_EXPOSE(XHold, LAMMPS_NS::Neighbor, DoublePtrPtr, xhold);
 MOVBED_EXPOSE(BoxCheck, LAMMPS_NS::Neighbor, int, boxcheck);
+MOVBED_EXPOSE(ListPostForce, LAMMPS_NS::Modify, IntPtr, list_post_force);
+using LAMMPS_NS::FixWallGran;
+using ModelPtr = LIGGGHTS::Walls::IGranularWall*;
+using PropertyPtr = LAMMPS_NS::FixPropertyAtom*;
+using ContactDataPtr = LAMMPS_NS::FixContactPropertyAtomWall*;
+MOVBED_EXPOSE(WallComputeFlag, FixWallGran, int, computeflag_);
+MOVBED_EXPOSE(WallShearUpdate, FixWallGran, int, shearupdate_);
+MOVBED_EXPOSE(WallAddFlag, FixWallGran, int, addflag_);
+MOVBED_EXPOSE(WallNLocal, FixWallGran, int, nlocal_);
+MOVBED_EXPOSE(WallX, FixWallGran, DoublePtrPtr, x_);
+MOVBED_EXPOSE(WallF, FixWallGran, DoublePtrPtr, f_);
+MOVBED_EXPOSE(WallRadius, FixWallGran, DoublePtr, radius_);
+MOVBED_EXPOSE(WallRMass, FixWallGran, DoublePtr, rmass_);
+MOVBED_EXPOSE(WallCutNeighMax, FixWallGran, double, cutneighmax_);
+MOVBED_EXPOSE(WallModel, FixWallGran, ModelPtr, impl);
+MOVBED_EXPOSE(WallHistory, FixWallGran, PropertyPtr, fix_history_primitive_);
+using PrimitivePtr = LAMMPS_NS::PrimitiveWall*;
+MOVBED_EXPOSE(WallPrimitive, FixWallGran, PrimitivePtr, primitiveWall_);
+MOVBED_EXPOSE(WallShear, FixWallGran, int, shear_);
+MOVBED_EXPOSE(WallMulticontact, FixWallGran, ContactDataPtr, fix_store_multicontact_data_);
+MOVBED_EXPOSE(WallR0, FixWallGran, double, r0_);
 #undef MOVBED_EXPOSE
 
 }  // namespace
@@ -108,6 +130,21 @@ int& external_force_clear(LAMMPS_NS::Integrate& integrate) {
 SkinCheckView skin_check_view(LAMMPS_NS::Neighbor& neighbor) {
   return {neighbor.*member_of(TriggerSq{}), neighbor.*member_of(XHold{}),
           neighbor.*member_of(BoxCheck{}) != 0};
+}
+
+int*& post_force_list(LAMMPS_NS::Modify& modify) {
+  return modify.*member_of(ListPostForce{});
+}
+
+WallGranView wall_gran_view(FixWallGran& w) {
+  return {w.*member_of(WallComputeFlag{}), w.*member_of(WallShearUpdate{}),
+          w.*member_of(WallAddFlag{}),     w.*member_of(WallNLocal{}),
+          w.*member_of(WallX{}),           w.*member_of(WallF{}),
+          w.*member_of(WallRadius{}),      w.*member_of(WallRMass{}),
+          w.*member_of(WallCutNeighMax{}), w.*member_of(WallModel{}),
+          w.*member_of(WallHistory{}),     w.*member_of(WallPrimitive{}),
+          w.*member_of(WallShear{}) != 0,  w.*member_of(WallMulticontact{}) != nullptr,
+          w.store_sum_normal_force(),      w.*member_of(WallR0{})};
 }
 
 }  // namespace movbed::styles

@@ -4,17 +4,24 @@
 // read_restart left for fixes not (yet) defined (to continue stock pair gran contact history),
 // the ghost swaps of Comm (for the fix's own clump exchanges between ranks), the flag by which
 // an integrator leaves the clearing of the atoms' forces to others, and what Neighbor's skin
-// check reads (for the fix's own, threaded check).
+// check reads (for the fix's own, threaded check), Modify's post_force list and what a
+// primitive fix wall/gran's post_force sets and reads (for the fix's threaded wall contacts).
 // The only file of movbed::styles that touches protected LIGGGHTS members (liggghts_access.cpp).
 #pragma once
 
 namespace LAMMPS_NS {
 class Comm;
+class FixPropertyAtom;
 class FixTemplateMultisphere;
+class FixWallGran;
 class Integrate;
 class Modify;
 class Neighbor;
+class PrimitiveWall;
 }  // namespace LAMMPS_NS
+namespace LIGGGHTS::Walls {
+class IGranularWall;
+}  // namespace LIGGGHTS::Walls
 
 namespace movbed::styles {
 
@@ -75,5 +82,33 @@ struct SkinCheckView {
   bool box_check;
 };
 SkinCheckView skin_check_view(LAMMPS_NS::Neighbor& neighbor);
+
+// Modify's list of the fixes that Modify::post_force calls in order (indices into modify->fix;
+// modify->n_post_force of them). Modify::init rebuilds it before every run.
+int*& post_force_list(LAMMPS_NS::Modify& modify);
+
+// One fix wall/gran: the members that its post_force sets before the contact loop of a
+// primitive wall (post_force_wall, LIGGGHTS 3.8.0 fix_wall_gran.cpp), the contact model and
+// history that the loop uses, and the options under which post_force does more than that loop.
+struct WallGranView {
+  int& computeflag;
+  int& shearupdate;
+  int& addflag;
+  int& nlocal;
+  double**& x;
+  double**& f;
+  double*& radius;
+  double*& rmass;
+  double& cutneighmax;
+  LIGGGHTS::Walls::IGranularWall* model;  // the granular contact model; null for legacy styles
+  LAMMPS_NS::FixPropertyAtom* history;    // per-atom contact history (dnum values), or null
+  LAMMPS_NS::PrimitiveWall* primitive;    // the member itself (primitiveWall() reads it in the
+                                          // library: equal if the two agree on the layout)
+  bool moving;                            // shear (a primitive moving in its plane or turning)
+  bool multicontact;                      // multi-contact data (fix_store_multicontact_data_)
+  bool sum_normal_force;                  // a per-atom sum of normal forces is kept
+  double r0;                              // the radius for atoms without one
+};
+WallGranView wall_gran_view(LAMMPS_NS::FixWallGran& wall);
 
 }  // namespace movbed::styles

@@ -99,6 +99,8 @@ movbed_add_test(NAME styles.multisphere_pgs.drop_mesh NP 2 LABELS quick
 
 # 500 clumps colliding from the first step: per clump over the first 200 steps. Keyword sort
 # (the clump order, by default at the set-up and every 1000 steps) also every 20 steps, and off.
+# The walls' contacts, on the fix's threads, give LIGGGHTS' own bits (pgs_walls_liggghts: with
+# store_force yes, which changes no force, the walls stay LIGGGHTS').
 movbed_clump_test(bed LABELS quick ARGS
   --case "setup:1:script=in.bed.setup,pairstyle=gran"
   --case "stock:1:${_stock}" --case "pgs:1:${_pgs_l}" --case "pgs_np2:2:${_pgs_l}"
@@ -109,6 +111,7 @@ movbed_clump_test(bed LABELS quick ARGS
   --case "pgs_stockint_threads2:1:${_pgs_l} threads 2 integrator stock"
   --case "pgs_sort20:1:${_pgs_l} sort 20" --case "pgs_sort20_np2:2:${_pgs_l} sort 20"
   --case "pgs_sort20_threads2:1:${_pgs_l} sort 20 threads 2" --case "pgs_nosort:1:${_pgs_l} sort 0"
+  --case "pgs_walls_liggghts:1:${_pgs_l},walls=store_force yes"
   --agree "pgs=stock:1e-10" --agree "pgs_np2=pgs:1e-10" --agree "pgs_threads2=pgs:1e-10"
   --agree "reset_np2=reset:1e-10"
   --agree "pgs=pgs_stockint:0" --agree "pgs_np2=pgs_stockint_np2:0"
@@ -118,7 +121,10 @@ movbed_clump_test(bed LABELS quick ARGS
   --same "pgs=stock:^(Neighbor list builds|Dangerous builds) = ([0-9]+)"
   --same "pgs_np2=stock:^(Neighbor list builds|Dangerous builds) = ([0-9]+)"
   --same "pgs_threads2=stock:^(Neighbor list builds|Dangerous builds) = ([0-9]+)"
-  --expect "pgs_threads2:seconds per stage.*skin check [0-9]")
+  --expect "pgs_threads2:seconds per stage.*skin check [0-9]"
+  --agree "pgs=pgs_walls_liggghts:0" --agree "pgs_threads2=pgs_walls_liggghts:0"
+  --expect "pgs_threads2:fix wall/gran xw1 xw2 yw1 yw2 zw1: contacts on 2 threads"
+  --reject "pgs_walls_liggghts:fix wall/gran .*: contacts on")
 
 # The same scene with periodic side boundaries (clumps touch across them, and have ghost images
 # on their own rank) on 1, 2 and 4 ranks (2 x 2: ghosts of the corner neighbour come through
@@ -145,7 +151,9 @@ movbed_add_test(NAME styles.multisphere_pgs.bed_periodic NP 2 LABELS quick
 
 # Sleeping clumps (keyword sleep yes): the 500 clumps of in.bed.setup settle for 1.5 s (nearly
 # all of them fall asleep), then 40 more are poured onto the sleeping bed, whose impacts must
-# wake it (in.sleep). Checks: threads give the serial run's trajectories to the bit; the bed's
+# wake it (in.sleep). Checks: threads give the serial run's trajectories to the bit (also
+# without sleep, where the settled clumps in the box's edges touch two walls: the walls'
+# contacts on the fix's threads against LIGGGHTS' own, pgs_walls_liggghts); the bed's
 # bulk measures (mean clump height, solid fraction, mean kinetic energy) at 1 and 2 ranks agree
 # with the run without sleep within 3 %, the spread of equivalent realizations of such a bed
 # (measured for bed_settled below: up to 3.0 % in mean clump height); the end-of-run lines show
@@ -167,8 +175,12 @@ movbed_add_test(NAME styles.multisphere_pgs.sleep NP 2 LABELS quick
     --case "pgs_searchfull:1:clumpfix=multisphere/pgs,options=search full"
     --case "pgs_np2:2:clumpfix=multisphere/pgs"
     --case "pgs_searchfull_np2:2:clumpfix=multisphere/pgs,options=search full"
+    --case "pgs_threads2:1:clumpfix=multisphere/pgs,options=threads 2"
+    --case "pgs_walls_liggghts:1:clumpfix=multisphere/pgs,walls=store_force yes"
     --agree "sleep_threads2=sleep:0" --bulk "sleep=pgs:0.03" --bulk "sleep_np2=pgs:0.03"
     --agree "pgs_searchfull=pgs:0" --agree "pgs_searchfull_np2=pgs_np2:0"
+    --agree "pgs=pgs_walls_liggghts:0" --agree "pgs_threads2=pgs_walls_liggghts:0"
+    --reject "pgs_walls_liggghts:fix wall/gran .*: contacts on"
     --expect "sleep:sleep: (2[5-9][0-9]|[34][0-9][0-9]|500) of 500 clumps asleep at the end of the run"
     --expect "sleep:sleep: [0-9]+ of 540 clumps asleep at the end of the run. [0-9]+ put to sleep and [1-9][0-9][0-9]+ woken"
     --expect "sleep_np2:sleep: (2[5-9][0-9]|[34][0-9][0-9]|500) of 500 clumps asleep")

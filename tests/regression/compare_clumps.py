@@ -24,6 +24,7 @@ Checks (each may be repeated):
   --report A=B                   the same bulk measures printed (INFO), not checked: for
         comparisons between different contact models
   --expect A:REGEX               the screen output of case A contains REGEX
+  --reject A:REGEX               the screen output of case A does not contain REGEX
   --same A=B:REGEX               the screen outputs of A and B both contain REGEX, with the same
         captured groups at every match (e.g. LIGGGHTS' count of neighbour-list builds)
 Numbers are printed; the exit status is 1 if any check fails.
@@ -214,6 +215,7 @@ def main():
     p.add_argument("--bulk", action="append", default=[])
     p.add_argument("--report", action="append", default=[])
     p.add_argument("--expect", action="append", default=[])
+    p.add_argument("--reject", action="append", default=[])
     p.add_argument("--same", action="append", default=[])
     p.add_argument("--timeout", type=float, default=900)
     args = p.parse_args()
@@ -247,6 +249,11 @@ def main():
         found = re.search(rx, screens[name], re.M) is not None
         results.append((found, "output of %s %s /%s/" % (name, "contains" if found else
                                                            "lacks", rx)))
+    for spec in args.reject:
+        name, rx = spec.split(":", 1)
+        found = re.search(rx, screens[name], re.M) is not None
+        results.append((not found, "output of %s %s /%s/" % (name, "contains" if found else
+                                                             "lacks", rx)))
     for spec in args.same:
         names, rx = spec.split(":", 1)
         a, b = names.split("=")

@@ -1,7 +1,8 @@
-// fix multisphere/pgs does two of LIGGGHTS' per-step passes over the atoms itself during a run,
-// threaded: the clearing of the atoms' forces (Verlet::force_clear) and the neighbour skin check
-// (Neighbor::decide). It takes them at a run's set-up and gives them back at its end, so that
-// between runs LIGGGHTS clears and checks again.
+// fix multisphere/pgs does three of LIGGGHTS' per-step passes over the atoms itself during a
+// run, threaded: the clearing of the atoms' forces (Verlet::force_clear), the neighbour skin
+// check (Neighbor::decide) and the contacts of primitive walls (fix wall/gran's post_force). It
+// takes them at a run's set-up and gives them back at its end, so that between runs LIGGGHTS
+// clears, checks and calls the walls again.
 // Oracles: the user's neigh_modify settings and Verlet's own clearing after each run, and
 // LIGGGHTS' rule for the steps at which the check may rebuild (the fix cannot be unfixed: stock
 // fix multisphere holds the clump data). That the forces and the rebuild steps are those of
@@ -9,11 +10,13 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <fstream>
 #include <string>
 
 #include "lammps.h"
 #include "liggghts_instance.h"
+#include "modify.h"
 #include "neighbor.h"
 #include "styles/liggghts_access.h"
 #include "update.h"
@@ -67,6 +70,14 @@ TEST_F(PgsPasses, TakenDuringTheRunGivenBackAfter) {
   EXPECT_EQ(lmp.neighbor->dist_check, 1);
   EXPECT_EQ(styles::external_force_clear(*lmp.update->integrate), 0)
       << "Verlet's force clearing not given back";
+  EXPECT_NE(stages.find("walls"), std::string::npos) << stages;
+  const std::string taken = last_log_line("fix multisphere/pgs: fix wall/gran");
+  EXPECT_EQ(taken, "fix multisphere/pgs: fix wall/gran floor: contacts on 1 thread in this fix's "
+                   "post_force");
+  const int floor = lmp.modify->find_fix("floor");
+  const int* list = styles::post_force_list(*lmp.modify);
+  const int* end = list + lmp.modify->n_post_force;
+  EXPECT_NE(std::find(list, end, floor), end) << "the wall's post_force not given back";
 }
 
 // A later run with other neigh_modify settings: the fix checks with those (rebuilds only at

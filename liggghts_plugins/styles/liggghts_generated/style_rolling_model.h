@@ -1,0 +1,9 @@
+// The list of LIGGGHTS 3.8.0 rolling contact models that its build generates (Make.sh) and
+// Debian's libliggghts-dev does not install: contact_model_constants.h includes it to define
+// each model's constant. Made here from the model headers that Debian installs, so that
+// fix_wall_gran.h compiles (fix_multisphere_pgs_walls.cpp, liggghts_access.cpp).
+#include "rolling_model_cdt.h"
+#include "rolling_model_epsd.h"
+#include "rolling_model_epsd2.h"
+#include "rolling_model_epsd3.h"
+#include "rolling_model_luding.h"
