@@ -862,8 +862,12 @@ void FixMultispherePgs::calc_force(bool) {
   // placement split differently: 5.4 % of them; and what LIGGGHTS' walls read on the master).
   // Without the five walls and gravity (an experiment, clumps lost and deleted) the loop outside
   // the stages was 0.05 s of 2.05 s on one thread and 0.07 s on two: the walls and gravity's
-  // pass are most of the serial share. Two serial runs at once, one per core, each took what it
-  // takes alone (3.06 / 2.98 against 3.05 / 2.99 s): the cores share no bandwidth limit here.
+  // pass are most of the serial share (gravity's pass only reads: fix gravity leaves the
+  // clumps' atoms to the clump fix). The primitive walls are now the fix's, threaded
+  // (fix_multisphere_pgs_walls.cpp: the NOTE at wall_contacts): the loop outside the stages
+  // 0.08 s of 2.95 s on one thread, 0.09 s of 2.08 s on two. Two serial runs at once, one per core,
+  // each took what it takes alone (3.06 / 2.98 against 3.05 / 2.99 s): the cores share no bandwidth
+  // limit here.
 #pragma omp parallel for schedule(static) num_threads(threads_) firstprivate(grav)
   for (int b = 0; b < nbody; ++b) {
     double F[3] = {fcm[b][0], fcm[b][1], fcm[b][2]};

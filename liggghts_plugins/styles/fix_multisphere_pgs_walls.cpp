@@ -193,6 +193,12 @@ int wall_split(const std::vector<std::pair<const int*, int>>& lists, long entrie
 // first half), and an entry costs more on the core that did not write the atom's force in
 // the contact pass. So the ranges share out the walls' entries by each thread's measured
 // seconds per entry (smoothed over the steps): equal times, not equal counts.
+// NOTE: hand runs, bench bed, 2000 steps, history liggghts, 2026-12-24, the cores about 400 ns
+// apart: the walls took 0.30 s on one thread. On two, with the contact pass's atom ranges
+// 0.234 s (3,119 against 1,006 entries; 0.217 against 0.088 s per thread), with equal entries
+// 0.25 s (0.237 against 0.132 s: the second thread's entries cost more), with the measured
+// rates 0.178-0.18 s. The loop 2.06-2.09 s against 2.31-2.40 s with the walls left to
+// LIGGGHTS (the code before, alternating), the same kinetic energy.
 void FixMultispherePgs::wall_contacts() {
   for (WallGranView& view : wall_views_) {
     view.computeflag = 1;

@@ -83,12 +83,16 @@ inline void PairTable::deposit(int p, const ContactForce& c, const SphereForces&
 // Several threads: adds what a touching pair adds to its owned ends straight into the sums of
 // the ends marked in `direct` (direct_, made for this team; no other thread adds to them), and
 // keeps the others (all of them where `direct` is null), each in the list of the thread whose
-// range of atoms (thread_range over all s.n atoms) holds that end. The j end keeps -F: adding it
-// gives the same bits as subtracting F.
-inline void PairTable::keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to,
+// range of atoms (thread_range over all atoms: atom_bounds, parts + 1 first atoms) holds that
+// end. The j end keeps -F: adding it gives the same bits as subtracting F.
+inline void PairTable::keep(int p, const ContactForce& c, const int* atom_bounds, KeptLists& to,
                             const SphereForces& out, const unsigned char* direct_ends) const {
   const int parts = static_cast<int>(to.size());
-  const auto owner = [&](int atom) { return thread_of(atom, s.n, parts); };
+  // the thread t with atom_bounds[t] <= atom < atom_bounds[t + 1] (as thread_of, which divides)
+  const auto owner = [&](int atom) {
+    return static_cast<int>(std::upper_bound(atom_bounds + 1, atom_bounds + parts, atom) -
+                            (atom_bounds + 1));
+  };
   const int ai = atom_i_[p], aj = atom_j_[p];
   const unsigned direct = direct_ends ? direct_ends[p] : 0u;
   if (ai >= 0) {
@@ -284,6 +288,11 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
   const int npairs = size();
   if (threaded && static_cast<int>(kept_.size()) < threads) kept_.resize(threads);
   if (threaded && (direct_parts_ != threads || direct_n_ != s.n)) index_direct(s.n, threads);
+  if (threaded) {  // (a smaller team than asked: any fixed owner per atom gives the same bits)
+    atom_bounds_.resize(threads + 1);
+    for (int t = 0; t <= threads; ++t)
+      atom_bounds_[t] = static_cast<int>(static_cast<long>(s.n) * t / threads);
+  }
   // Two spheres approach each other by at most twice the largest motion (a margin of 1e-9
   // covers the rounding of the distances).
   travel_ += std::isfinite(moved) ? 2.0 * moved * (1.0 + 1e-9) : kUnknownMotion;
@@ -343,7 +352,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
           c.torque_j[a] = batch.torque_j[a][l];
         }
         if (kept)
-          keep(p, c, s, *kept, out, direct);
+          keep(p, c, atom_bounds_.data(), *kept, out, direct);
         else
           deposit(p, c, out);
         if constexpr (kRest)

@@ -130,7 +130,7 @@ class PairTable {
   };
   using KeptLists = std::vector<std::vector<KeptForce>>;  // per thread that adds them
   void deposit(int p, const ContactForce& c, const SphereForces& out) const;
-  void keep(int p, const ContactForce& c, const SphereData& s, KeptLists& to,
+  void keep(int p, const ContactForce& c, const int* atom_bounds, KeptLists& to,
             const SphereForces& out, const unsigned char* direct_ends) const;
   void index_direct(int n_spheres, int parts);
   void update_rest(const SphereData& s);
@@ -185,6 +185,9 @@ class PairTable {
   // rebuild).
   std::vector<unsigned char> direct_;
   std::vector<char> reached_;  // scratch: per atom, reached by the pairs of another thread
+  // the first atom of each thread's range (thread_range over the atoms; threads + 1 entries,
+  // the last n) at this call: keep's owner of an end without a division per end
+  std::vector<int> atom_bounds_;
   int direct_parts_ = 0, direct_n_ = -1;
 };
 
