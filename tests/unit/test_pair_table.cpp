@@ -169,8 +169,9 @@ TEST(PairTable, ForcesEqualDirectKernelLoop) {
 
 // Threads: each sphere's contributions go to the thread whose atom range holds it, or that
 // thread adds them itself where all the sphere's pairs are its own (candidates in the order of
-// their first end give both kinds of sphere); on 2 and 3 threads in turn, so that the flags for
-// each team are made again.
+// their first end give both kinds of sphere); on 2 and 3 threads in turn, so that the flags (and
+// the threads' ranges of pairs, from their measured times) for each team are made again. The
+// history stored on 3 threads holds the serial records.
 TEST(PairTable, ThreadedBitIdenticalToSerial) {
   Spheres s = make_spheres(600, 5);
   const std::vector<int> cand = candidates(s, kSkin);
@@ -188,7 +189,14 @@ TEST(PairTable, ThreadedBitIdenticalToSerial) {
       hs.resize(n);
       ht.resize(n);
       serial.store_history(s.view(), HistoryMode::liggghts, hs);
-      threaded.store_history(s.view(), HistoryMode::liggghts, ht);
+      threaded.store_history(s.view(), HistoryMode::liggghts, ht, 3);
+      for (int i = 0; i < n; ++i) {  // the same records, in the same order
+        ASSERT_EQ(hs.count(i), ht.count(i)) << "sphere " << i;
+        std::vector<double> ps(hs.packed_size(i)), pt(ht.packed_size(i));
+        hs.pack(i, ps.data());
+        ht.pack(i, pt.data());
+        ASSERT_EQ(ps, pt) << "sphere " << i;
+      }
       const std::vector<int> now = candidates(s, kSkin);
       serial.rebuild(now, s.view(), hs, HistoryMode::liggghts);
       threaded.rebuild(now, s.view(), ht, HistoryMode::liggghts, 3);

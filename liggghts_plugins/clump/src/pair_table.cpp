@@ -119,6 +119,36 @@ inline void PairTable::keep(int p, const ContactForce& c, const int* atom_bounds
   }
 }
 
+// The threads' ranges of pairs for `parts` threads (pair_bounds_): shares by each thread's
+// measured seconds per pair in the loops since the last split (an average with the split
+// before), equal shares until every thread has been timed. Once per rebuild, with the flags.
+void PairTable::split_pairs(int parts) {
+  const int npairs = size();
+  if (static_cast<int>(pair_rate_.size()) != parts) pair_rate_.assign(parts, 0.0);
+  if (static_cast<int>(loop_time_.size()) != parts) loop_time_.assign(parts, LoopTime{});
+  bool timed = true;
+  for (int t = 0; t < parts; ++t) {
+    const LoopTime& lt = loop_time_[t];
+    if (lt.pairs > 1000 && lt.seconds > 0.0) {
+      const double rate = lt.seconds / static_cast<double>(lt.pairs);
+      pair_rate_[t] = pair_rate_[t] > 0.0 ? 0.5 * (pair_rate_[t] + rate) : rate;
+    }
+    timed = timed && pair_rate_[t] > 0.0;
+    loop_time_[t] = LoopTime{};
+  }
+  double speed = 0.0;
+  for (int t = 0; t < parts && timed; ++t) speed += 1.0 / pair_rate_[t];
+  pair_bounds_.assign(parts + 1, npairs);
+  double before = 0.0;
+  for (int t = 0; t < parts; ++t) {
+    pair_bounds_[t] = timed ? static_cast<int>(std::lround(npairs * (before / speed)))
+                            : static_cast<int>(static_cast<long>(npairs) * t / parts);
+    if (timed) before += 1.0 / pair_rate_[t];
+  }
+  pair_bounds_[0] = 0;
+  for (int t = 1; t <= parts; ++t) pair_bounds_[t] = std::max(pair_bounds_[t], pair_bounds_[t - 1]);
+}
+
 // direct_ for `parts` threads (the pair loop's thread_range over the pairs, the atoms'
 // thread_range over n_spheres): an owned end is direct where every pair of its sphere lies in
 // the range of the thread that holds its atom. Its sums then get, from that thread alone and in
@@ -129,11 +159,15 @@ void PairTable::index_direct(int n_spheres, int parts) {
   const int npairs = size();
   reached_.assign(static_cast<std::size_t>(std::max(n_spheres, 0)), 0);
   direct_.resize(npairs);
+  split_pairs(parts);
   int team = parts;
 #pragma omp parallel num_threads(parts)
   {
     const auto [first, last] = thread_range(n_spheres);
-    const auto [begin, end] = thread_range(npairs);
+    // this thread's pairs (the split made for `parts` threads; a smaller team: flags unused)
+    const int me = thread_index();
+    const int begin = team_size() == parts ? pair_bounds_[me] : 0;
+    const int end = team_size() == parts ? pair_bounds_[me + 1] : 0;
     const auto mine = [first = first, last = last](int atom) {
       return atom >= first && atom < last;
     };
@@ -155,7 +189,8 @@ void PairTable::index_direct(int n_spheres, int parts) {
 #pragma omp single nowait
     team = team_size();
   }
-  direct_parts_ = team;  // a smaller team than asked for indexes again at the next call
+  // a smaller team than asked made no flags: none are used, and the next call indexes again
+  direct_parts_ = team == parts ? parts : 0;
   direct_n_ = n_spheres;
 }
 
@@ -313,10 +348,13 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
       std::memset(out.f + from, 0, bytes);  // all bits zero: +0.0
       std::memset(out.torque + from, 0, bytes);
     }
-    const auto [begin, end] = thread_range(npairs);  // the threads' ranges in thread order
+    // the flags and the split hold for the team they were made for (a smaller team: equal
+    // shares, every end kept); the threads' ranges in thread order
+    const bool split = threaded && parts == direct_parts_;
+    const unsigned char* direct = split ? direct_.data() : nullptr;
+    const auto [begin, end] =
+        split ? std::pair<int, int>{pair_bounds_[me], pair_bounds_[me + 1]} : thread_range(npairs);
     KeptLists* kept = threaded ? &kept_[me].to : nullptr;
-    // the flags hold for the team they were made for (a smaller team: every end kept)
-    const unsigned char* direct = parts == direct_parts_ ? direct_.data() : nullptr;
     if (kept) {
       kept->resize(parts);
       for (std::vector<KeptForce>& list : *kept) list.clear();
@@ -432,6 +470,9 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
       ++local_touching;
       if (batch.n == ContactBatch::kSize) flush();
     };
+#ifdef _OPENMP
+    const double loop_start = split ? omp_get_wtime() : 0.0;
+#endif
     if constexpr (kRest) {
       // As below, with the visit flags: of the pairs visited, those with both ends at rest
       // get their first test at rest (apart and waiting: kept apart without a test), the
@@ -476,6 +517,12 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
       }
     }
     if (batch.n > 0) flush();
+#ifdef _OPENMP
+    if (split) {  // this thread's loop time for the next split (split_pairs)
+      loop_time_[me].seconds += omp_get_wtime() - loop_start;
+      loop_time_[me].pairs += end - begin;
+    }
+#endif
     if (kept) {  // each thread adds what was kept for its range of atoms, in pair order
 #pragma omp barrier
       for (int t = 0; t < parts; ++t)
@@ -521,16 +568,26 @@ double PairTable::memory_bytes() const {
          });
 }
 
-void PairTable::store_history(const SphereData& s, HistoryMode mode,
-                              ContactHistory& history) const {
+void PairTable::store_history(const SphereData& s, HistoryMode mode, ContactHistory& history,
+                              int threads) const {
   const std::vector<char>& keep = mode == HistoryMode::liggghts ? touched_ : touching_;
-  for (int i = 0; i < s.n; ++i)
-    if (s.is_owned(i)) history.clear(s.atom_index(i));
-  for (int p = 0; p < size(); ++p) {
-    if (!keep[p]) continue;
-    const int i = i_[p], j = j_[p];
-    if (s.is_owned(i)) history.add(s.atom_index(i), s.tag[j], shear(p));
-    if (s.is_owned(j)) history.add(s.atom_index(j), s.tag[i], shear(p));
+  const int npairs = size();
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    // this thread's atoms (thread_range over the atom indices): it alone writes their lists
+    const auto [first, last] = thread_range(s.n);
+    const auto mine = [&, first = first, last = last](int i) {
+      const int a = static_cast<int>(s.atom_index(i));
+      return s.is_owned(i) && a >= first && a < last;
+    };
+    for (int i = 0; i < s.n; ++i)
+      if (mine(i)) history.clear(s.atom_index(i));
+    for (int p = 0; p < npairs; ++p) {
+      if (!keep[p]) continue;
+      const int i = i_[p], j = j_[p];
+      if (mine(i)) history.add(s.atom_index(i), s.tag[j], shear(p));
+      if (mine(j)) history.add(s.atom_index(j), s.tag[i], shear(p));
+    }
   }
 }
 

@@ -113,8 +113,10 @@ class PairTable {
   // Replaces the history records of the owned spheres by the pairs of the table that carry
   // history: those touching at the last force evaluation (HistoryMode::reset), or those that
   // touched at any time since the rebuild (HistoryMode::liggghts: stock keeps such a pair's
-  // contact flag and shear after it separates).
-  void store_history(const SphereData& s, HistoryMode mode, ContactHistory& history) const;
+  // contact flag and shear after it separates). Each record list in pair order; on `threads`
+  // threads, each the atoms of its range (the same records).
+  void store_history(const SphereData& s, HistoryMode mode, ContactHistory& history,
+                     int threads = 1) const;
 
   int size() const { return static_cast<int>(i_.size()); }
   int sphere_i(int p) const { return i_[p]; }
@@ -189,6 +191,18 @@ class PairTable {
   // the last n) at this call: keep's owner of an end without a division per end
   std::vector<int> atom_bounds_;
   int direct_parts_ = 0, direct_n_ = -1;
+  // Several threads: the first pair of each thread's range of pairs (direct_parts_ + 1 entries,
+  // the last size()), set with the direct flags. The ranges share the pairs out by each thread's
+  // measured seconds per pair since the last indexing (smoothed; 0: not yet timed), so that
+  // the threads end their loops together; where they fall changes no result.
+  std::vector<int> pair_bounds_;
+  std::vector<double> pair_rate_;
+  struct alignas(64) LoopTime {  // one cache line per thread
+    double seconds = 0;
+    long pairs = 0;
+  };
+  std::vector<LoopTime> loop_time_;
+  void split_pairs(int parts);
 };
 
 }  // namespace movbed::clump
