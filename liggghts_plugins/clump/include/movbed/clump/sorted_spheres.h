@@ -7,7 +7,11 @@
 // NOTE: velocity and spin were gathered too, into a 64-byte record per sphere, until measured
 // against reading them per atom (bench scenes, 1000 steps, one pinned core, 3 alternating
 // pairs): 1.80-1.85 s against 1.74-1.81 s on the bed, 4.33-4.36 s against 4.23-4.25 s raining;
-// at 2 threads within the noise.
+// at 2 threads within the noise. Writing the owned spheres' records from the clump placement
+// instead of gathering them (an experiment, 2026-12-24, bench bed, 2000 steps, 1 thread: the
+// gather 0.133 -> 0.004 s, the placement 0.342 -> 0.60-0.65 s, the loop 2.92 -> 3.08-3.15 s;
+// 2 threads 2.03 -> 2.23-2.26 s) was slower: the placement goes in atom order, and its
+// writes into this order are scattered, where the gather writes in sequence.
 #pragma once
 
 #include <vector>
