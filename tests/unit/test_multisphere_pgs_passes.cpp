@@ -72,8 +72,9 @@ TEST_F(PgsPasses, TakenDuringTheRunGivenBackAfter) {
       << "Verlet's force clearing not given back";
   EXPECT_NE(stages.find("walls"), std::string::npos) << stages;
   const std::string taken = last_log_line("fix multisphere/pgs: fix wall/gran");
-  EXPECT_EQ(taken, "fix multisphere/pgs: fix wall/gran floor: contacts on 1 thread in this fix's "
-                   "post_force");
+  EXPECT_EQ(taken,
+            "fix multisphere/pgs: fix wall/gran floor: contacts on 1 thread in this fix's "
+            "post_force");
   const int floor = lmp.modify->find_fix("floor");
   const int* list = styles::post_force_list(*lmp.modify);
   const int* end = list + lmp.modify->n_post_force;
