@@ -3,16 +3,16 @@
 // each a pass over the atoms near its plane or cylinder: with the fix's contacts threaded,
 // that pass was most of what stayed serial in a step (docs/theory/clump_contacts.md, "Walls on
 // the threads"). For the walls that allow it, this fix takes their place in Modify's
-// post_force list during a run and runs the same contact loop on its threads, each thread the
-// atoms of its own range (the range the contact pass writes); every contact is LIGGGHTS' own
-// model call (the wall's IGranularWall::compute_force), and each atom gets its walls'
-// contributions in the walls' order, so the bits are those of LIGGGHTS' pass at any thread
-// count.
+// post_force list during a run and runs the same contact loop on its threads, each thread a
+// range of atoms through all those walls (wall_contacts); every contact is LIGGGHTS' own model
+// call (the wall's IGranularWall::compute_force), and each atom gets its walls' contributions
+// in the walls' order, so the bits are those of LIGGGHTS' pass at any thread count.
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <string>
 #include <utility>
 #include <vector>

@@ -149,7 +149,7 @@ void PairTable::split_pairs(int parts) {
   for (int t = 1; t <= parts; ++t) pair_bounds_[t] = std::max(pair_bounds_[t], pair_bounds_[t - 1]);
 }
 
-// direct_ for `parts` threads (the pair loop's thread_range over the pairs, the atoms'
+// direct_ for `parts` threads (the pair loop's ranges of pairs, split_pairs; the atoms'
 // thread_range over n_spheres): an owned end is direct where every pair of its sphere lies in
 // the range of the thread that holds its atom. Its sums then get, from that thread alone and in
 // pair order, what the kept lists would give them in pair order. Once per rebuild (and thread
