@@ -1,10 +1,12 @@
 // fix multisphere/pgs: set-up, per-step contacts and the per-clump force sum (see the header).
-// Step order (LIGGGHTS Verlet): initial_integrate (stock: move bodies and their spheres) ->
-// [rebuild steps: pre_exchange (store history) -> exchange/borders -> pre_neighbor (stock body
-// comm; lost-body check)] -> pre_force (stock: clear body forces; movbed: rebuild the PGS grid
-// and pair table on rebuild steps, Hertz-Mindlin over the table, FSC gather onto spheres) ->
-// post_force (walls, gravity bookkeeping) -> pre_final_integrate (stock: forward sphere forces
-// to ghosts) -> final_integrate (movbed: per-clump sum; stock: integrate).
+// Step order (LIGGGHTS Verlet): initial_integrate (move bodies and place their spheres:
+// fix_multisphere_pgs_integrate.cpp) -> post_integrate (the skin check) -> [rebuild steps:
+// pre_exchange (store history) -> exchange/borders -> pre_neighbor (stock body comm; lost-body
+// check)] -> pre_force (clear body forces; rebuild the PGS grid and pair table on rebuild
+// steps, Hertz-Mindlin over the table, FSC gather onto spheres) -> post_force (walls, gravity;
+// the primitive walls' contacts on this fix's threads: fix_multisphere_pgs_walls.cpp) ->
+// pre_final_integrate (forward sphere forces to ghosts) -> final_integrate (per-clump sum and
+// the second half step).
 #include "fix_multisphere_pgs.h"
 
 #include <mpi.h>
