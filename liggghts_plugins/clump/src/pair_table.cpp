@@ -122,6 +122,11 @@ inline void PairTable::keep(int p, const ContactForce& c, const int* atom_bounds
 // The threads' ranges of pairs for `parts` threads (pair_bounds_): shares by each thread's
 // measured seconds per pair in the loops since the last split (an average with the split
 // before), equal shares until every thread has been timed. Once per rebuild, with the flags.
+// NOTE: hand runs 2026-12-24, bench scenes, 2000 steps, history liggghts, 2 threads, the cores
+// about 420 ns apart, alternating with equal shares: the rain's contact stage 1.27-1.29 s ->
+// 1.19 s (loop 4.80 -> 4.42-4.68 s); the bed's unchanged (0.857-0.881 against 0.868-0.879 s).
+// Per thread with equal shares, the bed's pair loop took 0.77 and 0.84 s, the first thread then
+// waiting 0.06-0.08 s at the barrier.
 void PairTable::split_pairs(int parts) {
   const int npairs = size();
   if (static_cast<int>(pair_rate_.size()) != parts) pair_rate_.assign(parts, 0.0);
