@@ -10,7 +10,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstring>
 #include <initializer_list>
 #include <string>
@@ -230,21 +229,9 @@ void FixMultispherePgs::wall_contacts() {
   const double multiplier = neighbor->contactDistanceFactor - 1.0;
   const int parts = threads_;
   wall_rate_.resize(parts, 0.0);
-  wall_target_.assign(parts + 1, 0);
   wall_seconds_.assign(parts, 0.0);
   wall_entries_.assign(parts, 0);
-  bool measured = true;
-  double speed = 0.0;
-  for (double rate : wall_rate_) {
-    measured = measured && rate > 0.0;
-    speed += rate > 0.0 ? 1.0 / rate : 0.0;
-  }
-  double before = 0.0;
-  for (int t = 0; t <= parts; ++t) {
-    wall_target_[t] = measured ? std::lround(total * (before / speed)) : total * t / parts;
-    if (t < parts && measured) before += 1.0 / wall_rate_[t];
-  }
-  wall_target_[parts] = total;
+  clump::split_by_rate(wall_rate_, total, wall_target_);
   const auto& lists = wall_lists_;
 #pragma omp parallel num_threads(parts) if (parts > 1)
   {

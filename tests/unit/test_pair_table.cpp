@@ -105,6 +105,25 @@ TEST(ThreadRange, ThreadOfInvertsTheSplit) {
       }
 }
 
+// The pair loop's and the walls' ranges by measured cost (split_by_rate): shares in inverse
+// proportion to the seconds per item; thread_range's equal split until every thread is timed.
+TEST(ThreadRange, SplitByRateSharesByInverseCost) {
+  std::vector<int> bounds;
+  split_by_rate({1.0, 3.0}, 100, bounds);  // the second thread 3x slower per item: 75 / 25
+  EXPECT_EQ(bounds, (std::vector<int>{0, 75, 100}));
+  split_by_rate({2e-8, 2e-8, 2e-8}, 10, bounds);
+  EXPECT_EQ(bounds, (std::vector<int>{0, 3, 7, 10}));
+  split_by_rate({1.0, 0.0, 1.0}, 10, bounds);  // one thread not yet timed: equal shares
+  EXPECT_EQ(bounds, (std::vector<int>{0, 3, 6, 10}));
+  std::vector<long> big;
+  split_by_rate({1e-9, 1e9}, 5000000000L, big);  // nearly all to the fast one, in order
+  ASSERT_EQ(big.size(), 3u);
+  EXPECT_EQ(big.front(), 0);
+  EXPECT_EQ(big.back(), 5000000000L);
+  EXPECT_GE(big[1], 4999999000L);
+  EXPECT_LE(big[1], big[2]);
+}
+
 TEST(PairTable, ForcesEqualDirectKernelLoop) {
   Spheres s = make_spheres(400, 11);
   const std::vector<int> cand = candidates(s, kSkin);

@@ -128,30 +128,17 @@ inline void PairTable::keep(int p, const ContactForce& c, const int* atom_bounds
 // Per thread with equal shares, the bed's pair loop took 0.77 and 0.84 s, the first thread then
 // waiting 0.06-0.08 s at the barrier.
 void PairTable::split_pairs(int parts) {
-  const int npairs = size();
   if (static_cast<int>(pair_rate_.size()) != parts) pair_rate_.assign(parts, 0.0);
   if (static_cast<int>(loop_time_.size()) != parts) loop_time_.assign(parts, LoopTime{});
-  bool timed = true;
   for (int t = 0; t < parts; ++t) {
     const LoopTime& lt = loop_time_[t];
     if (lt.pairs > 1000 && lt.seconds > 0.0) {
       const double rate = lt.seconds / static_cast<double>(lt.pairs);
       pair_rate_[t] = pair_rate_[t] > 0.0 ? 0.5 * (pair_rate_[t] + rate) : rate;
     }
-    timed = timed && pair_rate_[t] > 0.0;
     loop_time_[t] = LoopTime{};
   }
-  double speed = 0.0;
-  for (int t = 0; t < parts && timed; ++t) speed += 1.0 / pair_rate_[t];
-  pair_bounds_.assign(parts + 1, npairs);
-  double before = 0.0;
-  for (int t = 0; t < parts; ++t) {
-    pair_bounds_[t] = timed ? static_cast<int>(std::lround(npairs * (before / speed)))
-                            : static_cast<int>(static_cast<long>(npairs) * t / parts);
-    if (timed) before += 1.0 / pair_rate_[t];
-  }
-  pair_bounds_[0] = 0;
-  for (int t = 1; t <= parts; ++t) pair_bounds_[t] = std::max(pair_bounds_[t], pair_bounds_[t - 1]);
+  split_by_rate(pair_rate_, size(), pair_bounds_);
 }
 
 // direct_ for `parts` threads (the pair loop's ranges of pairs, split_pairs; the atoms'

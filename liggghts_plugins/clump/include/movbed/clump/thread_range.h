@@ -3,7 +3,10 @@
 // out, because some loops rely on that order). Outside a region, or without OpenMP: [0, n).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <utility>
+#include <vector>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -41,6 +44,28 @@ inline int team_size() {
 // n t / parts <= item < n (t + 1) / parts (integer division).
 inline int thread_of(int item, int n, int parts) {
   return static_cast<int>(((static_cast<long>(item) + 1) * parts - 1) / n);
+}
+
+// The first item of each thread's range when `total` items are shared out in thread order by
+// measured cost: thread t's share is proportional to 1 / rate[t] (its seconds per item); equal
+// shares until every thread has a rate (> 0). bounds gets rate.size() + 1 entries, from 0 to
+// total, non-decreasing.
+template <class Int>
+void split_by_rate(const std::vector<double>& rate, Int total, std::vector<Int>& bounds) {
+  const int parts = static_cast<int>(rate.size());
+  const bool measured = std::all_of(rate.begin(), rate.end(), [](double r) { return r > 0.0; });
+  double speed = 0.0;
+  for (int t = 0; t < parts && measured; ++t) speed += 1.0 / rate[t];
+  bounds.assign(parts + 1, total);
+  double before = 0.0;
+  for (int t = 0; t < parts; ++t) {
+    bounds[t] = measured
+                    ? static_cast<Int>(std::lround(static_cast<double>(total) * (before / speed)))
+                    : static_cast<Int>(static_cast<long>(total) * t / parts);
+    if (measured) before += 1.0 / rate[t];
+  }
+  bounds[0] = 0;
+  for (int t = 1; t <= parts; ++t) bounds[t] = std::min(total, std::max(bounds[t], bounds[t - 1]));
 }
 
 }  // namespace movbed::clump
