@@ -3,6 +3,7 @@
 add_library(movbed_coupler STATIC
   src/liggghts_private_access.cpp
   src/style_registry.cpp
+  src/paired_comm.cpp
   src/launcher.cpp)
 add_library(movbed::coupler ALIAS movbed_coupler)
 target_include_directories(movbed_coupler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

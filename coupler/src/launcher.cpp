@@ -3,6 +3,7 @@
 
 #include <mpi.h>
 
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "input.h"
 #include "lammps.h"
 #include "liggghts_private_access.h"
+#include "paired_comm.h"
 #include "universe.h"
 
 namespace movbed::coupler {
@@ -42,6 +44,12 @@ int print_help(int argc, char** argv, const std::vector<StyleEntry>& styles) {
     detail::print_liggghts_help(*lmp);
     std::fprintf(lmp->screen, "* movbed styles (registered by the movbed launcher):\n\n%s\n",
                  format_style_table(styles).c_str());
+    std::fprintf(lmp->screen,
+                 "* movbed command-line switch:\n\n"
+                 "-comm paired    the two ghost swaps of each dimension in flight together "
+                 "(the default)\n"
+                 "-comm liggghts  LIGGGHTS' own Comm, one swap after another (the same "
+                 "values)\n\n");
   }
   return 0;
 }
@@ -63,10 +71,32 @@ std::string registration_banner(const std::vector<StyleEntry>& styles) {
 }  // namespace
 
 int run_liggghts_with_styles(int argc, char** argv, const std::vector<StyleEntry>& styles) {
-  for (int i = 1; i < argc; ++i)
-    if (is_help_switch(argv[i])) return print_help(argc, argv, styles);
+  // movbed's own switch, taken out before LIGGGHTS reads the line: -comm paired (the default:
+  // movbed::coupler::PairedComm) or -comm liggghts (LIGGGHTS' own Comm)
+  std::vector<char*> args(argv, argv + argc);
+  bool paired = true;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    if (std::strcmp(args[i], "-comm") != 0) continue;
+    const char* value = i + 1 < args.size() ? args[i + 1] : "";
+    if (std::strcmp(value, "paired") != 0 && std::strcmp(value, "liggghts") != 0) {
+      if (world_rank() == 0)
+        std::fprintf(stderr,
+                     "ERROR: movbed: command-line switch -comm must be 'paired' or 'liggghts' "
+                     "(found '%s')\n",
+                     value);
+      return 1;
+    }
+    paired = std::strcmp(value, "paired") == 0;
+    args.erase(args.begin() + static_cast<std::ptrdiff_t>(i),
+               args.begin() + static_cast<std::ptrdiff_t>(i) + 2);
+    --i;
+  }
+  const int count = static_cast<int>(args.size());
+  for (int i = 1; i < count; ++i)
+    if (is_help_switch(args[i])) return print_help(count, args.data(), styles);
 
-  auto lmp = std::make_unique<LAMMPS_NS::LAMMPS>(argc, argv, MPI_COMM_WORLD);
+  auto lmp = std::make_unique<LAMMPS_NS::LAMMPS>(count, args.data(), MPI_COMM_WORLD);
+  if (paired) install_paired_comm(*lmp);
   try {
     register_styles(*lmp, styles);
   } catch (const StyleConflict& conflict) {

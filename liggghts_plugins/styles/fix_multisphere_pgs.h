@@ -204,8 +204,8 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   // Built on every reneighbouring step (plan_clump_exchanges), when the ghosts change.
   std::vector<std::vector<int>> motion_pack_, motion_unpack_;  // reverse: images -> owners
   std::vector<std::vector<int>> force_pack_, force_unpack_;    // forward: owners -> images
-  int plan_nall_ = -1;  // atoms (owned + ghost) when the plan was made
-  std::vector<double> send_buf_, recv_buf_;
+  int plan_nall_ = -1;                             // atoms (owned + ghost) when the plan was made
+  std::vector<double> send_buf_[2], recv_buf_[2];  // per swap of a pair in flight
 
   // Wall-clock seconds per stage of the step on this rank, since the run's set-up; printed
   // (largest and mean over ranks) at the end of each run. A stage that waits for other ranks

@@ -39,7 +39,7 @@ namespace movbed::styles {
 // same atoms in the same order as stock's exchanges (test: integrator stock agrees to the bit
 // at 2 and 4 ranks).
 namespace {
-constexpr int kPlanTag = 4410, kMotionTag = 4411, kForceTag = 4412;
+constexpr int kPlanTag = 4410, kMotionTag = 4420, kForceTag = 4430;  // + 0 or 1 per swap of a pair
 
 // One direction of exchange over Comm's swaps. Forward (owners -> ghost images): swaps first to
 // last, this side packs sendlist[s] and sends to sendproc[s], and receives from recvproc[s]
@@ -105,35 +105,46 @@ bool plan_direction(MPI_Comm world, const Direction& d, std::vector<std::vector<
 }
 
 // Sends the planned entries of one direction: per entry the 3-vectors of `arrays` (per atom),
-// copied from the packed atoms into the unpacked ones, swap by swap in order.
+// copied from the packed atoms into the unpacked ones, in LIGGGHTS' swap order. The two swaps
+// of a dimension are in flight together (as movbed::coupler::PairedComm does for LIGGGHTS' own
+// ghost update): Comm::borders draws both from the atoms present before them, so neither packs
+// what the other unpacks, and the unpacks keep the swap order.
 void send_planned(MPI_Comm world, const Direction& d, int tag,
                   const std::vector<std::vector<int>>& pack,
                   const std::vector<std::vector<int>>& unpack,
-                  std::initializer_list<double**> arrays, std::vector<double>& out,
-                  std::vector<double>& in) {
+                  std::initializer_list<double**> arrays, std::vector<double> (&out)[2],
+                  std::vector<double> (&in)[2]) {
   const std::size_t width = 3 * arrays.size();
-  for (int n = 0; n < d.sw.nswap; ++n) {
-    const int s = d.swap(n);
-    out.resize(width * pack[s].size());
-    double* b = out.data();
-    for (const int i : pack[s])
-      for (double** a : arrays)
-        for (int c = 0; c < 3; ++c) *b++ = a[i][c];
-    const double* r = out.data();
-    if (!d.self(s)) {
-      in.resize(width * unpack[s].size());
-      MPI_Request request;
-      if (!in.empty())
-        MPI_Irecv(in.data(), static_cast<int>(in.size()), MPI_DOUBLE, d.source(s), tag, world,
-                  &request);
-      if (!out.empty())
-        MPI_Send(out.data(), static_cast<int>(out.size()), MPI_DOUBLE, d.dest(s), tag, world);
-      if (!in.empty()) MPI_Wait(&request, MPI_STATUS_IGNORE);
-      r = in.data();
+  for (int n = 0; n < d.sw.nswap; n += 2) {
+    const int count = std::min(2, d.sw.nswap - n);
+    MPI_Request requests[4];
+    int pending = 0;
+    for (int k = 0; k < count; ++k) {
+      const int s = d.swap(n + k);
+      in[k].resize(d.self(s) ? 0 : width * unpack[s].size());
+      if (!in[k].empty())
+        MPI_Irecv(in[k].data(), static_cast<int>(in[k].size()), MPI_DOUBLE, d.source(s), tag + k,
+                  world, &requests[pending++]);
     }
-    for (const int j : unpack[s])
-      for (double** a : arrays)
-        for (int c = 0; c < 3; ++c) a[j][c] = *r++;
+    for (int k = 0; k < count; ++k) {
+      const int s = d.swap(n + k);
+      out[k].resize(width * pack[s].size());
+      double* b = out[k].data();
+      for (const int i : pack[s])
+        for (double** a : arrays)
+          for (int c = 0; c < 3; ++c) *b++ = a[i][c];
+      if (!d.self(s) && !out[k].empty())
+        MPI_Isend(out[k].data(), static_cast<int>(out[k].size()), MPI_DOUBLE, d.dest(s), tag + k,
+                  world, &requests[pending++]);
+    }
+    MPI_Waitall(pending, requests, MPI_STATUSES_IGNORE);
+    for (int k = 0; k < count; ++k) {
+      const int s = d.swap(n + k);
+      const double* r = d.self(s) ? out[k].data() : in[k].data();
+      for (const int j : unpack[s])
+        for (double** a : arrays)
+          for (int c = 0; c < 3; ++c) a[j][c] = *r++;
+    }
   }
 }
 }  // namespace

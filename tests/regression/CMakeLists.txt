@@ -34,7 +34,13 @@ set(_box "units si\\natom_style granular\\nregion r block 0 1 0 1 0 1 units box\
 movbed_add_test(NAME launcher.help NP 1 LABELS quick
   DRIVER ${_check} --expect "Command line options" --expect "[*] Fix styles"
          --expect "[*] movbed styles" --expect "compute clump/local +per-clump"
+         --expect "-comm liggghts +LIGGGHTS' own Comm"
          -- $<TARGET_FILE:movbed> -h)
+
+movbed_add_test(NAME launcher.comm_switch NP 1 LABELS quick
+  DRIVER ${_check} --rc nonzero
+         --expect "movbed: command-line switch -comm must be 'paired' or 'liggghts' \\(found 'pairs'\\)"
+         -- $<TARGET_FILE:movbed> -comm pairs -in in.none)
 
 movbed_add_test(NAME launcher.unknown_style NP 1 2 LABELS quick
   DRIVER ${_check} --rc nonzero
@@ -112,6 +118,7 @@ movbed_clump_test(bed LABELS quick ARGS
   --case "pgs_sort20:1:${_pgs_l} sort 20" --case "pgs_sort20_np2:2:${_pgs_l} sort 20"
   --case "pgs_sort20_threads2:1:${_pgs_l} sort 20 threads 2" --case "pgs_nosort:1:${_pgs_l} sort 0"
   --case "pgs_walls_liggghts:1:${_pgs_l},walls=store_force yes"
+  --case "pgs_np2_liggghts_comm:2:${_pgs_l},switches=-comm liggghts"
   --agree "pgs=stock:1e-10" --agree "pgs_np2=pgs:1e-10" --agree "pgs_threads2=pgs:1e-10"
   --agree "reset_np2=reset:1e-10"
   --agree "pgs=pgs_stockint:0" --agree "pgs_np2=pgs_stockint_np2:0"
@@ -123,6 +130,7 @@ movbed_clump_test(bed LABELS quick ARGS
   --same "pgs_threads2=stock:^(Neighbor list builds|Dangerous builds) = ([0-9]+)"
   --expect "pgs_threads2:seconds per stage.*skin check [0-9]"
   --agree "pgs=pgs_walls_liggghts:0" --agree "pgs_threads2=pgs_walls_liggghts:0"
+  --agree "pgs_np2=pgs_np2_liggghts_comm:0"
   --expect "pgs_threads2:fix wall/gran xw1 xw2 yw1 yw2 zw1: contacts on 2 threads"
   --reject "pgs_walls_liggghts:fix wall/gran .*: contacts on")
 
@@ -144,10 +152,12 @@ movbed_add_test(NAME styles.multisphere_pgs.bed_periodic NP 2 LABELS quick
   --case "pgs_stockint_np2:2:${_pgs_l} integrator stock"
   --case "stock_np4:4:${_stock},procs=2 2 1" --case "pgs_np4:4:${_pgs_l},procs=2 2 1"
   --case "pgs_stockint_np4:4:${_pgs_l} integrator stock,procs=2 2 1"
+  --case "pgs_np4_liggghts_comm:4:${_pgs_l},procs=2 2 1,switches=-comm liggghts"
   --case "pgs_threads2:1:${_pgs_l} threads 2"
   --agree "pgs=stock:1e-10" --agree "pgs_np2=pgs:1e-10" --agree "pgs_np4=stock_np4:1e-10"
   --agree "pgs_threads2=pgs:1e-10"
-  --agree "pgs_np2=pgs_stockint_np2:0" --agree "pgs_np4=pgs_stockint_np4:0")
+  --agree "pgs_np2=pgs_stockint_np2:0" --agree "pgs_np4=pgs_stockint_np4:0"
+  --agree "pgs_np4=pgs_np4_liggghts_comm:0")
 
 # Sleeping clumps (keyword sleep yes): the 500 clumps of in.bed.setup settle for 1.5 s (nearly
 # all of them fall asleep), then 40 more are poured onto the sleeping bed, whose impacts must

@@ -3,7 +3,8 @@
 
 Each --case NAME:NP:key=value,key=value runs the scene (a LIGGGHTS input in --inputs) with
 movbed in the shared working folder, as  mpiexec -np NP movbed -in SCRIPT -var tag NAME
--var key value ...  (the key `script` instead replaces --script for this case); the scene
+-var key value ...  (the key `script` instead replaces --script for this case, and the key
+`switches` gives movbed's own command-line switches, e.g. switches=-comm liggghts); the scene
 dumps `compute clump/local` rows to clumps_NAME.txt (columns given by --columns). Cases run in
 the order given, so a later case may read a restart file that an earlier one wrote (scenes are
 set up by one serial run that writes a restart, since parallel insertion differs by rank).
@@ -68,10 +69,11 @@ def read_clumps(path, columns):
 
 def run_case(args, name, np_, settings):
     script = dict(settings).get("script", args.script)
-    cmd = [args.mpiexec, "-np", str(np_)] + args.mpiexec_flags.split() + \
-          [args.movbed, "-in", script, "-log", "log.%s" % name, "-var", "tag", name]
+    switches = dict(settings).get("switches", "").split()
+    cmd = [args.mpiexec, "-np", str(np_)] + args.mpiexec_flags.split() + [args.movbed] + \
+        switches + ["-in", script, "-log", "log.%s" % name, "-var", "tag", name]
     for key, value in settings:
-        if key != "script":
+        if key not in ("script", "switches"):
             cmd += ["-var", key, value]
     proc = subprocess.run(cmd, cwd=args.workdir, stdout=subprocess.PIPE,
                           stderr=subprocess.STDOUT, text=True, errors="replace",
