@@ -163,6 +163,14 @@ def spread(values):
     return "%.2f (%.2f-%.2f)" % (float(np.median(values)), min(values), max(values))
 
 
+def round_trip(path):
+    """The round trip in ns of a cross_core output file, or None."""
+    if not os.path.exists(path):
+        return None
+    m = re.search(r"round trip ([0-9]+) ns", open(path).read())
+    return int(m.group(1)) if m else None
+
+
 def scene_table(tools, workdir, scene, repeats):
     """Rows of one scene: per run its loop times, atoms, steps and bulk results of repeat 1."""
     runs = {}
@@ -200,6 +208,13 @@ def scene_table(tools, workdir, scene, repeats):
                         b["ke"], 100 * diff))
     pgs = runs["pgs"]["times"]
     scaling = []
+    trips = [round_trip(os.path.join(workdir, "cross_core_%s_%d.txt" % (scene, rep)))
+             for rep in range(1, repeats + 1)]
+    if "pgs_threads2" in runs and None not in trips:
+        scaling.append("multisphere/pgs, 2 threads / 1 thread in each repeat, with the cores' "
+                       "round trip measured just before it: " + ", ".join(
+                           "%.2f (%d ns)" % (a / t, trip) for a, t, trip in
+                           zip(pgs, runs["pgs_threads2"]["times"], trips)))
     for name, label in (("stock_np2", "stock, 2 ranks / 1 rank"),
                         ("pgs_np2", "multisphere/pgs, 2 ranks / 1 rank"),
                         ("pgs_threads2", "multisphere/pgs, 2 threads / 1 thread"),

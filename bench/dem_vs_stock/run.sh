@@ -13,7 +13,7 @@
 #      stock and movbed alternating so that the machine's drift falls on both;
 #   3. print the tables (speed with its spread, ns per sphere-step, bulk results side by side,
 #      what bounds 2 threads and 2 ranks, the cost of moving data between the cores before and
-#      after: cross_core.cpp) and write docs/benchmarks/dem.md.
+#      after, and before each repeat of a scene: cross_core.cpp) and write docs/benchmarks/dem.md.
 # Usage: bench/dem_vs_stock/run.sh [work-folder]   (default build/bench/dem_vs_stock)
 # Environment: NSTEPS (default 2000), REPEATS (default 2), SCENES (default "bed rain"),
 # SETTLE_TIME (default 1.0 s), MOVBED, PROFILE=1 (adds a perf profile of the serial
@@ -52,7 +52,7 @@ cross_core() {
   fi
 }
 "${CXX:-c++}" -O2 -pthread -o cross_core "$here/cross_core.cpp" 2> /dev/null || rm -f cross_core
-rm -f cross_core_start.txt cross_core_end.txt
+rm -f cross_core_*.txt
 cross_core start
 
 # name ranks clumpfix pairstyle options [core] (stock and movbed alternate). The last two
@@ -78,6 +78,7 @@ if command -v taskset > /dev/null && [[ $(getconf _NPROCESSORS_ONLN) -ge 2 ]]; t
 fi
 for scene in $scenes; do
   for ((rep = 1; rep <= repeats; rep++)); do
+    cross_core "${scene}_$rep"
     for run in "${runs[@]}"; do
       read -r name np fix pair options core <<< "$run"
       options=${options//_/ }
