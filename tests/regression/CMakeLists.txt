@@ -140,7 +140,9 @@ movbed_clump_test(bed LABELS quick ARGS
 # what stock's exchanges give (integrator stock), and stock's trajectories to 1e-10. At 4
 # ranks the oracle is stock at 4 ranks: there stock's own per-sphere velocities at two of the
 # printed steps differ from its 1-rank run (sphere energies 3.5e-7, clumps 1e-16), and
-# multisphere/pgs reproduces that to the bit.
+# multisphere/pgs reproduces that to the bit. The launcher's paired ghost swaps give what
+# LIGGGHTS' own Comm gives (-comm liggghts) to the bit at 2 x 2 ranks, and at 4 x 1 with a ghost
+# cutoff (0.1 m) beyond the next rank's 0.075 m, so that x has two pairs of swaps.
 set(_np4_flags "")  # 4 ranks on fewer cores (Open MPI's mpiexec), as movbed_mpiexec_command does
 if(MOVBED_HOST_CORES LESS 4 AND MPIEXEC_EXECUTABLE MATCHES "mpiexec|mpirun")
   set(_np4_flags --mpiexec-flags=--oversubscribe)
@@ -153,11 +155,13 @@ movbed_add_test(NAME styles.multisphere_pgs.bed_periodic NP 2 LABELS quick
   --case "stock_np4:4:${_stock},procs=2 2 1" --case "pgs_np4:4:${_pgs_l},procs=2 2 1"
   --case "pgs_stockint_np4:4:${_pgs_l} integrator stock,procs=2 2 1"
   --case "pgs_np4_liggghts_comm:4:${_pgs_l},procs=2 2 1,switches=-comm liggghts"
+  --case "pgs_np4x:4:${_pgs_l},procs=4 1 1,ghostcut=0.1"
+  --case "pgs_np4x_liggghts_comm:4:${_pgs_l},procs=4 1 1,ghostcut=0.1,switches=-comm liggghts"
   --case "pgs_threads2:1:${_pgs_l} threads 2"
   --agree "pgs=stock:1e-10" --agree "pgs_np2=pgs:1e-10" --agree "pgs_np4=stock_np4:1e-10"
   --agree "pgs_threads2=pgs:1e-10"
   --agree "pgs_np2=pgs_stockint_np2:0" --agree "pgs_np4=pgs_stockint_np4:0"
-  --agree "pgs_np4=pgs_np4_liggghts_comm:0")
+  --agree "pgs_np4=pgs_np4_liggghts_comm:0" --agree "pgs_np4x=pgs_np4x_liggghts_comm:0")
 
 # Sleeping clumps (keyword sleep yes): the 500 clumps of in.bed.setup settle for 1.5 s (nearly
 # all of them fall asleep), then 40 more are poured onto the sleeping bed, whose impacts must
