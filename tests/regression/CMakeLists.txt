@@ -142,7 +142,10 @@ movbed_clump_test(bed LABELS quick ARGS
 # printed steps differ from its 1-rank run (sphere energies 3.5e-7, clumps 1e-16), and
 # multisphere/pgs reproduces that to the bit. The launcher's paired ghost swaps give what
 # LIGGGHTS' own Comm gives (-comm liggghts) to the bit at 2 x 2 ranks, and at 4 x 1 with a ghost
-# cutoff (0.1 m) beyond the next rank's 0.075 m, so that x has two pairs of swaps.
+# cutoff (0.1 m) beyond the next rank's 0.075 m, so that x has two pairs of swaps. The
+# neighbour lists are built at the same steps as stock's at 1, 2 and 4 ranks (at 4 ranks an
+# owned sphere whose clump was on another rank may hold a position placed a step before, as in
+# stock, and LIGGGHTS' skin check counts that move).
 set(_np4_flags "")  # 4 ranks on fewer cores (Open MPI's mpiexec), as movbed_mpiexec_command does
 if(MOVBED_HOST_CORES LESS 4 AND MPIEXEC_EXECUTABLE MATCHES "mpiexec|mpirun")
   set(_np4_flags --mpiexec-flags=--oversubscribe)
@@ -161,7 +164,10 @@ movbed_add_test(NAME styles.multisphere_pgs.bed_periodic NP 2 LABELS quick
   --agree "pgs=stock:1e-10" --agree "pgs_np2=pgs:1e-10" --agree "pgs_np4=stock_np4:1e-10"
   --agree "pgs_threads2=pgs:1e-10"
   --agree "pgs_np2=pgs_stockint_np2:0" --agree "pgs_np4=pgs_stockint_np4:0"
-  --agree "pgs_np4=pgs_np4_liggghts_comm:0" --agree "pgs_np4x=pgs_np4x_liggghts_comm:0")
+  --agree "pgs_np4=pgs_np4_liggghts_comm:0" --agree "pgs_np4x=pgs_np4x_liggghts_comm:0"
+  --same "pgs=stock:^(Neighbor list builds|Dangerous builds) = ([0-9]+)"
+  --same "pgs_np2=stock:^(Neighbor list builds|Dangerous builds) = ([0-9]+)"
+  --same "pgs_np4=stock_np4:^(Neighbor list builds|Dangerous builds) = ([0-9]+)")
 
 # Sleeping clumps (keyword sleep yes): the 500 clumps of in.bed.setup settle for 1.5 s (nearly
 # all of them fall asleep), then 40 more are poured onto the sleeping bed, whose impacts must
