@@ -51,5 +51,6 @@ add_library(movbed::styles ALIAS movbed_styles)
 target_include_directories(movbed_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # the generated model lists that fix_wall_gran.h needs and Debian does not install
 target_include_directories(movbed_styles PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/styles/liggghts_generated)
-target_link_libraries(movbed_styles PUBLIC LIGGGHTS::LIGGGHTS movbed::clump OpenMP::OpenMP_CXX)
+target_link_libraries(movbed_styles PUBLIC LIGGGHTS::LIGGGHTS movbed::clump OpenMP::OpenMP_CXX
+                      movbed::coupler)  # movbed/coupler/paired_comm.h: the ghost update
 movbed_target_warnings(movbed_styles)

@@ -12,7 +12,7 @@
 #include "input.h"
 #include "lammps.h"
 #include "liggghts_private_access.h"
-#include "paired_comm.h"
+#include "movbed/coupler/paired_comm.h"
 #include "universe.h"
 
 namespace movbed::coupler {

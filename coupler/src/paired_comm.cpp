@@ -1,4 +1,4 @@
-#include "paired_comm.h"
+#include "movbed/coupler/paired_comm.h"
 
 #include <mpi.h>
 
@@ -8,13 +8,139 @@
 
 #include "atom.h"
 #include "atom_vec.h"
+#include "error.h"
 #include "lammps.h"
 
 namespace movbed::coupler {
 
+namespace {
+constexpr int kRestrictTag = 4440;  // the plan's messages (the ghost update itself: tags 0, 1)
+}  // namespace
+
+void PairedComm::exchange() {
+  restricted_ = false;  // the ghosts are dropped
+  LAMMPS_NS::Comm::exchange();
+}
+
+void PairedComm::borders() {
+  restricted_ = false;  // new ghosts, new swaps
+  LAMMPS_NS::Comm::borders();
+}
+
+int PairedComm::restrict_forward(std::vector<unsigned char>& wanted) {
+  restricted_ = false;
+  if (dw_ != nullptr) return -1;
+  const int nall = atom->nlocal + atom->nghost;
+  if (static_cast<int>(wanted.size()) < nall)
+    error->one(FLERR, "movbed PairedComm: internal error: fewer ghost flags than atoms");
+  restricted_send_.assign(nswap, {});
+  restricted_recv_.assign(nswap, {});
+  std::vector<int> keep, entries;
+  // From the last swap back: a ghost that a later swap sends on is known to be needed before
+  // the swap that brought it is planned.
+  for (int s = nswap - 1; s >= 0; --s) {
+    keep.clear();
+    for (int k = 0; k < recvnum[s]; ++k)
+      if (wanted[firstrecv[s] + k]) {
+        keep.push_back(k);
+        restricted_recv_[s].push_back(firstrecv[s] + k);
+      }
+    if (sendproc[s] == me) {
+      entries = keep;
+    } else {  // tell the sender which of its entries; learn which of this rank's are needed
+      entries.resize(sendnum[s]);
+      MPI_Request request;
+      if (sendnum[s] > 0)
+        MPI_Irecv(entries.data(), sendnum[s], MPI_INT, sendproc[s], kRestrictTag, world, &request);
+      if (recvnum[s] > 0)
+        MPI_Send(keep.data(), static_cast<int>(keep.size()), MPI_INT, recvproc[s], kRestrictTag,
+                 world);
+      int count = 0;
+      if (sendnum[s] > 0) {
+        MPI_Status status;
+        MPI_Wait(&request, &status);
+        MPI_Get_count(&status, MPI_INT, &count);
+      }
+      entries.resize(count);
+    }
+    for (const int k : entries) {
+      if (k < 0 || k >= sendnum[s])
+        error->one(FLERR,
+                   "movbed PairedComm: internal error: a ghost plan names an entry "
+                   "outside its swap");
+      const int i = sendlist[s][k];
+      restricted_send_[s].push_back(i);
+      wanted[i] = 1;
+    }
+  }
+  restricted_ = true;
+  int kept = 0;
+  for (const std::vector<int>& ghosts : restricted_recv_) kept += static_cast<int>(ghosts.size());
+  return kept;
+}
+
+// forward_comm with the restriction: the planned entries of each swap, the two swaps of a
+// dimension in flight together as below, each ghost unpacked by LIGGGHTS' own unpack of one atom.
+void PairedComm::forward_restricted_swaps() {
+  LAMMPS_NS::AtomVec* avec = atom->avec;
+  const bool vel = ghost_velocity != 0;
+  const int per_atom = avec->size_forward + (vel ? avec->size_velocity : 0);
+  const auto pack = [&](int s, double* buffer) {
+    const int n = static_cast<int>(restricted_send_[s].size());
+    const int m =
+        vel ? avec->pack_comm_vel(n, restricted_send_[s].data(), buffer, pbc_flag[s], pbc[s])
+            : avec->pack_comm(n, restricted_send_[s].data(), buffer, pbc_flag[s], pbc[s]);
+    if (m != n * per_atom)
+      error->one(FLERR, "movbed PairedComm: internal error: unexpected ghost record size");
+  };
+  for (int first = 0; first < nswap; first += 2) {
+    const int count = std::min(2, nswap - first);
+    MPI_Request requests[4];
+    int pending = 0;
+    for (int k = 0; k < count; ++k) {
+      const int s = first + k;
+      const std::size_t n = restricted_recv_[s].size();
+      if (sendproc[s] == me || n == 0) continue;
+      recv_[k].resize(n * per_atom);
+      MPI_Irecv(recv_[k].data(), static_cast<int>(recv_[k].size()), MPI_DOUBLE, recvproc[s], k,
+                world, &requests[pending++]);
+    }
+    for (int k = 0; k < count; ++k) {
+      const int s = first + k;
+      const std::size_t n = restricted_send_[s].size();
+      if (sendproc[s] == me || n == 0) continue;
+      send_[k].resize(n * per_atom + bufextra);
+      pack(s, send_[k].data());
+      MPI_Isend(send_[k].data(), static_cast<int>(n * per_atom), MPI_DOUBLE, sendproc[s], k, world,
+                &requests[pending++]);
+    }
+    MPI_Waitall(pending, requests, MPI_STATUSES_IGNORE);
+    for (int k = 0; k < count; ++k) {  // in LIGGGHTS' swap order
+      const int s = first + k;
+      double* from = recv_[k].data();
+      if (sendproc[s] == me) {
+        send_[k].resize(restricted_send_[s].size() * per_atom + bufextra);
+        pack(s, send_[k].data());
+        from = send_[k].data();
+      }
+      for (const int j : restricted_recv_[s]) {
+        if (vel)
+          avec->unpack_comm_vel(1, j, from);
+        else
+          avec->unpack_comm(1, j, from);
+        from += per_atom;
+      }
+    }
+  }
+}
+
 void PairedComm::forward_comm(int dummy) {
   if (dw_ != nullptr) {  // a wedge domain skips swaps in borders(): keep LIGGGHTS' order
     LAMMPS_NS::Comm::forward_comm(dummy);
+    return;
+  }
+  if (restricted_) {
+    forward_restricted_swaps();
     return;
   }
   LAMMPS_NS::AtomVec* avec = atom->avec;

@@ -33,6 +33,7 @@
 #include "liggghts_access.h"
 #include "modify.h"
 #include "movbed/clump/counting_sort.h"
+#include "movbed/coupler/paired_comm.h"
 #include "multisphere.h"
 #include "neighbor.h"
 #include "output.h"
@@ -97,6 +98,8 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
         sort_every_ = r.integer(key, 0, 1000000000);
       else if (key == "search")
         search = r.choice<int>(key, {{"moved", 1}, {"full", 0}});
+      else if (key == "ghost_update")
+        ghost_update_needed_ = r.choice<bool>(key, {{"needed", true}, {"all", false}});
       else if (key == "allow_group_and_set")
         allow_group_and_set_ = r.yes_no(key);
       else if (key == "allow_heatsource")
@@ -106,7 +109,7 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
                                     "' (allowed: history, lost, lost_limit, max_overlap, "
                                     "mass_properties, threads, integrator, sleep, "
                                     "sleep_speed, sleep_time, wake_force, sort, search, "
-                                    "allow_group_and_set, allow_heatsource)");
+                                    "ghost_update, allow_group_and_set, allow_heatsource)");
     }
   } catch (const std::invalid_argument& e) {
     error->all(FLERR, (std::string("Illegal fix multisphere/pgs command: ") + e.what()).c_str());
@@ -170,6 +173,7 @@ void FixMultispherePgs::setup(int vflag) {
   take_force_clearing(may_clear_forces());
   take_skin_check(may_check_skin());
   take_walls(true);
+  take_ghost_update(true);
 }
 
 void FixMultispherePgs::init() {
@@ -641,7 +645,14 @@ void FixMultispherePgs::pre_force(int) {
   reset_body_forces();
   if (neighbor->ago == 0 || !table_valid_) {
     StageTimer stage(stage_seconds_[kRebuild]);
+    // a rebuild without new ghosts (after a restart file was written) searches every ghost:
+    // each is brought up to date first, as LIGGGHTS' update at this step would have left it
+    if (restricts_ghosts_ != nullptr && restricts_ghosts_->forward_restricted()) {
+      restricts_ghosts_->unrestrict_forward();
+      comm->forward_comm();
+    }
     rebuild_contacts();
+    restrict_ghost_update();
   }
   // Verlet's clearing, done here (may_clear_forces): by the contact pass over the sorted spheres
   // (all atoms, owned and ghost, since the last rebuild), or else here
@@ -698,9 +709,11 @@ void FixMultispherePgs::post_run() {
   take_force_clearing(false);
   take_skin_check(false);
   take_walls(false);
+  take_ghost_update(false);
   FixMultisphere::post_run();
   print_stage_times();
   print_rebuilds();
+  print_ghost_update();
   if (sleep_) print_sleep_summary();
 }
 

@@ -25,6 +25,10 @@ class FixWallGran;
 class Integrate;
 }  // namespace LAMMPS_NS
 
+namespace movbed::coupler {
+class PairedComm;
+}  // namespace movbed::coupler
+
 namespace movbed::styles {
 
 class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
@@ -112,6 +116,12 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void check_plan();
   void reverse_sphere_motion();
   void forward_sphere_forces();
+  // LIGGGHTS' ghost update of every step restricted to the ghosts this fix reads (keyword
+  // ghost_update; fix_multisphere_pgs_comm.cpp).
+  std::string ghost_update_blocker() const;
+  void take_ghost_update(bool take);
+  void restrict_ghost_update();
+  void print_ghost_update();
   // Sleeping clumps (keyword sleep; fix_multisphere_pgs_sleep.cpp).
   void index_rest();
   void wake_bodies(const clump::BodySet& bodies);
@@ -206,6 +216,14 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   std::vector<std::vector<int>> force_pack_, force_unpack_;    // forward: owners -> images
   int plan_nall_ = -1;                             // atoms (owned + ghost) when the plan was made
   std::vector<double> send_buf_[2], recv_buf_[2];  // per swap of a pair in flight
+  // Keyword ghost_update needed|all; during a run where the restriction is allowed, the Comm
+  // that restricts (else nullptr); the log line last printed; per rebuild of this run, the
+  // ghosts kept current and all ghosts, summed (the line at the end of the run).
+  bool ghost_update_needed_ = true;
+  movbed::coupler::PairedComm* restricts_ghosts_ = nullptr;
+  std::string ghost_update_reported_;
+  std::vector<unsigned char> ghost_wanted_;
+  double ghosts_kept_ = 0, ghosts_all_ = 0, ghost_plans_ = 0;
 
   // Wall-clock seconds per stage of the step on this rank, since the run's set-up; printed
   // (largest and mean over ranks) at the end of each run. A stage that waits for other ranks

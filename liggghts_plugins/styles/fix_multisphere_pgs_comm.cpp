@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <initializer_list>
 #include <set>
 #include <string>
@@ -14,11 +15,15 @@
 #include "atom.h"
 #include "atom_vec.h"
 #include "comm.h"
+#include "compute.h"
+#include "domain.h"
 #include "error.h"
 #include "fix_multisphere_pgs.h"
 #include "fix_property_atom.h"
+#include "force.h"
 #include "liggghts_access.h"
 #include "modify.h"
+#include "movbed/coupler/paired_comm.h"
 #include "multisphere.h"
 #include "update.h"
 
@@ -201,6 +206,115 @@ void FixMultispherePgs::forward_sphere_forces() {
   const GhostSwaps sw = ghost_swaps(*comm);
   send_planned(world, {sw, false, comm->me}, kForceTag, force_pack_, force_unpack_,
                {atom->f, atom->torque}, send_buf_, recv_buf_);
+}
+
+// ---- LIGGGHTS' ghost update of every step (keyword ghost_update) ----
+// Comm::forward_comm sends x, v and omega of every ghost at every step. The ghost cutoff must
+// hold whole clumps (each rank places and sums all spheres of its own clumps), so most ghosts
+// lie beyond the reach of any contact with this rank's spheres. Between two rebuilds this fix
+// reads only the ghosts of its candidate pairs (the pair table) and the ghost images of its own
+// clumps (the placement and the clump sums); with movbed's PairedComm the update is restricted
+// to those (PairedComm::restrict_forward, planned at every rebuild; the others keep what the
+// rebuild's borders() gave them). The same values reach every ghost that is read, so nothing
+// changes (styles.multisphere_pgs.bed and .bed_periodic compare with ghost_update all to the
+// bit). Only where nothing else reads ghosts between rebuilds: integrator movbed, pair_style
+// none, a run (not a minimization), and every other fix and compute of a style known to read
+// owned atoms only (walls, meshes and their neighbour lists loop over the owned atoms;
+// insertion checks overlaps with ghosts, the fluid coupling maps them: every ghost then).
+namespace {
+bool known_owned_only(const char* style, std::initializer_list<const char*> styles) {
+  for (const char* known : styles)
+    if (std::strcmp(style, known) == 0) return true;
+  return false;
+}
+}  // namespace
+
+std::string FixMultispherePgs::ghost_update_blocker() const {
+  if (!ghost_update_needed_) return "keyword ghost_update all";
+  if (integrator_ == Integrator::stock) return "integrator stock";
+  if (dynamic_cast<coupler::PairedComm*>(comm) == nullptr)
+    return "LIGGGHTS' own Comm (movbed -comm liggghts, or after a clear command)";
+  if (update->whichflag != 1) return "a minimization";
+  if (force->pair != nullptr && std::strcmp(force->pair_style, "none") != 0)
+    return std::string("pair_style ") + force->pair_style + " reads ghost atoms";
+  for (int k = 0; k < modify->nfix; ++k) {
+    const LAMMPS_NS::Fix& fix = *modify->fix[k];
+    if (&fix == this ||
+        known_owned_only(fix.style,
+                         {"gravity", "wall/gran", "mesh/surface", "mesh/surface/stress",
+                          "neighlist/mesh", "contacthistory/mesh", "move/mesh", "property/atom",
+                          "property/global", "ave/time", "print", "check/timestep/pgs",
+                          "particletemplate/multisphere", "particledistribution/discrete"}))
+      continue;
+    return std::string("fix ") + fix.id + " (" + fix.style + ") may read ghost atoms";
+  }
+  for (int k = 0; k < modify->ncompute; ++k) {
+    const LAMMPS_NS::Compute& compute = *modify->compute[k];
+    if (known_owned_only(compute.style,
+                         {"temp", "pressure", "pe", "ke", "ke/multisphere", "erotate/sphere",
+                          "erotate/multisphere", "reduce", "property/atom", "com", "clump/local"}))
+      continue;
+    return std::string("compute ") + compute.id + " (" + compute.style + ") may read ghost atoms";
+  }
+  return "";
+}
+
+// At a run's set-up (take) and end: whether the run restricts the ghost update; a line in the
+// log when that changes (only where there are ghosts to update: several ranks or a periodic
+// axis).
+void FixMultispherePgs::take_ghost_update(bool take) {
+  if (restricts_ghosts_ != nullptr) restricts_ghosts_->unrestrict_forward();
+  restricts_ghosts_ = nullptr;
+  if (!take) return;
+  const std::string blocker = ghost_update_blocker();
+  if (blocker.empty()) restricts_ghosts_ = dynamic_cast<coupler::PairedComm*>(comm);
+  const bool ghosts =
+      comm->nprocs > 1 || domain->xperiodic || domain->yperiodic || domain->zperiodic;
+  std::string line = "fix multisphere/pgs: ghost update of every step: ";
+  if (blocker.empty())
+    line +=
+        "only the ghosts of contact candidates and the ghost images of this rank's clumps "
+        "(keyword ghost_update)\n";
+  else if (!ghost_update_needed_)
+    line += "every ghost, as LIGGGHTS does (keyword ghost_update all)\n";
+  else
+    line += "every ghost, as LIGGGHTS does (" + blocker + "; keyword ghost_update)\n";
+  if (ghosts && line != ghost_update_reported_ && comm->me == 0) {
+    if (screen) std::fputs(line.c_str(), screen);
+    if (logfile) std::fputs(line.c_str(), logfile);
+  }
+  ghost_update_reported_ = line;
+}
+
+// After each rebuild of the pair table: the ghosts read until the next one.
+void FixMultispherePgs::restrict_ghost_update() {
+  if (restricts_ghosts_ == nullptr) return;
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  ghost_wanted_.assign(nall, 0);
+  const std::vector<int>& atom_of = grid_.locality_order();  // sorted sphere -> atom
+  for (const int c : candidates_) ghost_wanted_[atom_of[c]] = 1;
+  for (int i = nlocal; i < nall; ++i)
+    if (body_[i] >= 0 && multisphere_.map(body_[i]) >= 0) ghost_wanted_[i] = 1;
+  const int kept = restricts_ghosts_->restrict_forward(ghost_wanted_);
+  if (kept < 0) return;
+  ghosts_kept_ += kept;
+  ghosts_all_ += atom->nghost;
+  ++ghost_plans_;
+}
+
+// One line per run where the update was restricted: how many ghosts it kept current.
+void FixMultispherePgs::print_ghost_update() {
+  double mine[3] = {ghosts_kept_, ghosts_all_, ghost_plans_}, all[3];
+  ghosts_kept_ = ghosts_all_ = ghost_plans_ = 0;
+  MPI_Allreduce(mine, all, 3, MPI_DOUBLE, MPI_SUM, world);
+  if (comm->me != 0 || all[1] == 0) return;  // no ghosts (one rank, no periodic axis)
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "fix multisphere/pgs: ghost update: %.0f of %.0f ghosts per rank kept current "
+                "between rebuilds (%.1f %%; mean over the rebuilds and ranks)\n",
+                all[0] / all[2], all[1] / all[2], all[1] > 0 ? 100.0 * all[0] / all[1] : 0.0);
+  if (screen) std::fputs(line, screen);
+  if (logfile) std::fputs(line, logfile);
 }
 
 // Before atoms move (and before write_restart, which exchanges too): the pair table's touching

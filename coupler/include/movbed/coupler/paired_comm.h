@@ -16,13 +16,35 @@ namespace movbed::coupler {
 // sends what the other receives: here both are packed and posted at once, and unpacked in
 // LIGGGHTS' order. The same values reach the same ghosts (the test runs compare this Comm with
 // LIGGGHTS' own to the bit). Everything else is LIGGGHTS' Comm.
+//
+// A caller that knows which ghosts are read until the next rebuild (fix multisphere/pgs: those
+// in its candidate pairs) may restrict the ghost update to them: restrict_forward plans, swap by
+// swap from the last, which entries of each swap those ghosts need (a ghost relayed through
+// another ghost of an earlier swap makes that one needed too) and tells each sender its
+// entries; forward_comm then packs, sends and unpacks only those, with LIGGGHTS' own pack and
+// unpack per atom (the same values in the same ghosts; the others keep what borders() gave
+// them). exchange() and borders() end the restriction.
 class PairedComm : public LAMMPS_NS::Comm {
  public:
   explicit PairedComm(LAMMPS_NS::LAMMPS* instance) : LAMMPS_NS::Comm(instance) {}
   void forward_comm(int dummy = 0) override;
+  void exchange() override;
+  void borders() override;
+
+  // Collective. wanted: a flag per atom (owned and ghost), set for the ghosts the caller reads;
+  // the ghosts that relay them are flagged here as well. Returns the number of ghosts of this
+  // rank the restricted update keeps current, or -1 where it cannot restrict (a wedge domain).
+  int restrict_forward(std::vector<unsigned char>& wanted);
+  void unrestrict_forward() { restricted_ = false; }
+  bool forward_restricted() const { return restricted_; }
 
  private:
+  void forward_restricted_swaps();
+
   std::vector<double> send_[2], recv_[2];
+  bool restricted_ = false;
+  // per swap: the atoms this rank packs (in sendlist order), and the ghosts it unpacks into
+  std::vector<std::vector<int>> restricted_send_, restricted_recv_;
 };
 
 // Replaces lmp's Comm, as constructed and before any input, with a PairedComm (the launcher).
