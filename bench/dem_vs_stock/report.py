@@ -29,6 +29,7 @@ RUNS = [("stock", "stock fix multisphere + pair gran", "1 x 1"),
         ("pgs_stockint", "multisphere/pgs, history liggghts, integrator stock", "1 x 1"),
         ("pgs_nosort", "multisphere/pgs, history liggghts, sort 0", "1 x 1"),
         ("pgs_threads2_nosort", "multisphere/pgs, history liggghts, sort 0", "1 x 2"),
+        ("pgs_np2_allghosts", "multisphere/pgs, history liggghts, ghost_update all", "2 x 1"),
         ("pgs_moved", "multisphere/pgs, history liggghts, search moved", "1 x 1"),
         ("pgs_moved_np2", "multisphere/pgs, history liggghts, search moved", "2 x 1"),
         ("pgs_moved_threads2", "multisphere/pgs, history liggghts, search moved", "1 x 2"),
@@ -107,6 +108,13 @@ def liggghts_comm(path):
     return float(m[-1]) if m else None
 
 
+def ghosts_kept(path):
+    """Ghosts per rank that the restricted ghost update kept current, and all ghosts per rank
+    (the fix's line at the end of the run; None without it: every ghost updated)."""
+    m = re.findall(r"ghost update: ([0-9]+) of ([0-9]+) ghosts per rank", open(path).read())
+    return (int(m[-1][0]), int(m[-1][1])) if m else None
+
+
 def bounds(workdir, scene, runs):
     """What bounds the parallel runs, per repeat: the share of the serial loop outside the
     fix's threaded stages (LIGGGHTS' step, gravity, output: one thread) and the 2-thread
@@ -125,7 +133,7 @@ def bounds(workdir, scene, runs):
                  "threaded stages (LIGGGHTS' step, gravity, output: one thread), so 2 threads can "
                  "gain at most %s (Amdahl)" % (spread(serial), spread(bound)))
     if "pgs_np2" in runs:
-        exch, comm, loop = [], [], []
+        exch, comm, loop, kept = [], [], [], None
         for rep, t in enumerate(runs["pgs_np2"]["times"], 1):
             log = os.path.join(workdir, "log.%s_pgs_np2_%d" % (scene, rep))
             st, c = stage_seconds(log), liggghts_comm(log)
@@ -134,14 +142,20 @@ def bounds(workdir, scene, runs):
             exch.append(st["body exchange"][1])
             comm.append(c)
             loop.append(t)
+            kept = ghosts_kept(log) or kept
         lines.append("multisphere/pgs at 2 ranks: of a %s s loop, the fix's body exchange takes "
                      "%s s (mean over the ranks, with the waits for the slower rank) and "
                      "LIGGGHTS' ghost communication %s s (medians, range in brackets)"
                      % (spread(loop), spread(exch), spread(comm)))
+        if kept:
+            lines.append("the ghost update of every step at 2 ranks keeps %d of %d ghosts per "
+                         "rank current (%.0f %%: those of contact candidates and the ghost images "
+                         "of the rank's clumps; keyword ghost_update)"
+                         % (kept[0], kept[1], 100.0 * kept[0] / max(kept[1], 1)))
         # if all else halved exactly and the fix's exchanges cost nothing: T1 / (T1 / 2 + comm)
         alone = [t1 / (0.5 * t1 + c) for t1, c in zip(runs["pgs"]["times"], comm)]
-        lines.append("LIGGGHTS' ghost communication alone (forward x, v, omega to the ghosts, "
-                     "and at rebuilds the migration and the new ghosts: its Comm time) bounds "
+        lines.append("LIGGGHTS' ghost communication alone (forward x, v, omega to the ghosts "
+                     "read, and at rebuilds the migration and the new ghosts: its Comm time) bounds "
                      "2 ranks at %s over 1 rank: "
                      "the serial loop halved exactly plus that communication" % spread(alone))
     return lines
@@ -231,6 +245,13 @@ def scene_table(tools, workdir, scene, repeats):
             scaling.append("multisphere/pgs, keyword sort (the default, every 1000 steps) over "
                            "sort 0, %s: %s" % (label, spread([a / t for a, t in zip(
                                runs[ref]["times"], runs[name]["times"])])))
+    # keyword ghost_update needed (the default) over all: what the restricted ghost update gains
+    if "pgs_np2" in runs and "pgs_np2_allghosts" in runs:
+        scaling.append("multisphere/pgs, keyword ghost_update needed (the default) over all, 2 "
+                       "ranks: %s" % spread([a / t for a, t in zip(
+                           runs["pgs_np2_allghosts"]["times"], runs["pgs_np2"]["times"])]))
+        scaling.append("multisphere/pgs with ghost_update all, 2 ranks / 1 rank: %s" % spread(
+            [a / t for a, t in zip(pgs, runs["pgs_np2_allghosts"]["times"])]))
     # keyword search moved (the default with history reset) over the full search, and its scaling
     for name, ref, label in (("pgs_moved", "pgs", "1 rank"), ("pgs_moved_np2", "pgs_np2", "2 ranks"),
                              ("pgs_moved_threads2", "pgs_threads2", "2 threads")):

@@ -8,8 +8,9 @@
 #   2. on each scene ("bed": the settled bed; "rain": the cloud landing on it, contacts
 #      starting and ending every few steps), time the same NSTEPS steps with stock (1 and 2 MPI
 #      ranks) and with multisphere/pgs (1 and 2 ranks, 2 OpenMP threads, both history modes,
-#      with stock's clump integrator: what movbed's integrator gains, and with sort 0 at 1
-#      and 2 threads: what the clump order gains), REPEATS times,
+#      with stock's clump integrator: what movbed's integrator gains, with sort 0 at 1
+#      and 2 threads: what the clump order gains, and with ghost_update all at 2 ranks: what
+#      the restricted ghost update gains), REPEATS times,
 #      stock and movbed alternating so that the machine's drift falls on both;
 #   3. print the tables (speed with its spread, ns per sphere-step, bulk results side by side,
 #      what bounds 2 threads and 2 ranks, the cost of moving data between the cores before and
@@ -68,6 +69,7 @@ runs=(
   "pgs_stockint   1 multisphere/pgs none history_liggghts_integrator_stock"
   "pgs_nosort     1 multisphere/pgs none history_liggghts_sort_0"
   "pgs_threads2_nosort 1 multisphere/pgs none history_liggghts_threads_2_sort_0"
+  "pgs_np2_allghosts 2 multisphere/pgs none history_liggghts_ghost__update_all"
   "pgs_moved      1 multisphere/pgs none history_liggghts_search_moved"
   "pgs_moved_np2  2 multisphere/pgs none history_liggghts_search_moved"
   "pgs_moved_threads2 1 multisphere/pgs none history_liggghts_search_moved_threads_2"
@@ -81,7 +83,9 @@ for scene in $scenes; do
     cross_core "${scene}_$rep"
     for run in "${runs[@]}"; do
       read -r name np fix pair options core <<< "$run"
+      options=${options//__/@}  # "__": an underscore in a keyword; "_": a space
       options=${options//_/ }
+      options=${options//@/_}
       pin=()
       [[ -n "${core:-}" ]] && pin=(taskset -c "$core")
       [[ "$options" == "-" ]] && options=""
