@@ -109,10 +109,12 @@ def liggghts_comm(path):
 
 
 def ghosts_kept(path):
-    """Ghosts per rank that the restricted ghost update kept current, and all ghosts per rank
-    (the fix's line at the end of the run; None without it: every ghost updated)."""
-    m = re.findall(r"ghost update: ([0-9]+) of ([0-9]+) ghosts per rank", open(path).read())
-    return (int(m[-1][0]), int(m[-1][1])) if m else None
+    """Ghosts per rank: all, those within reach of a contact, and those the ghost update kept
+    current (the fix's line at the end of the run; None without it)."""
+    m = re.findall(r"ghosts per rank \(mean over the rebuilds and ranks\): ([0-9]+), of them "
+                   r"([0-9]+) within reach of a contact \(searched and gathered\) and ([0-9]+) "
+                   r"kept current", open(path).read())
+    return tuple(int(v) for v in m[-1]) if m else None
 
 
 def bounds(workdir, scene, runs):
@@ -148,10 +150,12 @@ def bounds(workdir, scene, runs):
                      "LIGGGHTS' ghost communication %s s (medians, range in brackets)"
                      % (spread(loop), spread(exch), spread(comm)))
         if kept:
-            lines.append("the ghost update of every step at 2 ranks keeps %d of %d ghosts per "
-                         "rank current (%.0f %%: those of contact candidates and the ghost images "
-                         "of the rank's clumps; keyword ghost_update)"
-                         % (kept[0], kept[1], 100.0 * kept[0] / max(kept[1], 1)))
+            lines.append("multisphere/pgs at 2 ranks: %d ghosts per rank, of them %d within "
+                         "reach of a contact (searched and gathered at every step) and %d (%.0f "
+                         "%%: those of contact candidates and the ghost images of the rank's "
+                         "clumps) kept current by the ghost update of every step (keyword "
+                         "ghost_update)" % (kept[0], kept[1], kept[2],
+                                            100.0 * kept[2] / max(kept[0], 1)))
         # if all else halved exactly and the fix's exchanges cost nothing: T1 / (T1 / 2 + comm)
         alone = [t1 / (0.5 * t1 + c) for t1, c in zip(runs["pgs"]["times"], comm)]
         lines.append("LIGGGHTS' ghost communication alone (forward x, v, omega to the ghosts "

@@ -518,59 +518,113 @@ clump::SphereData FixMultispherePgs::atom_data() const {
   return s;
 }
 
-// Each atom's index among the atoms of the last full candidate search (clump::CandidatePairs
+// Each sphere's index among the spheres of the last full candidate search (clump::CandidatePairs
 // keeps that search's pairs), or nullptr at the set-up of a run: the same index while LIGGGHTS
-// keeps the atoms in order; after a migration, new ghosts or an atom sort, the index of the atom
-// with the same tag and body then (-1: none, or a tag with several images then: periodic
-// ghosts; CandidatePairs searches those atoms again).
-const int* FixMultispherePgs::previous_spheres(const clump::SphereData& s) {
+// keeps the atoms in order; after a migration, new ghosts, an atom sort or a change in the
+// ghosts within reach, the index of the sphere with the same tag and body then (-1: none, or a
+// tag with several images then: periodic ghosts; CandidatePairs searches those again).
+const int* FixMultispherePgs::previous_spheres(const ReachableSpheres& r) {
   if (update->setupflag) return nullptr;
-  const int n_then = static_cast<int>(searched_tags_.size());
-  previous_.resize(s.n);
-  if (s.n == n_then && (s.n == 0 || std::memcmp(s.tag, searched_tags_.data(),
-                                                sizeof(LAMMPS_NS::tagint) * s.n) == 0)) {
-    for (int i = 0; i < s.n; ++i) previous_[i] = i;
+  const int n = r.n, n_then = static_cast<int>(searched_tags_.size());
+  previous_.resize(n);
+  if (n == n_then &&
+      (n == 0 || std::memcmp(r.tag, searched_tags_.data(), sizeof(LAMMPS_NS::tagint) * n) == 0)) {
+    for (int i = 0; i < n; ++i) previous_[i] = i;
     return previous_.data();
   }
   LAMMPS_NS::tagint max_tag = 0;
   for (const LAMMPS_NS::tagint t : searched_tags_) max_tag = std::max(max_tag, t);
-  for (int i = 0; i < s.n; ++i) max_tag = std::max(max_tag, s.tag[i]);
+  for (int i = 0; i < n; ++i) max_tag = std::max(max_tag, r.tag[i]);
   if (static_cast<LAMMPS_NS::tagint>(tag_slot_.size()) <= max_tag)
     tag_slot_.resize(max_tag + 1, -1);
   for (int k = 0; k < n_then; ++k) {
     int& slot = tag_slot_[searched_tags_[k]];
     slot = slot == -1 ? k : -2;
   }
-  for (int i = 0; i < s.n; ++i) {
-    const int k = s.tag[i] >= 0 ? tag_slot_[s.tag[i]] : -1;
-    previous_[i] = k >= 0 && searched_bodies_[k] == body_[i] ? k : -1;
+  for (int i = 0; i < n; ++i) {
+    const int k = r.tag[i] >= 0 ? tag_slot_[r.tag[i]] : -1;
+    previous_[i] = k >= 0 && searched_bodies_[k] == r.body[i] ? k : -1;
   }
   for (const LAMMPS_NS::tagint t : searched_tags_) tag_slot_[t] = -1;
   return previous_.data();
 }
 
-// On neighbour-rebuild steps: sort the spheres into the PGS grid, find candidate pairs (again
-// only where spheres moved: clump::CandidatePairs, the atoms matched to those of its last full
-// search by previous_spheres) and start a new pair table from the per-sphere history.
-void FixMultispherePgs::rebuild_contacts() {
+// The spheres that can be in a candidate pair: every owned sphere, and the ghosts within
+// r_g + r_max + 2 skin of this rank's subdomain (r_max: the largest owned sphere). A pair
+// needs an owned end within r_i + r_j + skin, and an owned sphere lies inside the subdomain at a
+// neighbour rebuild, or at most half the skin outside it at a rebuild between two (after a
+// restart file): a ghost farther away is in no pair. The ghost cutoff holds whole clumps, so on
+// the bench scenes at 2 ranks about a third of the ghosts are out of reach; the candidate
+// search, the sorted spheres and the pair table leave them out (and the gather of every step).
+// Every ghost in a triclinic box (its subdomain bounds are in lamda coordinates).
+FixMultispherePgs::ReachableSpheres FixMultispherePgs::reachable_spheres(
+    const clump::SphereData& s) {
+  ReachableSpheres r{s.n, s.n_owned, s.x, s.radius, body_, s.tag, nullptr};
+  if (domain->triclinic || s.n == s.n_owned) return r;
+  double r_max = 0.0;
+  for (int i = 0; i < s.n_owned; ++i) r_max = std::max(r_max, s.radius[i]);
+  const double margin = r_max + 2.0 * neighbor->skin;
+  reach_atom_.resize(s.n);
+  int n = 0;
+  for (int i = 0; i < s.n; ++i) {
+    if (i >= s.n_owned) {
+      double d2 = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        const double x = s.x[3 * i + a];
+        const double d = std::max({domain->sublo[a] - x, x - domain->subhi[a], 0.0});
+        d2 += d * d;
+      }
+      const double reach = s.radius[i] + margin;
+      if (d2 > reach * reach) continue;
+    }
+    reach_atom_[n++] = i;
+  }
+  if (n == s.n) return r;
+  reach_atom_.resize(n);
+  reach_x_.resize(3 * static_cast<std::size_t>(n));
+  reach_radius_.resize(n);
+  reach_body_.resize(n);
+  reach_tag_.resize(n);
+  for (int k = 0; k < n; ++k) {
+    const int i = reach_atom_[k];
+    for (int a = 0; a < 3; ++a) reach_x_[3 * static_cast<std::size_t>(k) + a] = s.x[3 * i + a];
+    reach_radius_[k] = s.radius[i];
+    reach_body_[k] = body_[i];
+    reach_tag_[k] = s.tag[i];
+  }
+  return {n,
+          s.n_owned,
+          reach_x_.data(),
+          reach_radius_.data(),
+          reach_body_.data(),
+          reach_tag_.data(),
+          reach_atom_.data()};
+}
+
+// On neighbour-rebuild steps: sort the spheres within reach into the PGS grid, find candidate
+// pairs (again only where spheres moved: clump::CandidatePairs, the spheres matched to those of
+// its last full search by previous_spheres) and start a new pair table from the per-sphere
+// history. Returns the ghosts within reach.
+int FixMultispherePgs::rebuild_contacts() {
   const clump::SphereData s = atom_data();
+  const ReachableSpheres r = reachable_spheres(s);
   clump::SphereSet set;
-  set.x = s.x;
-  set.radius = s.radius;
-  set.body = body_;
-  set.n = s.n;
-  set.n_owned = s.n_owned;
-  const int* previous = search_moved_ ? previous_spheres(s) : nullptr;
+  set.x = r.x;
+  set.radius = r.radius;
+  set.body = r.body;
+  set.n = r.n;
+  set.n_owned = r.n_owned;
+  const int* previous = search_moved_ ? previous_spheres(r) : nullptr;
   candidate_pairs_.find(set, neighbor->skin, previous, grid_, candidates_, threads_,
                         !search_moved_);
   if (search_moved_ && candidate_pairs_.last_full()) {
-    searched_tags_.assign(s.tag, s.tag + s.n);
-    searched_bodies_.assign(body_, body_ + s.n);
+    searched_tags_.assign(r.tag, r.tag + r.n);
+    searched_bodies_.assign(r.body, r.body + r.n);
   }
   // Spheres and pairs in Morton order, so that both ends of a pair sit in nearby memory.
   const std::vector<int>& morton = grid_.locality_order();
-  rank_.resize(s.n);
-  for (int k = 0; k < s.n; ++k) rank_[morton[k]] = k;
+  rank_.resize(r.n);
+  for (int k = 0; k < r.n; ++k) rank_[morton[k]] = k;
   for (int& c : candidates_) c = rank_[c];
   // NOTE: in the order of the ranks of both ends, the table (and the order in which a sphere's
   // pair forces are added) follows from the set of pairs alone, so search moved and search full
@@ -579,14 +633,20 @@ void FixMultispherePgs::rebuild_contacts() {
   // the bit over the 200 steps of styles.multisphere_pgs.bed, where both ends' order gave
   // 4.1e-17, and after 1 s of settling 1500 clumps a bed that differs from stock's by 2.0 % in
   // solid fraction, another realization, where the search's order gives stock's bed).
-  sort_pairs(candidates_, s.n, search_moved_ || history_mode_ != clump::HistoryMode::liggghts);
-  sorted_.reorder(morton, s.radius, s.mass, s.type, s.tag, s.n_owned, threads_);
-  if (s.n > 0) sorted_.gather(s.x, threads_);
+  sort_pairs(candidates_, r.n, search_moved_ || history_mode_ != clump::HistoryMode::liggghts);
+  if (r.atom != nullptr) {  // the sorted spheres' atoms
+    sorted_atoms_.resize(r.n);
+    for (int k = 0; k < r.n; ++k) sorted_atoms_[k] = r.atom[morton[k]];
+  }
+  sorted_.reorder(r.atom != nullptr ? sorted_atoms_ : morton, s.radius, s.mass, s.type, s.tag,
+                  s.n_owned, s.n, threads_);
+  if (r.n > 0) sorted_.gather(s.x, threads_);
   pairs_.rebuild(candidates_, sorted_.view(), history_, history_mode_, threads_);
   index_bodies();
   index_sphere_bodies();
   table_valid_ = true;
   ++rebuilds_;
+  return r.n - r.n_owned;
 }
 
 // Interleaved pairs (a, b) in the order of min(a, b), stable: by_both_ends, in the order of
@@ -651,14 +711,15 @@ void FixMultispherePgs::pre_force(int) {
       restricts_ghosts_->unrestrict_forward();
       comm->forward_comm();
     }
-    rebuild_contacts();
-    restrict_ghost_update();
+    const int reachable = rebuild_contacts();
+    setup_rebuild_ = update->setupflag != 0;
+    count_ghosts(reachable, plan_ghost_update());
   }
   // Verlet's clearing, done here (may_clear_forces): by the contact pass over the sorted spheres
   // (all atoms, owned and ghost, since the last rebuild), or else here
   bool clear = clears_forces_of_ != nullptr && clears_forces_of_ == update->integrate;
   const int nall = atom->nlocal + atom->nghost;
-  if (clear && sorted_.size() != nall) {
+  if (clear && (sorted_.atoms() != nall || sorted_.size() == 0)) {
     if (nall > 0) {
       std::fill(atom->f[0], atom->f[0] + 3 * static_cast<std::size_t>(nall), 0.0);
       std::fill(atom->torque[0], atom->torque[0] + 3 * static_cast<std::size_t>(nall), 0.0);

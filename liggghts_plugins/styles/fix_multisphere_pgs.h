@@ -82,8 +82,19 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   double max_sphere_radius();
   void correct_templates();  // fix_multisphere_pgs_templates.cpp
   clump::SphereData atom_data() const;
-  void rebuild_contacts();
-  const int* previous_spheres(const clump::SphereData& s);
+  int rebuild_contacts();  // returns the ghosts within reach of a pair
+  // The spheres within reach of a pair at a rebuild (reachable_spheres): all atoms (atom ==
+  // nullptr), or the owned ones and the ghosts within reach, copied (atom: their atom indices).
+  struct ReachableSpheres {
+    int n, n_owned;
+    const double* x;
+    const double* radius;
+    const int* body;
+    const LAMMPS_NS::tagint* tag;
+    const int* atom;
+  };
+  ReachableSpheres reachable_spheres(const clump::SphereData& s);
+  const int* previous_spheres(const ReachableSpheres& r);
   void sort_pairs(std::vector<int>& pairs, int n, bool by_both_ends);
   void index_bodies();
   void check_contacts(const clump::ContactStats& stats);
@@ -120,7 +131,8 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   // ghost_update; fix_multisphere_pgs_comm.cpp).
   std::string ghost_update_blocker() const;
   void take_ghost_update(bool take);
-  void restrict_ghost_update();
+  int plan_ghost_update();
+  void count_ghosts(int reachable, int kept);
   void print_ghost_update();
   // Sleeping clumps (keyword sleep; fix_multisphere_pgs_sleep.cpp).
   void index_rest();
@@ -168,6 +180,11 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   clump::PairTable pairs_;
   clump::ContactHistory history_;
   std::vector<int> candidates_, pair_scratch_, rank_;
+  // the spheres within reach at the last rebuild, when some ghosts are not: their atoms, the
+  // copies the search reads, and the atoms of the sorted spheres
+  std::vector<int> reach_atom_, reach_body_, sorted_atoms_;
+  std::vector<double> reach_x_, reach_radius_;
+  std::vector<LAMMPS_NS::tagint> reach_tag_;
   std::vector<int> body_start_, body_members_;  // local body -> its owned/first-ghost spheres
   bool table_valid_ = false;                    // the pair table matches the current atom indices
   // During a run, LIGGGHTS' per-step passes over the atoms that this fix does instead, threaded
@@ -217,13 +234,15 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   int plan_nall_ = -1;                             // atoms (owned + ghost) when the plan was made
   std::vector<double> send_buf_[2], recv_buf_[2];  // per swap of a pair in flight
   // Keyword ghost_update needed|all; during a run where the restriction is allowed, the Comm
-  // that restricts (else nullptr); the log line last printed; per rebuild of this run, the
-  // ghosts kept current and all ghosts, summed (the line at the end of the run).
+  // that restricts (else nullptr); the log line last printed; summed over this run's rebuilds,
+  // the ghosts, those within reach of a pair, those kept current, and the rebuilds (the line
+  // at the end of the run).
   bool ghost_update_needed_ = true;
   movbed::coupler::PairedComm* restricts_ghosts_ = nullptr;
   std::string ghost_update_reported_;
   std::vector<unsigned char> ghost_wanted_;
-  double ghosts_kept_ = 0, ghosts_all_ = 0, ghost_plans_ = 0;
+  double ghost_counts_[4] = {};
+  bool setup_rebuild_ = false;  // the last rebuild was in a run's set-up
 
   // Wall-clock seconds per stage of the step on this rank, since the run's set-up; printed
   // (largest and mean over ranks) at the end of each run. A stage that waits for other ranks

@@ -268,6 +268,9 @@ void FixMultispherePgs::take_ghost_update(bool take) {
   if (!take) return;
   const std::string blocker = ghost_update_blocker();
   if (blocker.empty()) restricts_ghosts_ = dynamic_cast<coupler::PairedComm*>(comm);
+  // the set-up's own rebuild (setup_pre_force) came before: restrict from the first step on
+  if (restricts_ghosts_ != nullptr && table_valid_ && setup_rebuild_)
+    ghost_counts_[2] += plan_ghost_update() - atom->nghost;
   const bool ghosts =
       comm->nprocs > 1 || domain->xperiodic || domain->yperiodic || domain->zperiodic;
   std::string line = "fix multisphere/pgs: ghost update of every step: ";
@@ -286,33 +289,42 @@ void FixMultispherePgs::take_ghost_update(bool take) {
   ghost_update_reported_ = line;
 }
 
-// After each rebuild of the pair table: the ghosts read until the next one.
-void FixMultispherePgs::restrict_ghost_update() {
-  if (restricts_ghosts_ == nullptr) return;
+// After each rebuild of the pair table: the ghosts read until the next one. Returns the ghosts
+// the update keeps current.
+int FixMultispherePgs::plan_ghost_update() {
+  if (restricts_ghosts_ == nullptr) return atom->nghost;
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   ghost_wanted_.assign(nall, 0);
-  const std::vector<int>& atom_of = grid_.locality_order();  // sorted sphere -> atom
-  for (const int c : candidates_) ghost_wanted_[atom_of[c]] = 1;
+  const clump::SphereData sorted = sorted_.view();
+  for (const int c : candidates_) ghost_wanted_[sorted.atom_index(c)] = 1;
   for (int i = nlocal; i < nall; ++i)
     if (body_[i] >= 0 && multisphere_.map(body_[i]) >= 0) ghost_wanted_[i] = 1;
-  const int kept = restricts_ghosts_->restrict_forward(ghost_wanted_);
-  if (kept < 0) return;
-  ghosts_kept_ += kept;
-  ghosts_all_ += atom->nghost;
-  ++ghost_plans_;
+  const int planned = restricts_ghosts_->restrict_forward(ghost_wanted_);
+  return planned >= 0 ? planned : atom->nghost;  // (a wedge: every ghost)
 }
 
-// One line per run where the update was restricted: how many ghosts it kept current.
+// The counts for the line at the end of the run, per rebuild: the ghosts, those within reach of
+// a pair and those kept current.
+void FixMultispherePgs::count_ghosts(int reachable, int kept) {
+  ghost_counts_[0] += atom->nghost;
+  ghost_counts_[1] += reachable;
+  ghost_counts_[2] += kept;
+  ghost_counts_[3] += 1;
+}
+
+// One line per run where there are ghosts: how many per rank, how many of them the search and
+// the gather held (within reach of a pair), and how many the ghost update kept current.
 void FixMultispherePgs::print_ghost_update() {
-  double mine[3] = {ghosts_kept_, ghosts_all_, ghost_plans_}, all[3];
-  ghosts_kept_ = ghosts_all_ = ghost_plans_ = 0;
-  MPI_Allreduce(mine, all, 3, MPI_DOUBLE, MPI_SUM, world);
-  if (comm->me != 0 || all[1] == 0) return;  // no ghosts (one rank, no periodic axis)
-  char line[200];
+  double all[4];
+  MPI_Allreduce(ghost_counts_, all, 4, MPI_DOUBLE, MPI_SUM, world);
+  for (double& c : ghost_counts_) c = 0;
+  if (comm->me != 0 || all[0] == 0) return;  // no ghosts (one rank, no periodic axis)
+  char line[320];
   std::snprintf(line, sizeof line,
-                "fix multisphere/pgs: ghost update: %.0f of %.0f ghosts per rank kept current "
-                "between rebuilds (%.1f %%; mean over the rebuilds and ranks)\n",
-                all[0] / all[2], all[1] / all[2], all[1] > 0 ? 100.0 * all[0] / all[1] : 0.0);
+                "fix multisphere/pgs: ghosts per rank (mean over the rebuilds and ranks): %.0f, "
+                "of them %.0f within reach of a contact (searched and gathered) and %.0f kept "
+                "current between rebuilds (keyword ghost_update)\n",
+                all[0] / all[3], all[1] / all[3], all[2] / all[3]);
   if (screen) std::fputs(line, screen);
   if (logfile) std::fputs(line, logfile);
 }

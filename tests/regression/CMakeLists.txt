@@ -136,10 +136,10 @@ movbed_clump_test(bed LABELS quick ARGS
   --agree "pgs_np2=pgs_np2_liggghts_comm:0" --agree "pgs_np2=pgs_np2_all_ghosts:0"
   --agree "pgs_np2_restarts=pgs_np2_restarts_all_ghosts:0"
   --expect "pgs_np2:ghost update of every step: only the ghosts of contact candidates"
-  --expect "pgs_np2:ghost update: [0-9]+ of [0-9]+ ghosts per rank kept current"
+  --expect "pgs_np2:ghosts per rank \\(mean over the rebuilds and ranks\\): [0-9]+, of them [0-9]+ within reach of a contact \\(searched and gathered\\) and [0-9]+ kept current"
   --expect "pgs_np2_all_ghosts:every ghost, as LIGGGHTS does \\(keyword ghost_update all"
   --expect "pgs_np2_liggghts_comm:every ghost, as LIGGGHTS does \\(LIGGGHTS' own Comm"
-  --reject "pgs:ghost update"
+  --reject "pgs:ghost update|ghosts per rank"
   --expect "pgs_threads2:fix wall/gran xw1 xw2 yw1 yw2 zw1: contacts on 2 threads"
   --reject "pgs_walls_liggghts:fix wall/gran .*: contacts on")
 
@@ -173,7 +173,7 @@ movbed_add_test(NAME styles.multisphere_pgs.bed_periodic NP 2 LABELS quick
   --case "pgs_all_ghosts:1:${_pgs_l} ghost_update all"
   --agree "pgs=stock:1e-10" --agree "pgs_np2=pgs:1e-10" --agree "pgs_np4=stock_np4:1e-10"
   --agree "pgs=pgs_all_ghosts:0"
-  --expect "pgs:ghost update: [0-9]+ of [0-9]+ ghosts per rank kept current"
+  --expect "pgs:ghosts per rank \\(mean over the rebuilds and ranks\\): [0-9]+, of them [0-9]+ within reach of a contact \\(searched and gathered\\) and [0-9]+ kept current"
   --agree "pgs_threads2=pgs:1e-10"
   --agree "pgs_np2=pgs_stockint_np2:0" --agree "pgs_np4=pgs_stockint_np4:0"
   --agree "pgs_np4=pgs_np4_liggghts_comm:0" --agree "pgs_np4x=pgs_np4x_liggghts_comm:0"

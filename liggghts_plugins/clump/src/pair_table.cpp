@@ -142,20 +142,20 @@ void PairTable::split_pairs(int parts) {
 }
 
 // direct_ for `parts` threads (the pair loop's ranges of pairs, split_pairs; the atoms'
-// thread_range over n_spheres): an owned end is direct where every pair of its sphere lies in
+// thread_range over n_atoms): an owned end is direct where every pair of its sphere lies in
 // the range of the thread that holds its atom. Its sums then get, from that thread alone and in
 // pair order, what the kept lists would give them in pair order. Once per rebuild (and thread
 // count), threaded: each thread marks the atoms of other threads that its pairs reach, then
 // flags its pairs' ends that are its own and unmarked.
-void PairTable::index_direct(int n_spheres, int parts) {
+void PairTable::index_direct(int n_atoms, int parts) {
   const int npairs = size();
-  reached_.assign(static_cast<std::size_t>(std::max(n_spheres, 0)), 0);
+  reached_.assign(static_cast<std::size_t>(std::max(n_atoms, 0)), 0);
   direct_.resize(npairs);
   split_pairs(parts);
   int team = parts;
 #pragma omp parallel num_threads(parts)
   {
-    const auto [first, last] = thread_range(n_spheres);
+    const auto [first, last] = thread_range(n_atoms);
     // this thread's pairs (the split made for `parts` threads; a smaller team: flags unused)
     const int me = thread_index();
     const int begin = team_size() == parts ? pair_bounds_[me] : 0;
@@ -183,7 +183,7 @@ void PairTable::index_direct(int n_spheres, int parts) {
   }
   // a smaller team than asked made no flags: none are used, and the next call indexes again
   direct_parts_ = team == parts ? parts : 0;
-  direct_n_ = n_spheres;
+  direct_n_ = n_atoms;
 }
 
 // Pairs at rest follow the spheres at rest incrementally (no pass over all pairs when a few
@@ -314,11 +314,12 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
   const long reused = kRest ? rest_touching_ : 0;  // pairs at rest not evaluated in this call
   const int npairs = size();
   if (threaded && static_cast<int>(kept_.size()) < threads) kept_.resize(threads);
-  if (threaded && (direct_parts_ != threads || direct_n_ != s.n)) index_direct(s.n, threads);
+  if (threaded && (direct_parts_ != threads || direct_n_ != s.atoms()))
+    index_direct(s.atoms(), threads);
   if (threaded) {  // (a smaller team than asked: any fixed owner per atom gives the same bits)
     atom_bounds_.resize(threads + 1);
     for (int t = 0; t <= threads; ++t)
-      atom_bounds_[t] = static_cast<int>(static_cast<long>(s.n) * t / threads);
+      atom_bounds_[t] = static_cast<int>(static_cast<long>(s.atoms()) * t / threads);
   }
   // Two spheres approach each other by at most twice the largest motion (a margin of 1e-9
   // covers the rounding of the distances).
@@ -334,7 +335,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
     parts = omp_get_num_threads(), me = omp_get_thread_num();
 #endif
     if (out.clear) {  // this thread's atoms: those it adds to below (thread_of)
-      const auto [first, last] = thread_range(s.n);
+      const auto [first, last] = thread_range(s.atoms());
       const std::size_t from = 3 * static_cast<std::size_t>(first);
       const std::size_t bytes = 3 * sizeof(double) * static_cast<std::size_t>(last - first);
       std::memset(out.f + from, 0, bytes);  // all bits zero: +0.0
@@ -359,7 +360,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
       for (int k = 0; k < s.n; ++k) {
         if (!rest_has_[k]) continue;
         const std::size_t a = s.atom_index(k);
-        if (threaded && thread_of(static_cast<int>(a), s.n, parts) != me) continue;
+        if (threaded && thread_of(static_cast<int>(a), s.atoms(), parts) != me) continue;
         const double* sum = &rest_sum_[6 * static_cast<std::size_t>(k)];
         for (int c = 0; c < 3; ++c) {
           out.f[3 * a + c] += sum[c];
@@ -567,7 +568,7 @@ void PairTable::store_history(const SphereData& s, HistoryMode mode, ContactHist
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
     // this thread's atoms (thread_range over the atom indices): it alone writes their lists
-    const auto [first, last] = thread_range(s.n);
+    const auto [first, last] = thread_range(s.atoms());
     const auto mine = [&, first = first, last = last](int i) {
       const int a = static_cast<int>(s.atom_index(i));
       return s.is_owned(i) && a >= first && a < last;

@@ -19,9 +19,11 @@ double* cache_aligned(std::vector<double>& v, std::size_t count) {
 }  // namespace
 
 void SortedSpheres::reorder(const std::vector<int>& order, const double* radius, const double* mass,
-                            const int* type, const int* tag, int n_owned, int threads) {
+                            const int* type, const int* tag, int n_owned, int n_atoms,
+                            int threads) {
   const std::size_t n = order.size();
   atom_ = order;
+  n_atoms_ = n_atoms;
   type_.resize(n);
   tag_.resize(n);
   owned_.resize(n);
@@ -70,6 +72,7 @@ SphereData SortedSpheres::view(const double* v, const double* omega) const {
   s.tag = tag_.data();
   s.owned = owned_.data();
   s.atom = atom_.data();
+  s.n_atoms = n_atoms_;
   return s;
 }
 

@@ -42,6 +42,10 @@ struct SphereData {
   const unsigned char* rest = nullptr;
   long rest_version = 0;  // changes whenever the flags in `rest` change
   int n = 0, n_owned = 0;
+  // the atoms of the per-atom arrays (f, torque, v, omega, history), more than n where some
+  // atoms are not among the spheres (ghosts out of reach); -1: n
+  int n_atoms = -1;
+  int atoms() const { return n_atoms < 0 ? n : n_atoms; }
   bool is_owned(int i) const { return owned ? owned[i] != 0 : i < n_owned; }
   const double* x_of(int i) const { return x + static_cast<std::size_t>(i) * xstride; }
   const double* v_of(int i) const { return v + static_cast<std::size_t>(atom_index(i)) * vstride; }
@@ -134,7 +138,7 @@ class PairTable {
   void deposit(int p, const ContactForce& c, const SphereForces& out) const;
   void keep(int p, const ContactForce& c, const int* atom_bounds, KeptLists& to,
             const SphereForces& out, const unsigned char* direct_ends) const;
-  void index_direct(int n_spheres, int parts);
+  void index_direct(int n_atoms, int parts);
   void update_rest(const SphereData& s);
   void mark_dirty(int sphere);
   void sum_dirty(const SphereData& s);
@@ -183,7 +187,7 @@ class PairTable {
   std::vector<Kept> kept_;  // several threads: per thread, grow-only
   // Several threads: per pair, bit 0 (i end) and bit 1 (j end) set where the pair's thread adds
   // to that end's sphere itself (an owned sphere of its atom range whose pairs are all in its
-  // range of pairs), for direct_parts_ threads and direct_n_ spheres (0: not indexed since the
+  // range of pairs), for direct_parts_ threads and direct_n_ atoms (0: not indexed since the
   // rebuild).
   std::vector<unsigned char> direct_;
   std::vector<char> reached_;  // scratch: per atom, reached by the pairs of another thread

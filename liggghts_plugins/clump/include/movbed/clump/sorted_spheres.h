@@ -22,9 +22,10 @@ namespace movbed::clump {
 
 class SortedSpheres {
  public:
-  // At a rebuild: order[k] = atom index of sorted sphere k; atoms [0, n_owned) are owned.
+  // At a rebuild: order[k] = atom index of sorted sphere k; atoms [0, n_owned) are owned, and
+  // there are n_atoms (the per-atom arrays' length; some of them may be left out of order).
   void reorder(const std::vector<int>& order, const double* radius, const double* mass,
-               const int* type, const int* tag, int n_owned, int threads = 1);
+               const int* type, const int* tag, int n_owned, int n_atoms, int threads = 1);
   // Every step: current positions (3 per atom, atom order) into sorted order. Returns the
   // largest distance a sphere moved since the previous gather (since the reorder: from 0).
   double gather(const double* x, int threads);
@@ -32,11 +33,13 @@ class SortedSpheres {
   // (3 per atom; nullptr where the caller reads neither).
   SphereData view(const double* v = nullptr, const double* omega = nullptr) const;
   int size() const { return static_cast<int>(atom_.size()); }
+  int atoms() const { return n_atoms_; }  // the atoms at the last reorder
 
  private:
   // Records: position x[3], radius.
   static constexpr int kPosition = 4;
   std::vector<int> atom_, type_, tag_;
+  int n_atoms_ = 0;
   std::vector<unsigned char> owned_;
   std::vector<double> mass_;
   std::vector<double> position_;     // storage; records start at a cache line:
