@@ -268,9 +268,12 @@ void FixMultispherePgs::take_ghost_update(bool take) {
   if (!take) return;
   const std::string blocker = ghost_update_blocker();
   if (blocker.empty()) restricts_ghosts_ = dynamic_cast<coupler::PairedComm*>(comm);
-  // the set-up's own rebuild (setup_pre_force) came before: restrict from the first step on
-  if (restricts_ghosts_ != nullptr && table_valid_ && setup_rebuild_)
-    ghost_counts_[2] += plan_ghost_update() - atom->nghost;
+  // the set-up's own rebuild (setup_pre_force) came before, counted with every ghost kept:
+  // restrict from the first step on
+  if (restricts_ghosts_ != nullptr && table_valid_ && setup_rebuild_) {
+    const int kept = plan_ghost_update();
+    if (ghost_counts_[3] > 0) ghost_counts_[2] += kept - atom->nghost;
+  }
   const bool ghosts =
       comm->nprocs > 1 || domain->xperiodic || domain->yperiodic || domain->zperiodic;
   std::string line = "fix multisphere/pgs: ghost update of every step: ";
