@@ -549,38 +549,26 @@ const int* FixMultispherePgs::previous_spheres(const ReachableSpheres& r) {
   return previous_.data();
 }
 
-// The spheres that can be in a candidate pair: every owned sphere, and the ghosts within
-// r_g + r_max + 2 skin of this rank's subdomain (r_max: the largest owned sphere). A pair
-// needs an owned end within r_i + r_j + skin, and an owned sphere lies inside the subdomain at a
-// neighbour rebuild, or at most half the skin outside it at a rebuild between two (after a
-// restart file): a ghost farther away is in no pair. The ghost cutoff holds whole clumps, so on
-// the bench scenes at 2 ranks about a third of the ghosts are out of reach; the candidate
-// search, the sorted spheres and the pair table leave them out (and the gather of every step).
-// Every ghost in a triclinic box (its subdomain bounds are in lamda coordinates).
+// The spheres that can be in a candidate pair (clump::spheres_within_reach): every owned
+// sphere, and the ghosts within r_g + r_max + 2 skin of this rank's subdomain. The ghost cutoff
+// holds whole clumps, so on the bench scenes at 2 ranks about a third of the ghosts are out of
+// reach; the candidate search, the sorted spheres and the pair table leave them out (and the
+// gather of every step). Every ghost with ghost_update all (as LIGGGHTS' own lists: the
+// cross-check of this one) and in a triclinic box (its subdomain bounds are in lamda
+// coordinates).
 FixMultispherePgs::ReachableSpheres FixMultispherePgs::reachable_spheres(
     const clump::SphereData& s) {
   ReachableSpheres r{s.n, s.n_owned, s.x, s.radius, body_, s.tag, nullptr};
-  if (domain->triclinic || s.n == s.n_owned) return r;
-  double r_max = 0.0;
-  for (int i = 0; i < s.n_owned; ++i) r_max = std::max(r_max, s.radius[i]);
-  const double margin = r_max + 2.0 * neighbor->skin;
-  reach_atom_.resize(s.n);
-  int n = 0;
-  for (int i = 0; i < s.n; ++i) {
-    if (i >= s.n_owned) {
-      double d2 = 0.0;
-      for (int a = 0; a < 3; ++a) {
-        const double x = s.x[3 * i + a];
-        const double d = std::max({domain->sublo[a] - x, x - domain->subhi[a], 0.0});
-        d2 += d * d;
-      }
-      const double reach = s.radius[i] + margin;
-      if (d2 > reach * reach) continue;
-    }
-    reach_atom_[n++] = i;
-  }
+  if (!ghost_update_needed_ || domain->triclinic || s.n == s.n_owned) return r;
+  clump::SphereSet all;
+  all.x = s.x;
+  all.radius = s.radius;
+  all.body = body_;
+  all.n = s.n;
+  all.n_owned = s.n_owned;
+  clump::spheres_within_reach(all, domain->sublo, domain->subhi, neighbor->skin, reach_atom_);
+  const int n = static_cast<int>(reach_atom_.size());
   if (n == s.n) return r;
-  reach_atom_.resize(n);
   reach_x_.resize(3 * static_cast<std::size_t>(n));
   reach_radius_.resize(n);
   reach_body_.resize(n);

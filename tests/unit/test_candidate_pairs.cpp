@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <random>
 #include <set>
 #include <string>
@@ -184,6 +185,91 @@ TEST(CandidatePairs, SpheresMatchedByIndexAfterAChangeGiveTheFullSearchSet) {
               1000u);
   }
   EXPECT_EQ(c.full_searches(), 1);
+}
+
+// The ghosts out of reach (spheres_within_reach): the owned spheres of a sub-box (some up to
+// half the skin outside it, as between two rebuilds) and the others as ghosts; every sphere in
+// a brute-force pair within the wide skin of the kept list is kept, every owned sphere is kept,
+// the search over the kept spheres gives the same pairs, and the rule leaves some ghosts out.
+TEST(SpheresWithinReach, KeepsEveryGhostOfAPair) {
+  const double skin = 0.004, wide = skin * (1.0 + 2.0 * CandidatePairs::kMargin);
+  Bed all = make_bed(4000, 11);
+  double top = 0;
+  for (std::size_t i = 0; i < all.r.size(); ++i) top = std::max(top, all.x[3 * i]);
+  const double lo[3] = {0.0, 0.0, 0.0}, hi[3] = {0.5 * top, 1e9, 1e9};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Bed bed;  // owned (x < hi, some moved out by up to half the skin) first, then the ghosts
+  for (const bool owned : {true, false})
+    for (std::size_t i = 0; i < all.r.size(); ++i) {
+      if ((all.x[3 * i] < hi[0]) != owned) continue;
+      double x[3] = {all.x[3 * i], all.x[3 * i + 1], all.x[3 * i + 2]};
+      if (owned && x[0] > hi[0] - 0.01 && u(rng) < 0.5) x[0] = hi[0] + 0.5 * skin * u(rng);
+      bed.x.insert(bed.x.end(), x, x + 3);
+      bed.r.push_back(all.r[i]);
+      bed.body.push_back(all.body[i]);
+    }
+  int n_owned = 0;
+  for (std::size_t i = 0; i < all.r.size(); ++i) n_owned += all.x[3 * i] < hi[0];
+  const SphereSet s = bed.view(n_owned);
+  std::vector<int> keep;
+  spheres_within_reach(s, lo, hi, skin, keep);
+  const std::set<int> kept(keep.begin(), keep.end());
+  ASSERT_TRUE(std::is_sorted(keep.begin(), keep.end()));
+  for (int i = 0; i < n_owned; ++i) EXPECT_TRUE(kept.count(i)) << "owned sphere " << i;
+  int paired_ghosts = 0;
+  std::set<int> paired;
+  for (const auto& [i, j] : movbed::testing::brute_force_pairs(s, wide))
+    for (const int k : {i, j})
+      if (k >= n_owned) paired.insert(k);
+  for (const int k : paired) {
+    EXPECT_TRUE(kept.count(k)) << "ghost " << k << " of a pair left out";
+    ++paired_ghosts;
+  }
+  const int ghosts = s.n - n_owned, kept_ghosts = static_cast<int>(keep.size()) - n_owned;
+  EXPECT_GT(paired_ghosts, 50);
+  EXPECT_LT(kept_ghosts, ghosts);  // the rule leaves ghosts out: the test is not empty
+  // the search over the kept spheres: the same pairs, mapped back
+  Bed reduced;
+  for (const int i : keep) {
+    reduced.x.insert(reduced.x.end(), &bed.x[3 * static_cast<std::size_t>(i)],
+                     &bed.x[3 * static_cast<std::size_t>(i)] + 3);
+    reduced.r.push_back(bed.r[i]);
+    reduced.body.push_back(bed.body[i]);
+  }
+  std::multiset<std::pair<int, int>> mapped;
+  for (const auto& [i, j] : brute_force(reduced.view(n_owned), skin))
+    mapped.insert({keep[i], keep[j]});
+  EXPECT_EQ(mapped, brute_force(s, skin));
+  std::printf("spheres within reach: %d owned, %d of %d ghosts kept, %d in a pair\n", n_owned,
+              kept_ghosts, ghosts, paired_ghosts);
+}
+
+// The extreme pair the margin is made for: the largest owned sphere half a skin (less a little)
+// outside the box, a ghost beyond it just within the wide skin of the kept list.
+TEST(SpheresWithinReach, KeepsTheFarthestGhostOfAPair) {
+  const double skin = 0.004, wide = skin * (1.0 + 2.0 * CandidatePairs::kMargin);
+  const double r_max = 0.03, r_g = 0.005;
+  const double lo[3] = {0.0, 0.0, 0.0}, hi[3] = {1.0, 1.0, 1.0};
+  Bed bed;
+  const double owned_x = hi[0] + 0.499 * skin;
+  for (const double x : {owned_x, 0.5}) {  // the largest owned sphere, and a small one
+    bed.x.insert(bed.x.end(), {x, 0.5, 0.5});
+    bed.r.push_back(x == 0.5 ? 0.004 : r_max);
+    bed.body.push_back(static_cast<int>(bed.body.size()));
+  }
+  const double ghost_x = owned_x + r_max + r_g + 0.999 * wide;
+  bed.x.insert(bed.x.end(), {ghost_x, 0.5, 0.5});
+  bed.r.push_back(r_g);
+  bed.body.push_back(7);
+  const SphereSet s = bed.view(2);
+  ASSERT_EQ(movbed::testing::brute_force_pairs(s, wide).size(), 1u);
+  std::vector<int> keep;
+  spheres_within_reach(s, lo, hi, skin, keep);
+  EXPECT_EQ(keep, (std::vector<int>{0, 1, 2}));
+  bed.x[6] += 0.01;  // farther: out of reach
+  spheres_within_reach(bed.view(2), lo, hi, skin, keep);
+  EXPECT_EQ(keep, (std::vector<int>{0, 1}));
 }
 
 }  // namespace

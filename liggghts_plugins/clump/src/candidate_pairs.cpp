@@ -114,4 +114,25 @@ void CandidatePairs::find(const SphereSet& s, double skin, const int* previous, 
       pairs.insert(pairs.end(), parts_[2 * t + part].begin(), parts_[2 * t + part].end());
 }
 
+void spheres_within_reach(const SphereSet& s, const double lo[3], const double hi[3], double skin,
+                          std::vector<int>& keep) {
+  double r_max = 0.0;
+  for (int i = 0; i < s.n_owned; ++i) r_max = std::max(r_max, s.radius[i]);
+  const double margin = r_max + 2.0 * skin;
+  keep.clear();
+  for (int i = 0; i < s.n; ++i) {
+    if (i >= s.n_owned) {
+      double d2 = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        const double x = s.x[3 * static_cast<std::size_t>(i) + a];
+        const double d = std::max({lo[a] - x, x - hi[a], 0.0});
+        d2 += d * d;
+      }
+      const double reach = s.radius[i] + margin;
+      if (d2 > reach * reach) continue;
+    }
+    keep.push_back(i);
+  }
+}
+
 }  // namespace movbed::clump

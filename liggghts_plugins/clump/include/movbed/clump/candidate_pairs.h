@@ -56,4 +56,12 @@ class CandidatePairs {
   long full_searches_ = 0;
 };
 
+// The spheres of `s` that can be in a candidate pair within `skin` (or the wider skin of
+// CandidatePairs' kept list) with an owned sphere, when every owned sphere lies inside the box
+// [lo, hi) or at most half the skin outside it (LIGGGHTS' subdomain at a rebuild; between two
+// rebuilds an atom moves less than half the skin): every owned sphere, and each ghost within
+// r_g + r_max + 2 skin of the box (r_max: the largest owned radius). Into `keep`, increasing.
+void spheres_within_reach(const SphereSet& s, const double lo[3], const double hi[3], double skin,
+                          std::vector<int>& keep);
+
 }  // namespace movbed::clump
