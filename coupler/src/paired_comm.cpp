@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdio>
+#include <utility>
 
 #include "atom.h"
 #include "atom_vec.h"
@@ -12,10 +13,6 @@
 #include "lammps.h"
 
 namespace movbed::coupler {
-
-namespace {
-constexpr int kRestrictTag = 4440;  // the plan's messages (the ghost update itself: tags 0, 1)
-}  // namespace
 
 void PairedComm::exchange() {
   restricted_ = false;  // the ghosts are dropped
@@ -27,55 +24,24 @@ void PairedComm::borders() {
   LAMMPS_NS::Comm::borders();
 }
 
-int PairedComm::restrict_forward(std::vector<unsigned char>& wanted) {
+int PairedComm::restrict_forward(std::vector<std::vector<int>> send,
+                                 std::vector<std::vector<int>> recv) {
   restricted_ = false;
   if (dw_ != nullptr) return -1;
-  const int nall = atom->nlocal + atom->nghost;
-  if (static_cast<int>(wanted.size()) < nall)
-    error->one(FLERR, "movbed PairedComm: internal error: fewer ghost flags than atoms");
-  restricted_send_.assign(nswap, {});
-  restricted_recv_.assign(nswap, {});
-  std::vector<int> keep, entries;
-  // From the last swap back: a ghost that a later swap sends on is known to be needed before
-  // the swap that brought it is planned.
-  for (int s = nswap - 1; s >= 0; --s) {
-    keep.clear();
-    for (int k = 0; k < recvnum[s]; ++k)
-      if (wanted[firstrecv[s] + k]) {
-        keep.push_back(k);
-        restricted_recv_[s].push_back(firstrecv[s] + k);
-      }
-    if (sendproc[s] == me) {
-      entries = keep;
-    } else {  // tell the sender which of its entries; learn which of this rank's are needed
-      entries.resize(sendnum[s]);
-      MPI_Request request;
-      if (sendnum[s] > 0)
-        MPI_Irecv(entries.data(), sendnum[s], MPI_INT, sendproc[s], kRestrictTag, world, &request);
-      if (recvnum[s] > 0)
-        MPI_Send(keep.data(), static_cast<int>(keep.size()), MPI_INT, recvproc[s], kRestrictTag,
-                 world);
-      int count = 0;
-      if (sendnum[s] > 0) {
-        MPI_Status status;
-        MPI_Wait(&request, &status);
-        MPI_Get_count(&status, MPI_INT, &count);
-      }
-      entries.resize(count);
-    }
-    for (const int k : entries) {
-      if (k < 0 || k >= sendnum[s])
-        error->one(FLERR,
-                   "movbed PairedComm: internal error: a ghost plan names an entry "
-                   "outside its swap");
-      const int i = sendlist[s][k];
-      restricted_send_[s].push_back(i);
-      wanted[i] = 1;
-    }
-  }
-  restricted_ = true;
+  if (static_cast<int>(send.size()) != nswap || static_cast<int>(recv.size()) != nswap)
+    error->one(FLERR, "movbed PairedComm: internal error: a ghost plan for other swaps");
   int kept = 0;
-  for (const std::vector<int>& ghosts : restricted_recv_) kept += static_cast<int>(ghosts.size());
+  for (int s = 0; s < nswap; ++s) {
+    for (const int j : recv[s])
+      if (j < firstrecv[s] || j >= firstrecv[s] + recvnum[s])
+        error->one(FLERR,
+                   "movbed PairedComm: internal error: a ghost plan names a ghost "
+                   "outside its swap");
+    kept += static_cast<int>(recv[s].size());
+  }
+  restricted_send_ = std::move(send);
+  restricted_recv_ = std::move(recv);
+  restricted_ = true;
   return kept;
 }
 

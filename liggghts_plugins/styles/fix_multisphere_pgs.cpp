@@ -173,7 +173,13 @@ void FixMultispherePgs::setup(int vflag) {
   take_force_clearing(may_clear_forces());
   take_skin_check(may_check_skin());
   take_walls(true);
+}
+
+// Before the set-up's rebuild (stock's setup_pre_force runs pre_force), so that it plans the
+// ghost update of the first step already.
+void FixMultispherePgs::setup_pre_force(int vflag) {
   take_ghost_update(true);
+  FixMultisphere::setup_pre_force(vflag);
 }
 
 void FixMultispherePgs::init() {
@@ -700,7 +706,6 @@ void FixMultispherePgs::pre_force(int) {
       comm->forward_comm();
     }
     const int reachable = rebuild_contacts();
-    setup_rebuild_ = update->setupflag != 0;
     count_ghosts(reachable, plan_ghost_update());
   }
   // Verlet's clearing, done here (may_clear_forces): by the contact pass over the sorted spheres

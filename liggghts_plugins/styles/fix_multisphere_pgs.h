@@ -47,6 +47,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void pre_exchange() override;
   void pre_neighbor() override;
   void setup(int vflag) override;
+  void setup_pre_force(int vflag) override;
   void post_integrate() override;
   void pre_force(int vflag) override;
   void post_force(int vflag) override;  // threaded primitive walls (fix_multisphere_pgs_walls.cpp)
@@ -242,7 +243,6 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   std::string ghost_update_reported_;
   std::vector<unsigned char> ghost_wanted_;
   double ghost_counts_[4] = {};
-  bool setup_rebuild_ = false;  // the last rebuild was in a run's set-up
 
   // Wall-clock seconds per stage of the step on this rank, since the run's set-up; printed
   // (largest and mean over ranks) at the end of each run. A stage that waits for other ranks

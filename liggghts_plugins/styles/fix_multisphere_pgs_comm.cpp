@@ -11,6 +11,7 @@
 #include <initializer_list>
 #include <set>
 #include <string>
+#include <utility>
 
 #include "atom.h"
 #include "atom_vec.h"
@@ -214,13 +215,15 @@ void FixMultispherePgs::forward_sphere_forces() {
 // lie beyond the reach of any contact with this rank's spheres. Between two rebuilds this fix
 // reads only the ghosts of its candidate pairs (the pair table) and the ghost images of its own
 // clumps (the placement and the clump sums); with movbed's PairedComm the update is restricted
-// to those (PairedComm::restrict_forward, planned at every rebuild; the others keep what the
-// rebuild's borders() gave them). The same values reach every ghost that is read, so nothing
-// changes (styles.multisphere_pgs.bed and .bed_periodic compare with ghost_update all to the
-// bit). Only where nothing else reads ghosts between rebuilds: integrator movbed, pair_style
-// none, a run (not a minimization), and every other fix and compute of a style known to read
-// owned atoms only (walls, meshes and their neighbour lists loop over the owned atoms;
-// insertion checks overlaps with ghosts, the fluid coupling maps them: every ghost then).
+// to those (PairedComm::restrict_forward, planned at every rebuild as the clump exchanges are,
+// by plan_direction over the swaps from the last: a ghost that a later swap sends on, a corner
+// ghost, is needed too; the others keep what the rebuild's borders() gave them). The same
+// values reach every ghost that is read, so nothing changes (styles.multisphere_pgs.bed and
+// .bed_periodic compare with LIGGGHTS' own Comm to the bit). Only where nothing else reads ghosts
+// between rebuilds: integrator movbed, pair_style none, a run (not a minimization), and every other
+// fix and compute of a style known to read owned atoms only (walls, meshes and their neighbour
+// lists loop over the owned atoms; insertion checks overlaps with ghosts, the fluid coupling maps
+// them: every ghost then).
 namespace {
 bool known_owned_only(const char* style, std::initializer_list<const char*> styles) {
   for (const char* known : styles)
@@ -259,21 +262,15 @@ std::string FixMultispherePgs::ghost_update_blocker() const {
   return "";
 }
 
-// At a run's set-up (take) and end: whether the run restricts the ghost update; a line in the
-// log when that changes (only where there are ghosts to update: several ranks or a periodic
-// axis).
+// At a run's set-up (take: before the set-up's own rebuild, which then plans it) and end:
+// whether the run restricts the ghost update; a line in the log when that changes (only where there
+// are ghosts to update: several ranks or a periodic axis).
 void FixMultispherePgs::take_ghost_update(bool take) {
   if (restricts_ghosts_ != nullptr) restricts_ghosts_->unrestrict_forward();
   restricts_ghosts_ = nullptr;
   if (!take) return;
   const std::string blocker = ghost_update_blocker();
   if (blocker.empty()) restricts_ghosts_ = dynamic_cast<coupler::PairedComm*>(comm);
-  // the set-up's own rebuild (setup_pre_force) came before, counted with every ghost kept:
-  // restrict from the first step on
-  if (restricts_ghosts_ != nullptr && table_valid_ && setup_rebuild_) {
-    const int kept = plan_ghost_update();
-    if (ghost_counts_[3] > 0) ghost_counts_[2] += kept - atom->nghost;
-  }
   const bool ghosts =
       comm->nprocs > 1 || domain->xperiodic || domain->yperiodic || domain->zperiodic;
   std::string line = "fix multisphere/pgs: ghost update of every step: ";
@@ -297,12 +294,22 @@ void FixMultispherePgs::take_ghost_update(bool take) {
 int FixMultispherePgs::plan_ghost_update() {
   if (restricts_ghosts_ == nullptr) return atom->nghost;
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  ghost_wanted_.assign(nall, 0);
+  std::vector<unsigned char>& wanted = ghost_wanted_;
+  wanted.assign(nall, 0);
   const clump::SphereData sorted = sorted_.view();
-  for (const int c : candidates_) ghost_wanted_[sorted.atom_index(c)] = 1;
+  for (const int c : candidates_) wanted[sorted.atom_index(c)] = 1;
   for (int i = nlocal; i < nall; ++i)
-    if (body_[i] >= 0 && multisphere_.map(body_[i]) >= 0) ghost_wanted_[i] = 1;
-  const int planned = restricts_ghosts_->restrict_forward(ghost_wanted_);
+    if (body_[i] >= 0 && multisphere_.map(body_[i]) >= 0) wanted[i] = 1;
+  // reverse: the ghosts wanted tell their senders, which mark what they relay as wanted
+  const GhostSwaps sw = ghost_swaps(*comm);
+  std::vector<std::vector<int>> ghosts(sw.nswap), senders(sw.nswap);
+  if (!plan_direction(
+          world, {sw, true, comm->me}, ghosts, senders, [&](int i) { return wanted[i] != 0; },
+          [&](int j) { wanted[j] = 1; }))
+    error->one(FLERR,
+               "fix multisphere/pgs: internal error: the ghost update's plan names an atom "
+               "outside its ghost swap (use ghost_update all)");
+  const int planned = restricts_ghosts_->restrict_forward(std::move(senders), std::move(ghosts));
   return planned >= 0 ? planned : atom->nghost;  // (a wedge: every ghost)
 }
 

@@ -17,13 +17,14 @@ namespace movbed::coupler {
 // LIGGGHTS' order. The same values reach the same ghosts (the test runs compare this Comm with
 // LIGGGHTS' own to the bit). Everything else is LIGGGHTS' Comm.
 //
+//
 // A caller that knows which ghosts are read until the next rebuild (fix multisphere/pgs: those
-// in its candidate pairs) may restrict the ghost update to them: restrict_forward plans, swap by
-// swap from the last, which entries of each swap those ghosts need (a ghost relayed through
-// another ghost of an earlier swap makes that one needed too) and tells each sender its
-// entries; forward_comm then packs, sends and unpacks only those, with LIGGGHTS' own pack and
-// unpack per atom (the same values in the same ghosts; the others keep what borders() gave
-// them). exchange() and borders() end the restriction.
+// of its candidate pairs and the ghost images of its clumps) may restrict the ghost update to
+// them: restrict_forward takes, per swap, the atoms this rank packs and the ghosts it unpacks
+// into (the caller's plan: the ghosts read, those that relay them, and what each sender packs
+// for them), and forward_comm then sends only those, with LIGGGHTS' own pack and unpack per atom
+// (the same values in the same ghosts; the others keep what borders() gave them). exchange()
+// and borders() end the restriction.
 class PairedComm : public LAMMPS_NS::Comm {
  public:
   explicit PairedComm(LAMMPS_NS::LAMMPS* instance) : LAMMPS_NS::Comm(instance) {}
@@ -31,10 +32,10 @@ class PairedComm : public LAMMPS_NS::Comm {
   void exchange() override;
   void borders() override;
 
-  // Collective. wanted: a flag per atom (owned and ghost), set for the ghosts the caller reads;
-  // the ghosts that relay them are flagged here as well. Returns the number of ghosts of this
-  // rank the restricted update keeps current, or -1 where it cannot restrict (a wedge domain).
-  int restrict_forward(std::vector<unsigned char>& wanted);
+  // send[s], recv[s]: per swap, the atoms packed (in sendlist order) and the ghosts unpacked
+  // into (in order, in the swap's range). Returns the ghosts of this rank kept current, or -1
+  // where it cannot restrict (a wedge domain: every ghost).
+  int restrict_forward(std::vector<std::vector<int>> send, std::vector<std::vector<int>> recv);
   void unrestrict_forward() { restricted_ = false; }
   bool forward_restricted() const { return restricted_; }
 
