@@ -370,9 +370,11 @@ void FixMultispherePgs::sort_clumps() {
   std::vector<int>& count = pair_scratch_;
   count.resize(nbody);
   for (int b = 0; b < nbody; ++b) count[b] = multisphere_.nrigid(b);
-  // the centres as one block (stock_bodies checks the layout)
+  // the centres as one block (stock_bodies checks the layout); the sorted spheres' Morton
+  // curve takes the same axes until the next sort
   clump::order_clumps(stock_bodies().x, count.data(), nbody, local_body.data(), nlocal,
                       clump_morton_, clump_order_);
+  grid_.set_axis_shifts(&clump_order_.shift);
   // the clump table, with one element added as scratch (copy_body keeps the tag map right)
   LAMMPS_NS::CustomValueTracker& p = multisphere_.prop();
   p.addUninitializedElement();

@@ -12,6 +12,8 @@
 #include <limits>
 
 #include <algorithm>
+#include <array>
+#include <numeric>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -113,6 +115,42 @@ TEST(SortedGrid, ThreadsFindTheSamePairsInTheSameOrder) {
       EXPECT_EQ(again, serial) << threads << " threads, grid built on them";
     }
   }
+}
+
+// The locality order: the Morton order of the centres over their box, its axes ranked by that
+// box (MortonOrder::axis_shifts) or given (set_axis_shifts: the clump order's).
+TEST(SortedGrid, LocalityOrderWithItsOwnOrGivenAxes) {
+  const RandomSpheres spheres = make_spheres(2000, 0.005, 5.0, 12);
+  const SphereSet set = spheres.view(2000);
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = set.x[a];
+  for (int i = 0; i < set.n; ++i)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], set.x[3 * i + a]);
+      hi[a] = std::max(hi[a], set.x[3 * i + a]);
+    }
+  const double extent[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+  const auto morton = [&](const std::array<int, 3>& shift) {
+    std::vector<int> want(set.n);
+    std::iota(want.begin(), want.end(), 0);
+    std::stable_sort(want.begin(), want.end(), [&](int a, int b) {
+      return MortonOrder::code(&set.x[3 * a], lo, extent, shift) <
+             MortonOrder::code(&set.x[3 * b], lo, extent, shift);
+    });
+    return want;
+  };
+  SortedGrid grid;
+  grid.build(set, 0.001);
+  EXPECT_EQ(grid.locality_order(), morton(MortonOrder::axis_shifts(extent)));
+  for (const std::array<int, 3>& shift :
+       {std::array<int, 3>{2, 1, 0}, std::array<int, 3>{0, 2, 1}}) {
+    grid.set_axis_shifts(&shift);
+    grid.build(set, 0.001, 2);
+    EXPECT_EQ(grid.locality_order(), morton(shift));
+  }
+  grid.set_axis_shifts(nullptr);
+  grid.build(set, 0.001);
+  EXPECT_EQ(grid.locality_order(), morton(MortonOrder::axis_shifts(extent)));
 }
 
 TEST(SortedGrid, LevelsKeepCellsSmallForFineSpheres) {

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -36,10 +37,49 @@ TEST(MortonOrder, SortsByCodeWithTiesInIndexOrder) {
     return MortonOrder::code(&x[3 * a], lo, extent) < MortonOrder::code(&x[3 * b], lo, extent);
   });
   EXPECT_EQ(got, want);
-  // the code interleaves the axes, x lowest: a step of one grid cell along z sets bit 2
+  // the code interleaves the axes, in a cube x lowest: a step of one grid cell along z sets
+  // bit 2
   const double origin[3] = {0, 0, 0}, z_cell[3] = {0, 0, 1.0 / 2097151.0 + 1e-15};
   EXPECT_EQ(MortonOrder::code(origin, lo, extent), 0u);
   EXPECT_EQ(MortonOrder::code(z_cell, lo, extent), 4u);
+}
+
+// In a box longer along one axis that axis takes the highest bit of each triple (then the next
+// longest), so that the first half of the order is the box's half along its longest axis: equal
+// shares of it (the threads') are cut across that axis, the smallest cut.
+TEST(MortonOrder, LongestAxisMostSignificant) {
+  const double lo[3] = {0, 0, 0};
+  const double step = 1.0 / 2097151.0 + 1e-15;
+  // the bench bed (x longest, then y), a column (z, then x), y longest with x and z tied
+  for (const std::array<double, 3>& extent :
+       std::vector<std::array<double, 3>>{{1.2, 0.8, 0.3}, {0.3, 0.2, 2.0}, {0.5, 3.0, 0.5}}) {
+    const std::array<int, 3> shift = MortonOrder::axis_shifts(extent.data());
+    for (int a = 0; a < 3; ++a) {  // a step of one grid cell along axis a sets its bit
+      double p[3] = {0, 0, 0};
+      p[a] = step * extent[a];
+      EXPECT_EQ(MortonOrder::code(p, lo, extent.data()), std::uint64_t{1} << shift[a]);
+    }
+    const int longest =
+        static_cast<int>(std::max_element(extent.begin(), extent.end()) - extent.begin());
+    EXPECT_EQ(shift[longest], 2);
+  }
+  // shifts: the bench bed's x 2, y 1, z 0; equal extents keep the cube's (z 2, y 1, x 0)
+  const double bed[3] = {1.2, 0.8, 0.3}, tie[3] = {0.5, 3.0, 0.5};
+  EXPECT_EQ(MortonOrder::axis_shifts(bed), (std::array<int, 3>{2, 1, 0}));
+  EXPECT_EQ(MortonOrder::axis_shifts(tie), (std::array<int, 3>{0, 2, 1}));
+  // a uniform cloud in a 4 x 2 x 1 box: the first half of the order is the half x < 2
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n = 20000;
+  const double box[3] = {4, 2, 1};
+  std::vector<double> x(3 * n);
+  for (int i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) x[3 * i + a] = box[a] * u(rng);
+  MortonOrder m;
+  const std::vector<int>& order = m.sort(x.data(), n, 3, lo, box);
+  int low = 0;
+  for (int k = 0; k < n / 2; ++k) low += x[3 * order[k]] < 2.0;
+  EXPECT_GT(low, static_cast<int>(0.99 * (n / 2)));
 }
 
 TEST(ApplyOrder, PermutesInPlaceAndLeavesFixedEntriesAlone) {
@@ -151,6 +191,23 @@ TEST(OrderClumps, KeepsTheContractAndOrdersClumpsInSpaceAndBySize) {
   const int changes = count_changes(bed, out.bodies), random_changes = count_changes(bed, identity);
   EXPECT_LT(changes, random_changes / 5)
       << "sphere count changes " << changes << " times, at random " << random_changes;
+}
+
+// Equal halves of the clump order (two threads' shares) fall in the two halves of the bed along
+// its longest axis (x here), as the spheres' own order does; the axes' shifts it used are
+// returned (for the spheres' order: SortedGrid::set_axis_shifts).
+TEST(OrderClumps, HalvesAcrossTheLongestAxis) {
+  const Bed bed = random_bed(5000, 13);
+  const int nbody = static_cast<int>(bed.count.size());
+  const int natoms = static_cast<int>(bed.atom_body.size());
+  MortonOrder morton;
+  ClumpOrder out;
+  order_clumps(bed.centres.data(), bed.count.data(), nbody, bed.atom_body.data(), natoms, morton,
+               out);
+  int below = 0;  // of the first half, below the middle of x
+  for (int k = 0; k < nbody / 2; ++k) below += bed.centres[3 * out.bodies[k]] < 0.6;
+  EXPECT_GT(below, 0.97 * (nbody / 2));
+  EXPECT_EQ(out.shift, (std::array<int, 3>{2, 1, 0}));
 }
 
 TEST(OrderClumps, FewOrNoClumps) {

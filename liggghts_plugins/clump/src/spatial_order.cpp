@@ -2,6 +2,7 @@
 #include "movbed/clump/spatial_order.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "movbed/clump/counting_sort.h"
@@ -22,22 +23,51 @@ std::uint64_t spread_bits(std::uint64_t v) {
 
 }  // namespace
 
+// NOTE: until 2026-12-24 z was the highest bit in every box. The threads' equal shares of the
+// sphere order and of the clump order were then cut across z: on the bench bed (1.2 x 0.8 x
+// 0.29 m) a cut of 0.96 m^2 through the middle of the bed, against 0.23 m^2 across x, and every
+// contact across the cut is read by both cores. Hand runs (bench/dem_vs_stock scenes, 2000
+// steps, history liggghts, the cores 370-460 ns apart, alternating with the z-first binary):
+// the bed on 2 threads 1.76-1.84 s against 2.04-2.13 s (contacts 0.69 against 0.86-0.89 s,
+// placement 0.21-0.22 against 0.27-0.29 s), on 1 thread 2.93-2.96 against 2.94-3.07 s; the rain
+// on 2 threads 4.10-4.15 against 4.42-4.53 s. An offline count on the bed: 5.5 % of the spheres
+// had their clump in the other thread's half than their place in the sorted order, 0.8 % with
+// the longest axis first. (Shares of the clumps and atoms aligned to the pair loop's ranges,
+// tried before this on the z-first order, were not faster: the body stages then lost their
+// balance.) Stock's numbers per clump stay bit-identical (styles.multisphere_pgs.bed), and the
+// settled bed's bulk stays within 1 % of stock's (0.64 / 0.25 / 0.75 %, bed_settled).
+std::array<int, 3> MortonOrder::axis_shifts(const double extent[3]) {
+  // the longest axis gets shift 2 (the highest bit of each triple), ties as for a cube (z, y, x)
+  std::array<int, 3> shift{};
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      if (b != a && (extent[a] > extent[b] || (extent[a] == extent[b] && a > b))) ++shift[a];
+  return shift;
+}
+
 std::uint64_t MortonOrder::code(const double* x, const double lo[3], const double extent[3]) {
+  return code(x, lo, extent, axis_shifts(extent));
+}
+
+std::uint64_t MortonOrder::code(const double* x, const double lo[3], const double extent[3],
+                                const std::array<int, 3>& shift) {
   std::uint64_t c = 0;
   for (int a = 0; a < 3; ++a) {
     const double u = extent[a] > 0 ? (x[a] - lo[a]) / extent[a] : 0.0;
     const auto q = static_cast<std::uint64_t>(std::clamp(u, 0.0, 1.0) * 2097151.0);
-    c |= spread_bits(q) << a;
+    c |= spread_bits(q) << shift[a];
   }
   return c;
 }
 
 const std::vector<int>& MortonOrder::sort(const double* x, int n, int stride, const double lo[3],
-                                          const double extent[3], int threads) {
+                                          const double extent[3], int threads,
+                                          const std::array<int, 3>* given) {
   codes_.resize(n);
+  const std::array<int, 3> shift = given ? *given : axis_shifts(extent);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int i = 0; i < n; ++i)
-    codes_[i] = code(x + static_cast<std::size_t>(i) * stride, lo, extent);
+    codes_[i] = code(x + static_cast<std::size_t>(i) * stride, lo, extent, shift);
   return sort_keys(codes_);
 }
 
@@ -87,8 +117,9 @@ void order_clumps(const double* centres, const int* count, int nbody, const int*
           : 0;
   const int coarse_bits = 3 * levels, fine_shift = 63 - coarse_bits;
   std::vector<std::uint64_t> keys(nbody);
+  const std::array<int, 3> shift = out.shift = MortonOrder::axis_shifts(extent);
   for (int b = 0; b < nbody; ++b) {
-    const std::uint64_t c = MortonOrder::code(centres + 3 * b, lo, extent);
+    const std::uint64_t c = MortonOrder::code(centres + 3 * b, lo, extent, shift);
     const std::uint64_t coarse = coarse_bits > 0 ? c >> fine_shift : 0;
     const std::uint64_t fine = c & ((std::uint64_t{1} << fine_shift) - 1);
     const auto spheres = static_cast<std::uint64_t>(std::clamp(count[b], 0, 255));

@@ -17,6 +17,7 @@
 // copied into that order for the search.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -66,6 +67,10 @@ class SortedGrid {
   // Sphere indices along a Morton (Z-order) curve through all levels: neighbours in space
   // are mostly neighbours in this order, whatever their size. Computed by build().
   const std::vector<int>& locality_order() const { return morton_.order(); }
+  // The shifts of the locality order's axes (MortonOrder::code) at the builds from now on:
+  // given (the clump order's, ClumpOrder::shift), or null: at each build those of its own box
+  // (MortonOrder::axis_shifts), the default.
+  void set_axis_shifts(const std::array<int, 3>* shift);
   int level_count() const { return static_cast<int>(levels_.size()); }
   double cell_edge(int level) const { return levels_[level].h; }
   std::int64_t cell_count(int level) const { return levels_[level].cells(); }
@@ -105,10 +110,12 @@ class SortedGrid {
   double skin_ = 0;
   double lo_[3] = {0, 0, 0}, extent_[3] = {0, 0, 0};
   std::vector<Level> levels_;
-  std::vector<int> order_;                 // sorted position -> sphere index
-  std::vector<int> level_;                 // build: sphere index -> its level
-  std::vector<std::int64_t> cell_;         // build: sphere index -> its cell on that level
-  MortonOrder morton_;                     // locality order: Morton rank -> sphere index
+  std::vector<int> order_;               // sorted position -> sphere index
+  std::vector<int> level_;               // build: sphere index -> its level
+  std::vector<std::int64_t> cell_;       // build: sphere index -> its cell on that level
+  MortonOrder morton_;                   // locality order: Morton rank -> sphere index
+  std::array<int, 3> axes_ = {0, 1, 2};  // its axes' shifts, where given (set_axis_shifts)
+  bool given_axes_ = false;
   std::vector<std::int64_t> cell_of_;      // sorted position -> cell on its level
   std::vector<double> xs_, ys_, zs_, rs_;  // positions (one array per axis) and radii, sorted
   NearMaskFn near_ = near_mask();          // the distance test over a run of them

@@ -4,6 +4,7 @@
 // such an order to tables that copy one entry at a time.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -12,12 +13,22 @@ namespace movbed::clump {
 class MortonOrder {
  public:
   // The 63-bit Morton code of point x on a 2^21 grid per axis over the box [lo, lo + extent]
-  // (a point outside is clamped to it): bit 3 k + a is bit k of the grid coordinate on axis a.
+  // (a point outside is clamped to it): bit 3 k + s_a is bit k of the grid coordinate on axis
+  // a, where s_a (axis_shifts) is 2 for the box's longest axis, 1 for the next, 0 for the
+  // shortest (equal extents: z above y above x). The first half of the order is then about the
+  // box's half along its longest axis, and equal shares of it (threads) are cut across that
+  // axis, where the cut is smallest.
   static std::uint64_t code(const double* x, const double lo[3], const double extent[3]);
+  static std::array<int, 3> axis_shifts(const double extent[3]);
+  // The code with the axes' shifts given.
+  static std::uint64_t code(const double* x, const double lo[3], const double extent[3],
+                            const std::array<int, 3>& shift);
   // The indices of n points (x + k * stride: 3 coordinates each) in increasing code, ties in
-  // index order. The result stays valid until the next call. `threads`: for the codes.
+  // index order, the axes' shifts given (null: axis_shifts(extent)). The result stays valid
+  // until the next call. `threads`: for the codes.
   const std::vector<int>& sort(const double* x, int n, int stride, const double lo[3],
-                               const double extent[3], int threads = 1);
+                               const double extent[3], int threads = 1,
+                               const std::array<int, 3>* shift = nullptr);
   // The indices 0 .. keys.size() - 1 in increasing key, ties in index order: a radix sort, 16
   // bits per pass, each pass a stable counting sort.
   const std::vector<int>& sort_keys(const std::vector<std::uint64_t>& keys);
@@ -35,9 +46,14 @@ class MortonOrder {
 // as many spheres as the one before (the per-clump loops over their spheres then rarely
 // mispredict where they end). `atoms` lists the atoms (0 .. natoms - 1) by the new position of
 // their body (atom_body[i]: the local body of atom i, or < 0 for none), the atoms of a body in
-// their present order, those without a local body last, also in their present order.
+// their present order, those without a local body last, also in their present order. The
+// Morton curve's axes get MortonOrder::axis_shifts of the box of the centres (the longest axis
+// first), returned in `shift`: given to the spheres' own order (SortedGrid::set_axis_shifts),
+// both orders run along the same axis first, and equal shares of each (threads) fall in the
+// same part of space.
 struct ClumpOrder {
   std::vector<int> bodies, atoms;
+  std::array<int, 3> shift = {0, 1, 2};
 };
 void order_clumps(const double* centres, const int* count, int nbody, const int* atom_body,
                   int natoms, MortonOrder& morton, ClumpOrder& out);
