@@ -71,6 +71,12 @@ const std::vector<int>& MortonOrder::sort(const double* x, int n, int stride, co
   return sort_keys(codes_);
 }
 
+// NOTE: on one thread. A threaded counting sort (per-thread counts of each thread's part, the
+// offsets summed over the threads, each thread placing its part: the same order) made the
+// rain scene's Morton sorts slower on 2 threads, 0.285 against 0.131 s over its 155 rebuilds,
+// and the pair sort of fix multisphere/pgs 0.097 against 0.065 s (hand runs 2026-12-24, bench
+// rain, history liggghts, the cores about 400 ns apart): each thread's scatter writes all over
+// the output, into lines the other core holds.
 const std::vector<int>& MortonOrder::sort_keys(const std::vector<std::uint64_t>& keys) {
   const int n = static_cast<int>(keys.size());
   constexpr int kDigitBits = 16;
