@@ -191,19 +191,9 @@ TEST(OrderClumps, KeepsTheContractAndOrdersClumpsInSpaceAndBySize) {
   const int changes = count_changes(bed, out.bodies), random_changes = count_changes(bed, identity);
   EXPECT_LT(changes, random_changes / 5)
       << "sphere count changes " << changes << " times, at random " << random_changes;
-}
-
-// Equal halves of the clump order (two threads' shares) fall in the two halves of the bed along
-// its longest axis (x here), as the spheres' own order does; the axes' shifts it used are
-// returned (for the spheres' order: SortedGrid::set_axis_shifts).
-TEST(OrderClumps, HalvesAcrossTheLongestAxis) {
-  const Bed bed = random_bed(5000, 13);
-  const int nbody = static_cast<int>(bed.count.size());
-  const int natoms = static_cast<int>(bed.atom_body.size());
-  MortonOrder morton;
-  ClumpOrder out;
-  order_clumps(bed.centres.data(), bed.count.data(), nbody, bed.atom_body.data(), natoms, morton,
-               out);
+  // equal halves (two threads' shares) fall in the two halves of the bed along its longest axis
+  // (x here), as the spheres' own order does; the axes' shifts it used are returned (for the
+  // spheres' order: SortedGrid::set_axis_shifts)
   int below = 0;  // of the first half, below the middle of x
   for (int k = 0; k < nbody / 2; ++k) below += bed.centres[3 * out.bodies[k]] < 0.6;
   EXPECT_GT(below, 0.97 * (nbody / 2));
