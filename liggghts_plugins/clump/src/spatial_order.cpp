@@ -33,9 +33,11 @@ std::uint64_t spread_bits(std::uint64_t v) {
 // on 2 threads 4.10-4.15 against 4.42-4.53 s. An offline count on the bed: 5.5 % of the spheres
 // had their clump in the other thread's half than their place in the sorted order, 0.8 % with
 // the longest axis first. (Shares of the clumps and atoms aligned to the pair loop's ranges,
-// tried before this on the z-first order, were not faster: the body stages then lost their
-// balance.) Stock's numbers per clump stay bit-identical (styles.multisphere_pgs.bed), and the
-// settled bed's bulk stays within 1 % of stock's (0.64 / 0.25 / 0.75 %, bed_settled).
+// which the measured speeds move off the middle, were not faster on either order: the body
+// stages then lost their balance, on the bed with z first 0.20 against 0.17 s for the
+// integration; with x first the bed took 1.80-1.89 s against 1.81-1.83 s.) Stock's numbers per
+// clump stay bit-identical (styles.multisphere_pgs.bed), and the settled bed's bulk stays within 1
+// % of stock's (0.64 / 0.25 / 0.75 %, bed_settled).
 std::array<int, 3> MortonOrder::axis_shifts(const double extent[3]) {
   // the longest axis gets shift 2 (the highest bit of each triple), ties as for a cube (z, y, x)
   std::array<int, 3> shift{};
