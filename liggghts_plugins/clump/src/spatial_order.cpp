@@ -35,9 +35,9 @@ std::uint64_t spread_bits(std::uint64_t v) {
 // the longest axis first. (Shares of the clumps and atoms aligned to the pair loop's ranges,
 // which the measured speeds move off the middle, were not faster on either order: the body
 // stages then lost their balance, on the bed with z first 0.20 against 0.17 s for the
-// integration; with x first the bed took 1.80-1.89 s against 1.81-1.83 s.) Stock's numbers per
-// clump stay bit-identical (styles.multisphere_pgs.bed), and the settled bed's bulk stays within 1
-// % of stock's (0.64 / 0.25 / 0.75 %, bed_settled).
+// integration; with x first the bed took 1.80-1.89 s against 1.81-1.83 s.) Stock's numbers
+// per clump stay bit-identical (styles.multisphere_pgs.bed); the settled bed's bulk differs
+// from stock's by 0.64, 0.25 and 0.75 % (bed_settled, limit 1 %).
 std::array<int, 3> MortonOrder::axis_shifts(const double extent[3]) {
   // the longest axis gets shift 2 (the highest bit of each triple), ties as for a cube (z, y, x)
   std::array<int, 3> shift{};
