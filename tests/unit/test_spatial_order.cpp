@@ -29,19 +29,22 @@ TEST(MortonOrder, SortsByCodeWithTiesInIndexOrder) {
   for (int i = 0; i < 200; ++i)  // duplicates: equal codes
     for (int a = 0; a < 3; ++a) x[3 * (n - 1 - i) + a] = x[3 * i + a];
   const double lo[3] = {0, 0, 0}, extent[3] = {1, 1, 1};
+  const std::array<int, 3> cube = MortonOrder::axis_shifts(extent);  // the default of sort
+  EXPECT_EQ(cube, (std::array<int, 3>{0, 1, 2}));
   MortonOrder m;
   const std::vector<int> got = m.sort(x.data(), n, 3, lo, extent);
   std::vector<int> want(n);
   std::iota(want.begin(), want.end(), 0);
   std::stable_sort(want.begin(), want.end(), [&](int a, int b) {
-    return MortonOrder::code(&x[3 * a], lo, extent) < MortonOrder::code(&x[3 * b], lo, extent);
+    return MortonOrder::code(&x[3 * a], lo, extent, cube) <
+           MortonOrder::code(&x[3 * b], lo, extent, cube);
   });
   EXPECT_EQ(got, want);
   // the code interleaves the axes, in a cube x lowest: a step of one grid cell along z sets
   // bit 2
   const double origin[3] = {0, 0, 0}, z_cell[3] = {0, 0, 1.0 / 2097151.0 + 1e-15};
-  EXPECT_EQ(MortonOrder::code(origin, lo, extent), 0u);
-  EXPECT_EQ(MortonOrder::code(z_cell, lo, extent), 4u);
+  EXPECT_EQ(MortonOrder::code(origin, lo, extent, cube), 0u);
+  EXPECT_EQ(MortonOrder::code(z_cell, lo, extent, cube), 4u);
 }
 
 // In a box longer along one axis that axis takes the highest bit of each triple (then the next
@@ -57,7 +60,7 @@ TEST(MortonOrder, LongestAxisMostSignificant) {
     for (int a = 0; a < 3; ++a) {  // a step of one grid cell along axis a sets its bit
       double p[3] = {0, 0, 0};
       p[a] = step * extent[a];
-      EXPECT_EQ(MortonOrder::code(p, lo, extent.data()), std::uint64_t{1} << shift[a]);
+      EXPECT_EQ(MortonOrder::code(p, lo, extent.data(), shift), std::uint64_t{1} << shift[a]);
     }
     const int longest =
         static_cast<int>(std::max_element(extent.begin(), extent.end()) - extent.begin());

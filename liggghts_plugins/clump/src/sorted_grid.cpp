@@ -120,12 +120,11 @@ void SortedGrid::build(const SphereSet& s, double skin, int threads) {
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int p = 0; p < s.n; ++p) cell_of_[p] = cell_[order_[p]];
   gather_sorted(s, threads);
-  morton_.sort(s.x, s.n, 3, lo_, extent_, threads, given_axes_ ? &axes_ : nullptr);
+  morton_.sort(s.x, s.n, 3, lo_, extent_, threads, axes_ ? &*axes_ : nullptr);
 }
 
 void SortedGrid::set_axis_shifts(const std::array<int, 3>* shift) {
-  given_axes_ = shift != nullptr;
-  if (shift) axes_ = *shift;
+  axes_ = shift ? std::optional<std::array<int, 3>>(*shift) : std::nullopt;
 }
 
 // Sorts order_[L.begin, L.end) by cell and fills the level's cell offsets.

@@ -47,10 +47,6 @@ std::array<int, 3> MortonOrder::axis_shifts(const double extent[3]) {
   return shift;
 }
 
-std::uint64_t MortonOrder::code(const double* x, const double lo[3], const double extent[3]) {
-  return code(x, lo, extent, axis_shifts(extent));
-}
-
 std::uint64_t MortonOrder::code(const double* x, const double lo[3], const double extent[3],
                                 const std::array<int, 3>& shift) {
   std::uint64_t c = 0;

@@ -17,7 +17,6 @@ namespace movbed::coupler {
 // LIGGGHTS' order. The same values reach the same ghosts (the test runs compare this Comm with
 // LIGGGHTS' own to the bit). Everything else is LIGGGHTS' Comm.
 //
-//
 // A caller that knows which ghosts are read until the next rebuild (fix multisphere/pgs: those
 // of its candidate pairs and the ghost images of its clumps) may restrict the ghost update to
 // them: restrict_forward takes, per swap, the atoms this rank packs and the ghosts it unpacks

@@ -19,6 +19,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -110,17 +111,16 @@ class SortedGrid {
   double skin_ = 0;
   double lo_[3] = {0, 0, 0}, extent_[3] = {0, 0, 0};
   std::vector<Level> levels_;
-  std::vector<int> order_;               // sorted position -> sphere index
-  std::vector<int> level_;               // build: sphere index -> its level
-  std::vector<std::int64_t> cell_;       // build: sphere index -> its cell on that level
-  MortonOrder morton_;                   // locality order: Morton rank -> sphere index
-  std::array<int, 3> axes_ = {0, 1, 2};  // its axes' shifts, where given (set_axis_shifts)
-  bool given_axes_ = false;
-  std::vector<std::int64_t> cell_of_;      // sorted position -> cell on its level
-  std::vector<double> xs_, ys_, zs_, rs_;  // positions (one array per axis) and radii, sorted
-  NearMaskFn near_ = near_mask();          // the distance test over a run of them
-  std::vector<int> bodies_;                // body ids, sorted
-  std::vector<char> owned_;                // 1 if owned, sorted
+  std::vector<int> order_;                  // sorted position -> sphere index
+  std::vector<int> level_;                  // build: sphere index -> its level
+  std::vector<std::int64_t> cell_;          // build: sphere index -> its cell on that level
+  MortonOrder morton_;                      // locality order: Morton rank -> sphere index
+  std::optional<std::array<int, 3>> axes_;  // its axes' shifts, where given (set_axis_shifts)
+  std::vector<std::int64_t> cell_of_;       // sorted position -> cell on its level
+  std::vector<double> xs_, ys_, zs_, rs_;   // positions (one array per axis) and radii, sorted
+  NearMaskFn near_ = near_mask();           // the distance test over a run of them
+  std::vector<int> bodies_;                 // body ids, sorted
+  std::vector<char> owned_;                 // 1 if owned, sorted
   mutable std::vector<std::vector<int>> thread_pairs_;  // find_pairs' per-thread lists
 };
 

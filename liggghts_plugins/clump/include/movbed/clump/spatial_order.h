@@ -13,16 +13,14 @@ namespace movbed::clump {
 class MortonOrder {
  public:
   // The 63-bit Morton code of point x on a 2^21 grid per axis over the box [lo, lo + extent]
-  // (a point outside is clamped to it): bit 3 k + s_a is bit k of the grid coordinate on axis
-  // a, where s_a (axis_shifts) is 2 for the box's longest axis, 1 for the next, 0 for the
-  // shortest (equal extents: z above y above x). The first half of the order is then about the
+  // (a point outside is clamped to it): bit 3 k + shift[a] is bit k of the grid coordinate on
+  // axis a. axis_shifts(extent) gives 2 to the box's longest axis, 1 to the next, 0 to the
+  // shortest (equal extents: z above y above x): the first half of the order is then about the
   // box's half along its longest axis, and equal shares of it (threads) are cut across that
   // axis, where the cut is smallest.
-  static std::uint64_t code(const double* x, const double lo[3], const double extent[3]);
-  static std::array<int, 3> axis_shifts(const double extent[3]);
-  // The code with the axes' shifts given.
   static std::uint64_t code(const double* x, const double lo[3], const double extent[3],
                             const std::array<int, 3>& shift);
+  static std::array<int, 3> axis_shifts(const double extent[3]);
   // The indices of n points (x + k * stride: 3 coordinates each) in increasing code, ties in
   // index order, the axes' shifts given (null: axis_shifts(extent)). The result stays valid
   // until the next call. `threads`: for the codes.
