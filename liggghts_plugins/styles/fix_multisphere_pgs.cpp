@@ -618,8 +618,11 @@ int FixMultispherePgs::rebuild_contacts() {
   // Spheres and pairs in Morton order, so that both ends of a pair sit in nearby memory.
   const std::vector<int>& morton = grid_.locality_order();
   rank_.resize(r.n);
+#pragma omp parallel for schedule(static) num_threads(threads_)
   for (int k = 0; k < r.n; ++k) rank_[morton[k]] = k;
-  for (int& c : candidates_) c = rank_[c];
+  const int ncand = static_cast<int>(candidates_.size());
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (int k = 0; k < ncand; ++k) candidates_[k] = rank_[candidates_[k]];
   // NOTE: in the order of the ranks of both ends, the table (and the order in which a sphere's
   // pair forces are added) follows from the set of pairs alone, so search moved and search full
   // give the same bits. With history liggghts and a full search the pairs keep the search's
@@ -647,39 +650,50 @@ int FixMultispherePgs::rebuild_contacts() {
 // (min(a, b), max(a, b)) (two stable counting sorts, by the larger end, then by the smaller), so
 // that the order depends only on the set of pairs, not on how the search found them.
 void FixMultispherePgs::sort_pairs(std::vector<int>& pairs, int n, bool by_both_ends) {
-  const std::size_t npairs = pairs.size() / 2;
-  std::vector<int> start(n + 1);
+  const int npairs = static_cast<int>(pairs.size() / 2);
+  pair_key_.resize(npairs);
   pair_scratch_.resize(pairs.size());
   for (const bool by_smaller : {false, true}) {
     if (!by_smaller && !by_both_ends) continue;
-    const auto key = [&](std::size_t p) {
-      const int a = pairs[2 * p], b = pairs[2 * p + 1];
-      return by_smaller ? std::min(a, b) : std::max(a, b);
-    };
-    std::fill(start.begin(), start.end(), 0);
-    for (std::size_t p = 0; p < npairs; ++p) ++start[key(p) + 1];
-    for (int k = 0; k < n; ++k) start[k + 1] += start[k];
-    for (std::size_t p = 0; p < npairs; ++p) {
-      const int at = start[key(p)]++;
-      pair_scratch_[2 * at] = pairs[2 * p];
-      pair_scratch_[2 * at + 1] = pairs[2 * p + 1];
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (int p = 0; p < npairs; ++p) {
+      const int a = pairs[2 * static_cast<std::size_t>(p)];
+      const int b = pairs[2 * static_cast<std::size_t>(p) + 1];
+      pair_key_[p] = by_smaller ? std::min(a, b) : std::max(a, b);
+    }
+    clump::group_by_key(pair_key_.data(), npairs, n, pair_start_, pair_order_, threads_);
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (int k = 0; k < npairs; ++k) {
+      const std::size_t from = 2 * static_cast<std::size_t>(pair_order_[k]);
+      pair_scratch_[2 * static_cast<std::size_t>(k)] = pairs[from];
+      pair_scratch_[2 * static_cast<std::size_t>(k) + 1] = pairs[from + 1];
     }
     pairs.swap(pair_scratch_);
   }
 }
 
-// Local body -> its spheres on this rank (owned, or the first ghost image), in atom order.
+// Local body -> its spheres on this rank (owned, or the first ghost image), in atom order: of
+// each local body's sphere images (index_placement), those.
 void FixMultispherePgs::index_bodies() {
-  const int nall = atom->nlocal + atom->nghost;
-  std::vector<int> member_body(nall, -1);
-#pragma omp parallel for schedule(static) num_threads(threads_)  // lookups only
-  for (int i = 0; i < nall; ++i) {
-    if (body_[i] < 0) continue;
-    const int ibody = multisphere_.map(body_[i]);
-    if (ibody >= 0 && domain->is_owned_or_first_ghost(i)) member_body[i] = ibody;
-  }
-  clump::group_by_key(member_body.data(), nall, multisphere_.n_body(), body_start_, body_members_);
   index_placement();
+  const int nbody = multisphere_.n_body();
+  body_start_.resize(static_cast<std::size_t>(nbody) + 1);
+  body_start_[0] = 0;
+#pragma omp parallel for schedule(static) num_threads(threads_)  // lookups only
+  for (int b = 0; b < nbody; ++b) {
+    int count = 0;
+    for (int k = place_start_[b]; k < place_start_[b + 1]; ++k)
+      count += domain->is_owned_or_first_ghost(place_atom_[k]) ? 1 : 0;
+    body_start_[b + 1] = count;
+  }
+  for (int b = 0; b < nbody; ++b) body_start_[b + 1] += body_start_[b];
+  body_members_.resize(static_cast<std::size_t>(body_start_[nbody]));
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (int b = 0; b < nbody; ++b) {
+    int m = body_start_[b];
+    for (int k = place_start_[b]; k < place_start_[b + 1]; ++k)
+      if (domain->is_owned_or_first_ghost(place_atom_[k])) body_members_[m++] = place_atom_[k];
+  }
 }
 
 // Stock's pre_force (Multisphere::reset_forces(false): each clump's force and torque to zero,
@@ -1000,11 +1014,13 @@ double FixMultispherePgs::compute_vector(int i) {
 
 double FixMultispherePgs::memory_usage() {
   return FixMultisphere::memory_usage() + pairs_.memory_bytes() +
-         sizeof(int) * static_cast<double>(candidates_.capacity() + pair_scratch_.capacity() +
-                                           rank_.capacity() + body_members_.capacity() +
-                                           calm_steps_.capacity() + rest_tag_.capacity() +
-                                           sphere_body_.capacity() + searched_bodies_.capacity() +
-                                           previous_.capacity() + tag_slot_.capacity()) +
+         sizeof(int) *
+             static_cast<double>(candidates_.capacity() + pair_scratch_.capacity() +
+                                 rank_.capacity() + pair_key_.capacity() + pair_start_.capacity() +
+                                 pair_order_.capacity() + body_members_.capacity() +
+                                 calm_steps_.capacity() + rest_tag_.capacity() +
+                                 sphere_body_.capacity() + searched_bodies_.capacity() +
+                                 previous_.capacity() + tag_slot_.capacity()) +
          sizeof(LAMMPS_NS::tagint) * static_cast<double>(searched_tags_.capacity()) +
          static_cast<double>(rest_.capacity() + sphere_rest_.capacity());
 }

@@ -181,6 +181,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   clump::PairTable pairs_;
   clump::ContactHistory history_;
   std::vector<int> candidates_, pair_scratch_, rank_;
+  std::vector<int> pair_key_, pair_start_, pair_order_;  // sort_pairs: scratch
   // the spheres within reach at the last rebuild, when some ghosts are not: their atoms, the
   // copies the search reads, and the atoms of the sorted spheres
   std::vector<int> reach_atom_, reach_body_, sorted_atoms_;

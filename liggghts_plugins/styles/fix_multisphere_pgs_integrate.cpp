@@ -86,7 +86,8 @@ void FixMultispherePgs::index_placement() {
     place_image_[3 * i + 1] = static_cast<int>((image[i] >> IMGBITS & IMGMASK) - IMGMAX);
     place_image_[3 * i + 2] = static_cast<int>((image[i] >> IMG2BITS) - IMGMAX);
   }
-  clump::group_by_key(owner.data(), nall, multisphere_.n_body(), place_start_, place_atom_);
+  clump::group_by_key(owner.data(), nall, multisphere_.n_body(), place_start_, place_atom_,
+                      threads_);
   place_nall_ = nall;
 }
 

@@ -1,7 +1,8 @@
 // Locality orders of the clump core (liggghts_plugins/clump/src/spatial_order.cpp): the Morton
 // order of points (the sorted grid's sphere order), the clump order of keyword sort, and the
 // in-place permutation that applies it to the clump table and the atom arrays.
-// Oracles: a stable std::sort by the documented code (Morton); gathering into a copy
+// Oracles: a stable std::sort by the documented code (Morton) and by the whole key (the radix
+// sort); the serial counting sort for the threaded one; gathering into a copy
 // (permutation); for the clump order its contract (a permutation, atoms grouped by their
 // clump's new place in their old order, the others last) and its two purposes measured on a
 // random bed: consecutive clumps much closer together than in a random order, and the sphere
@@ -11,10 +12,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <random>
 #include <vector>
 
+#include "movbed/clump/counting_sort.h"
 #include "movbed/clump/spatial_order.h"
 
 namespace movbed::clump {
@@ -45,6 +48,63 @@ TEST(MortonOrder, SortsByCodeWithTiesInIndexOrder) {
   const double origin[3] = {0, 0, 0}, z_cell[3] = {0, 0, 1.0 / 2097151.0 + 1e-15};
   EXPECT_EQ(MortonOrder::code(origin, lo, extent, cube), 0u);
   EXPECT_EQ(MortonOrder::code(z_cell, lo, extent, cube), 4u);
+}
+
+// The counting sort of the clump core on threads (each thread its range of the groups) gives
+// the serial result: the groups' starts and their items in index order, keys < 0 left out,
+// with many groups, few (fewer than threads) and one, and below the size where it threads.
+TEST(GroupByKey, OnThreadsAsOnOne) {
+  std::mt19937 rng(5);
+  for (const int groups : {1000, 3, 1})
+    for (const int n : {20000, 100}) {
+      std::vector<int> key(n);
+      for (int& k : key) k = static_cast<int>(rng() % (groups + 1)) - 1;  // -1: left out
+      std::vector<int> start, items, want_start, want_items;
+      group_by_key(key.data(), n, groups, want_start, want_items);
+      int left_out = 0;
+      for (int k : key) left_out += k < 0;
+      ASSERT_EQ(static_cast<int>(want_items.size()), n - left_out);
+      for (int g = 0; g < groups; ++g)
+        for (int m = want_start[g]; m < want_start[g + 1]; ++m) {
+          ASSERT_EQ(key[want_items[m]], g);
+          if (m > want_start[g]) {
+            ASSERT_LT(want_items[m - 1], want_items[m]);
+          }
+        }
+      for (const int threads : {2, 3}) {
+        start.assign(7, 99);  // stale contents
+        items.assign(5, 99);
+        group_by_key(key.data(), n, groups, start, items, threads);
+        EXPECT_EQ(start, want_start) << groups << " groups, " << n << " items, " << threads;
+        EXPECT_EQ(items, want_items) << groups << " groups, " << n << " items, " << threads;
+      }
+    }
+}
+
+// The radix sort takes the highest 33 bits in use and sorts keys equal in those by the whole
+// key: runs of such keys, short (insertion) and long (more than 32), exact duplicates among
+// them, and keys that use few bits (one pass, no runs), all against a stable sort.
+TEST(MortonOrder, SortKeysEqualsAStableSortOfTheWholeKey) {
+  std::mt19937_64 rng(11);
+  const auto check = [](const std::vector<std::uint64_t>& keys) {
+    std::vector<int> want(keys.size());
+    std::iota(want.begin(), want.end(), 0);
+    std::stable_sort(want.begin(), want.end(), [&](int a, int b) { return keys[a] < keys[b]; });
+    MortonOrder m;
+    return m.sort_keys(keys) == want;
+  };
+  std::vector<std::uint64_t> keys;
+  for (int i = 0; i < 4000; ++i) {
+    const std::uint64_t high = rng() % 50;  // few distinct high parts: runs of about 80
+    const std::uint64_t low = i % 7 == 0 ? 5 : rng() % (std::uint64_t{1} << 30);  // duplicates
+    keys.push_back(high << 40 | low);
+  }
+  for (int i = 0; i < 300; ++i) keys.push_back(rng() % 3 << 62 | rng() % 4);  // short runs
+  EXPECT_TRUE(check(keys));
+  for (std::uint64_t& k : keys) k >>= 40;  // under 33 bits: the passes alone
+  EXPECT_TRUE(check(keys));
+  EXPECT_TRUE(check(std::vector<std::uint64_t>(100, 0)));
+  EXPECT_TRUE(check({}));
 }
 
 // In a box longer along one axis that axis takes the highest bit of each triple (then the next

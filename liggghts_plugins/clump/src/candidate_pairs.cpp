@@ -7,6 +7,16 @@
 #include "movbed/clump/thread_range.h"
 
 namespace movbed::clump {
+namespace {
+
+// Sorted positions to sphere indices (order: the grid's).
+void relabel(const std::vector<int>& order, std::vector<int>& pairs, int threads) {
+  const int n = static_cast<int>(pairs.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int k = 0; k < n; ++k) pairs[k] = order[pairs[k]];
+}
+
+}  // namespace
 
 void CandidatePairs::find(const SphereSet& s, double skin, const int* previous, SortedGrid& grid,
                           std::vector<int>& pairs, int threads, bool only_full) {
@@ -18,7 +28,7 @@ void CandidatePairs::find(const SphereSet& s, double skin, const int* previous, 
     kept_skin_ = -1;
     grid.build(s, skin, threads);
     grid.find_pairs(pairs, threads);
-    for (int& p : pairs) p = grid.order()[p];
+    relabel(grid.order(), pairs, threads);
     return;
   }
   const double wide = skin * (1.0 + 2.0 * kMargin);
@@ -57,10 +67,9 @@ void CandidatePairs::find(const SphereSet& s, double skin, const int* previous, 
     // would, and widen at the next rebuild (NOTE in candidate_pairs.h).
     const double search_skin = previous != nullptr || anchor_.empty() ? wide : skin;
     grid.build(s, search_skin, threads);
-    std::vector<int> found;
-    grid.find_pairs(found, threads);
-    kept_.resize(found.size());
-    for (std::size_t k = 0; k < found.size(); ++k) kept_[k] = grid.order()[found[k]];
+    kept_.clear();
+    grid.find_pairs(kept_, threads);
+    relabel(grid.order(), kept_, threads);
     anchor_.assign(s.x, s.x + 3 * static_cast<std::size_t>(s.n));
     kept_owned_ = s.n_owned;
     kept_skin_ = search_skin;

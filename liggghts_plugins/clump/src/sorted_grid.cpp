@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "movbed/clump/counting_sort.h"
 #include "movbed/clump/thread_range.h"
 
 namespace movbed::clump {
@@ -75,33 +76,38 @@ double SortedGrid::set_bounds(const SphereSet& s, double skin, int threads) {
 
 void SortedGrid::build(const SphereSet& s, double skin, int threads) {
   skin_ = skin;
-  levels_.clear();
   order_.clear();
   morton_.sort(s.x, 0, 3, lo_, extent_);  // empty until the spheres are sorted
   cell_of_.clear();
-  if (s.n == 0) return;
+  if (s.n == 0) {
+    levels_.clear();
+    return;
+  }
   const double h0 = set_bounds(s, skin, threads);
   level_.resize(s.n);
   int top = 0;
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(max : top)
+  double r_max[kMaxLevels] = {};
+  // clang-format off
+#pragma omp parallel for schedule(static) num_threads(threads) \
+    reduction(max : top, r_max[:kMaxLevels])
+  // clang-format on
   for (int i = 0; i < s.n; ++i) {
     level_[i] = level_of(s.radius[i], skin, h0, kMaxLevels);
     top = std::max(top, level_[i]);
+    r_max[level_[i]] = std::max(r_max[level_[i]], s.radius[i]);
   }
+  // the spheres level by level, each level's in index order (then sorted by cell below); the
+  // levels keep their cell offsets' storage from the build before
+  group_by_key(level_.data(), s.n, top + 1, level_start_, order_, threads);
   levels_.resize(top + 1);
-  std::vector<int> count(top + 1, 0);
-  for (int i = 0; i < s.n; ++i) {
-    ++count[level_[i]];
-    levels_[level_[i]].r_max = std::max(levels_[level_[i]].r_max, s.radius[i]);
-  }
-  int offset = 0;
   for (int l = 0; l <= top; ++l) {
     Level& L = levels_[l];
     L.h = h0 / double(1 << l);
+    L.r_max = r_max[l];
     for (int a = 0; a < 3; ++a) L.n[a] = static_cast<int>(extent_[a] / L.h) + 1;
-    L.begin = offset;
-    L.end = offset += count[l];
-    L.dense = L.cells() <= kDenseCellsPerSphere * count[l] + 1024;
+    L.begin = level_start_[l];
+    L.end = level_start_[l + 1];
+    L.dense = L.cells() <= kDenseCellsPerSphere * (L.end - L.begin) + 1024;
   }
   cell_.resize(s.n);
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -110,11 +116,7 @@ void SortedGrid::build(const SphereSet& s, double skin, int threads) {
     const double* xi = s.x + 3 * i;
     cell_[i] = L.key(cell_coord(L, 0, xi[0]), cell_coord(L, 1, xi[1]), cell_coord(L, 2, xi[2]));
   }
-  // Level by level: counting sort (dense) or sort by key (sparse) into order_.
-  order_.resize(s.n);
-  std::vector<int> position(top + 1);
-  for (int l = 0; l <= top; ++l) position[l] = levels_[l].begin;
-  for (int i = 0; i < s.n; ++i) order_[position[level_[i]]++] = i;
+  // Level by level: counting sort (dense) or sort by key (sparse).
   for (Level& L : levels_) sort_level(L, cell_);
   cell_of_.resize(s.n);
 #pragma omp parallel for schedule(static) num_threads(threads)

@@ -74,21 +74,51 @@ const std::vector<int>& MortonOrder::sort(const double* x, int n, int stride, co
 // rain scene's Morton sorts slower on 2 threads, 0.285 against 0.131 s over its 155 rebuilds,
 // and the pair sort of fix multisphere/pgs 0.097 against 0.065 s (hand runs 2026-12-24, bench
 // rain, history liggghts, the cores about 400 ns apart): each thread's scatter writes all over
-// the output, into lines the other core holds.
+// the output, into lines the other core holds. Nor with the threads' counting sort of
+// group_by_key (each thread its range of the digits, writing only its part of the output):
+// 0.32 against 0.11 s for the rain's Morton sorts with their codes (hand runs 2026-12-24),
+// since each pass gathers at random from the order that both cores wrote in the pass before.
+// The radix sort takes the highest kPasses x kDigitBits bits in use (a 2048-entry count, in L1),
+// and then sorts each run of keys equal in those bits by the whole key (stable; such runs are
+// points within one 1/2048 of the box along every axis, rarely more than one): the order of a
+// full sort of the keys. Until 2026-12-24 it ran 4 passes of 16 bits (65,536 counts each):
+// 0.088 against 0.065 s for 155 sorts of 49,000 random codes (a hand run on this machine, the
+// same order).
+// A single counting sort into about n / 4 buckets of the highest bits, each bucket then
+// sorted by the whole key, took 0.26 s: a bed's dense cells make long buckets.
 const std::vector<int>& MortonOrder::sort_keys(const std::vector<std::uint64_t>& keys) {
   const int n = static_cast<int>(keys.size());
-  constexpr int kDigitBits = 16;
+  constexpr int kDigitBits = 11, kPasses = 3, kShortRun = 32;
   order_.resize(n);
   if (n == 0) return order_;
+  std::uint64_t any = 0;
+  for (const std::uint64_t k : keys) any |= k;
+  const int used = any == 0 ? 0 : 64 - __builtin_clzll(any);  // bits up to the highest set one
+  const int low = std::max(0, used - kDigitBits * kPasses);
   for (int i = 0; i < n; ++i) order_[i] = i;
   digit_.resize(n);
   next_.resize(n);
-  for (int shift = 0; shift < 64; shift += kDigitBits) {
+  for (int shift = low; shift < used; shift += kDigitBits) {
     for (int k = 0; k < n; ++k)
       digit_[k] = static_cast<int>(keys[order_[k]] >> shift & ((1u << kDigitBits) - 1));
     group_by_key(digit_.data(), n, 1 << kDigitBits, digit_start_, grouped_);
     for (int k = 0; k < n; ++k) next_[k] = order_[grouped_[k]];
     order_.swap(next_);
+  }
+  if (low == 0) return order_;
+  const auto before = [&](int a, int b) { return keys[a] < keys[b]; };
+  for (int a = 0; a < n;) {  // the runs of equal high bits, in index order: by the whole key
+    const std::uint64_t high = keys[order_[a]] >> low;
+    int b = a + 1;
+    while (b < n && keys[order_[b]] >> low == high) ++b;
+    if (b - a > kShortRun) {
+      std::stable_sort(order_.begin() + a, order_.begin() + b, before);
+    } else {
+      for (int k = a + 1; k < b; ++k)  // insertion sort: equal keys keep their order
+        for (int m = k; m > a && before(order_[m], order_[m - 1]); --m)
+          std::swap(order_[m], order_[m - 1]);
+    }
+    a = b;
   }
   return order_;
 }

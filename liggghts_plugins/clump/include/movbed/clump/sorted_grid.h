@@ -113,6 +113,7 @@ class SortedGrid {
   std::vector<Level> levels_;
   std::vector<int> order_;                  // sorted position -> sphere index
   std::vector<int> level_;                  // build: sphere index -> its level
+  std::vector<int> level_start_;            // build: the levels' first sorted positions
   std::vector<std::int64_t> cell_;          // build: sphere index -> its cell on that level
   MortonOrder morton_;                      // locality order: Morton rank -> sphere index
   std::optional<std::array<int, 3>> axes_;  // its axes' shifts, where given (set_axis_shifts)

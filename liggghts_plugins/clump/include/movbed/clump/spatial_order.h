@@ -27,8 +27,9 @@ class MortonOrder {
   const std::vector<int>& sort(const double* x, int n, int stride, const double lo[3],
                                const double extent[3], int threads = 1,
                                const std::array<int, 3>* shift = nullptr);
-  // The indices 0 .. keys.size() - 1 in increasing key, ties in index order: a radix sort, 16
-  // bits per pass, each pass a stable counting sort.
+  // The indices 0 .. keys.size() - 1 in increasing key, ties in index order: a radix sort of
+  // the highest 33 bits in use (3 stable counting sorts of 11 bits, on one thread), then the
+  // keys equal in those bits by the whole key.
   const std::vector<int>& sort_keys(const std::vector<std::uint64_t>& keys);
   const std::vector<int>& order() const { return order_; }  // of the last sort
 
