@@ -1,7 +1,8 @@
 // FSC pair table (liggghts_plugins/clump/src/pair_table.cpp).
 // Oracles: a direct loop over the candidate pairs calling the Hertz-Mindlin kernel (itself
 // checked against LIGGGHTS in clump.contact_law), Newton's third law, the 1-thread run (the
-// threaded path must give bit-identical sphere forces), and the two history rules.
+// threaded path must give bit-identical sphere forces), and the two history rules; for the
+// history's pool of records, one list per atom.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -122,6 +123,70 @@ TEST(ThreadRange, SplitByRateSharesByInverseCost) {
   EXPECT_EQ(big.back(), 5000000000L);
   EXPECT_GE(big[1], 4999999000L);
   EXPECT_LE(big[1], big[2]);
+}
+
+// The history's lists in one pool (contact_history.h): a list copied to another atom (LIGGGHTS'
+// copy_arrays) and then added to on either atom, cleared, unpacked or assigned anew keeps every
+// other list as it was; pack and unpack round-trip. Oracle: one std::vector of records per atom.
+TEST(ContactHistory, ListsInOnePoolBehaveAsSeparateLists) {
+  const int n = 6;
+  ContactHistory h;
+  h.resize(n);
+  std::vector<std::vector<std::vector<double>>> want(n);  // per atom: (partner, shear) records
+  const auto add = [&](int i, int partner, double s) {
+    const double shear[3] = {s, 2 * s, -s};
+    h.add(i, partner, shear);
+    want[i].push_back({static_cast<double>(partner), s, 2 * s, -s});
+  };
+  const auto check = [&](const char* when) {
+    for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(h.count(i), static_cast<int>(want[i].size())) << when << ", atom " << i;
+      std::vector<double> packed(h.packed_size(i));
+      ASSERT_EQ(h.pack(i, packed.data()), h.packed_size(i));
+      std::vector<double> expect = {static_cast<double>(want[i].size())};
+      for (const auto& r : want[i]) expect.insert(expect.end(), r.begin(), r.end());
+      EXPECT_EQ(packed, expect) << when << ", atom " << i;
+      for (const auto& r : want[i]) {
+        const HistoryRecord* found = h.find(i, static_cast<int>(r[0]));
+        ASSERT_NE(found, nullptr) << when;
+        EXPECT_EQ(found->shear[1], r[2]) << when;
+      }
+      EXPECT_EQ(h.find(i, 999), nullptr) << when;
+    }
+  };
+  add(0, 10, 1.0);
+  add(0, 11, 2.0);
+  add(1, 12, 3.0);
+  add(0, 13, 4.0);  // atom 0's list moves to the pool's end
+  check("after adds");
+  h.copy(0, 2);  // shared
+  want[2] = want[0];
+  add(2, 14, 5.0);
+  add(0, 15, 6.0);
+  check("after a copy and adds to both");
+  h.clear(1);
+  want[1].clear();
+  std::vector<double> buf(h.packed_size(2));
+  h.pack(2, buf.data());
+  EXPECT_EQ(h.unpack(3, buf.data()), static_cast<int>(buf.size()));
+  want[3] = want[2];
+  check("after a clear and an unpack");
+  // all lists at once: atoms 0 and 4 get records, every other atom none
+  const std::vector<int> start = {0, 2, 2, 2, 2, 3};
+  h.assign(
+      5, start,
+      [](int k, HistoryRecord& r) {
+        r.partner = 20 + k;
+        r.shear[0] = r.shear[1] = r.shear[2] = 0.5 * k;
+      },
+      2);
+  for (auto& list : want) list.clear();
+  want[0] = {{20, 0.0, 0.0, 0.0}, {21, 0.5, 0.5, 0.5}};
+  want[4] = {{22, 1.0, 1.0, 1.0}};
+  check("after assign");
+  add(5, 30, 7.0);
+  add(4, 31, 8.0);
+  check("after adds to assigned lists");
 }
 
 TEST(PairTable, ForcesEqualDirectKernelLoop) {

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <utility>
 
+#include "movbed/clump/counting_sort.h"
 #include "movbed/clump/thread_range.h"
 
 #ifdef _OPENMP
@@ -555,6 +556,7 @@ double PairTable::memory_bytes() const {
          bytes(touching_) + bytes(touched_) + bytes(wake_) + bytes(at_rest_) + bytes(rest_force_) +
          bytes(visit_) + bytes(adjacency_) + bytes(adjacency_start_) + bytes(rest_seen_) +
          bytes(rest_sum_) + bytes(rest_has_) + bytes(dirty_) + bytes(dirty_list_) +
+         bytes(end_atom_) + bytes(end_start_) + bytes(end_order_) +
          std::accumulate(kept_.begin(), kept_.end(), 0.0, [&](double sum, const Kept& k) {
            for (const std::vector<KeptForce>& list : k.to) sum += bytes(list);
            return sum;
@@ -565,23 +567,25 @@ void PairTable::store_history(const SphereData& s, HistoryMode mode, ContactHist
                               int threads) const {
   const std::vector<char>& keep = mode == HistoryMode::liggghts ? touched_ : touching_;
   const int npairs = size();
-#pragma omp parallel num_threads(threads) if (threads > 1)
-  {
-    // this thread's atoms (thread_range over the atom indices): it alone writes their lists
-    const auto [first, last] = thread_range(s.atoms());
-    const auto mine = [&, first = first, last = last](int i) {
-      const int a = static_cast<int>(s.atom_index(i));
-      return s.is_owned(i) && a >= first && a < last;
-    };
-    for (int i = 0; i < s.n; ++i)
-      if (mine(i)) history.clear(s.atom_index(i));
-    for (int p = 0; p < npairs; ++p) {
-      if (!keep[p]) continue;
-      const int i = i_[p], j = j_[p];
-      if (mine(i)) history.add(s.atom_index(i), s.tag[j], shear(p));
-      if (mine(j)) history.add(s.atom_index(j), s.tag[i], shear(p));
-    }
+  // entry 2 p + e: end e of pair p (0: i, 1: j), keyed by its atom where that end is owned and
+  // the pair carries history; grouped by atom, each atom's entries in pair order
+  end_atom_.resize(2 * static_cast<std::size_t>(npairs));
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int p = 0; p < npairs; ++p) {
+    const int i = i_[p], j = j_[p];
+    end_atom_[2 * static_cast<std::size_t>(p)] = keep[p] && s.is_owned(i) ? s.atom_index(i) : -1;
+    end_atom_[2 * static_cast<std::size_t>(p) + 1] =
+        keep[p] && s.is_owned(j) ? s.atom_index(j) : -1;
   }
+  group_by_key(end_atom_.data(), 2 * npairs, s.atoms(), end_start_, end_order_, threads);
+  history.assign(
+      s.atoms(), end_start_,
+      [&](int k, HistoryRecord& r) {
+        const int e = end_order_[k], p = e / 2;
+        r.partner = static_cast<int>(s.tag[e % 2 == 0 ? j_[p] : i_[p]]);
+        for (int a = 0; a < 3; ++a) r.shear[a] = shear(p)[a];
+      },
+      threads);
 }
 
 }  // namespace movbed::clump

@@ -117,8 +117,8 @@ class PairTable {
   // Replaces the history records of the owned spheres by the pairs of the table that carry
   // history: those touching at the last force evaluation (HistoryMode::reset), or those that
   // touched at any time since the rebuild (HistoryMode::liggghts: stock keeps such a pair's
-  // contact flag and shear after it separates). Each record list in pair order; on `threads`
-  // threads, each the atoms of its range (the same records).
+  // contact flag and shear after it separates). Each record list in pair order (one counting
+  // sort of the pairs' owned ends by atom, on `threads` threads: the same records).
   void store_history(const SphereData& s, HistoryMode mode, ContactHistory& history,
                      int threads = 1) const;
 
@@ -175,6 +175,8 @@ class PairTable {
   std::vector<char> rest_has_;    // the sphere has such pairs
   std::vector<char> dirty_;       // its sum is to be recomputed (in dirty_list_)
   std::vector<int> dirty_list_;
+  // store_history: the pairs' ends keyed by atom, and grouped (scratch)
+  mutable std::vector<int> end_atom_, end_start_, end_order_;
   long rest_touching_ = 0;         // touching pairs at rest (their forces in the sums)
   struct alignas(64) KeptAtRest {  // per thread: pairs found touching at their first test at rest
     std::vector<int> pairs;
