@@ -8,10 +8,11 @@
 namespace movbed::clump {
 namespace {
 
-// `count` zeroed doubles starting at a 64-byte boundary inside v (which gets the slack).
+// `count` doubles starting at a 64-byte boundary inside v (which gets the slack); what they hold
+// is left as it was (the caller writes them all), so that no serial pass zeroes them.
 double* cache_aligned(std::vector<double>& v, std::size_t count) {
   constexpr std::size_t kLine = 64;
-  v.assign(count + kLine / sizeof(double), 0.0);
+  v.resize(count + kLine / sizeof(double));
   const auto address = reinterpret_cast<std::uintptr_t>(v.data());
   return v.data() + (kLine - address % kLine) % kLine / sizeof(double);
 }
@@ -22,7 +23,7 @@ void SortedSpheres::reorder(const std::vector<int>& order, const double* radius,
                             const int* type, const int* tag, int n_owned, int n_atoms,
                             int threads) {
   const std::size_t n = order.size();
-  atom_ = order;
+  atom_.resize(n);
   n_atoms_ = n_atoms;
   type_.resize(n);
   tag_.resize(n);
@@ -32,6 +33,7 @@ void SortedSpheres::reorder(const std::vector<int>& order, const double* radius,
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t k = 0; k < n; ++k) {
     const int a = order[k];
+    atom_[k] = a;
     type_[k] = type[a];
     tag_[k] = tag[a];
     owned_[k] = a < n_owned;
