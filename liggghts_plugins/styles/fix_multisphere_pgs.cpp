@@ -673,7 +673,9 @@ void FixMultispherePgs::sort_pairs(std::vector<int>& pairs, int n, bool by_both_
 }
 
 // Local body -> its spheres on this rank (owned, or the first ghost image), in atom order: of
-// each local body's sphere images (index_placement), those.
+// each local body's sphere images (index_placement), those. (Until 2026-12-24 a second
+// counting sort of all atoms, on one thread: with it the rain's 155 rebuilds spent 0.069-0.075
+// s here on 2 threads, now 0.050-0.060 s; hand runs, history liggghts.)
 void FixMultispherePgs::index_bodies() {
   index_placement();
   const int nbody = multisphere_.n_body();

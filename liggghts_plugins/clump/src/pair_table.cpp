@@ -563,6 +563,12 @@ double PairTable::memory_bytes() const {
          });
 }
 
+// NOTE: until 2026-12-24 each thread walked every pair and appended to the record lists of its
+// own atoms (one std::vector per atom). Hand runs (bench rain, 1000 steps, history liggghts,
+// one thread, alternating): the loop outside the fix's stages, where this runs, 0.137-0.193 s
+// against 0.195-0.238 s, and the pair rebuild, which looks the records up, 1.22-1.33 s against
+// 1.28-1.39 s. Over 2000 steps this took 0.124 s on one thread and 0.097 s on two: each thread
+// reads every key of the counting sort (group_by_key).
 void PairTable::store_history(const SphereData& s, HistoryMode mode, ContactHistory& history,
                               int threads) const {
   const std::vector<char>& keep = mode == HistoryMode::liggghts ? touched_ : touching_;
