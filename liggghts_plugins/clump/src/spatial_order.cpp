@@ -85,7 +85,8 @@ const std::vector<int>& MortonOrder::sort(const double* x, int n, int stride, co
 // 0.088 against 0.065 s for 155 sorts of 49,000 random codes (a hand run on this machine, the
 // same order).
 // A single counting sort into about n / 4 buckets of the highest bits, each bucket then
-// sorted by the whole key, took 0.26 s: a bed's dense cells make long buckets.
+// sorted by the whole key, took 0.26 s on codes denser at low z, as in a bed: dense cells make
+// long buckets.
 const std::vector<int>& MortonOrder::sort_keys(const std::vector<std::uint64_t>& keys) {
   const int n = static_cast<int>(keys.size());
   constexpr int kDigitBits = 11, kPasses = 3, kShortRun = 32;

@@ -1,7 +1,7 @@
 // Counting sort of indices by key: items grouped by the group they belong to, in compressed
 // rows (fix multisphere/pgs: a clump's spheres, for the force sum and for the placement, and
-// its candidate pairs by their first end; the sorted grid: each pass of its radix sort of
-// Morton codes, and each level's spheres by cell).
+// its candidate pairs by their first end, and the pair table's history records by atom; the
+// sorted grid: its spheres by level, and each pass of its radix sort of Morton codes).
 #pragma once
 
 #include <algorithm>
