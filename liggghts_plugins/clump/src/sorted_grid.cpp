@@ -109,15 +109,22 @@ void SortedGrid::build(const SphereSet& s, double skin, int threads) {
     L.end = level_start_[l + 1];
     L.dense = L.cells() <= kDenseCellsPerSphere * (L.end - L.begin) + 1024;
   }
+  // each sphere's cell on its level, and the dense levels' cells as the keys of their counting
+  // sorts, by sorted position
   cell_.resize(s.n);
+  cell_key_.resize(s.n);
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (int i = 0; i < s.n; ++i) {
+  for (int p = 0; p < s.n; ++p) {
+    const int i = order_[p];
     const Level& L = levels_[level_[i]];
     const double* xi = s.x + 3 * i;
     cell_[i] = L.key(cell_coord(L, 0, xi[0]), cell_coord(L, 1, xi[1]), cell_coord(L, 2, xi[2]));
+    cell_key_[p] = L.dense ? static_cast<int>(cell_[i]) : -1;
   }
-  // Level by level: counting sort (dense) or sort by key (sparse).
-  for (Level& L : levels_) sort_level(L, cell_);
+  // Level by level: counting sort (dense) or sort by key (sparse), into by_cell_.
+  by_cell_.resize(s.n);
+  for (Level& L : levels_) sort_level(L, threads);
+  order_.swap(by_cell_);
   cell_of_.resize(s.n);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int p = 0; p < s.n; ++p) cell_of_[p] = cell_[order_[p]];
@@ -129,25 +136,30 @@ void SortedGrid::set_axis_shifts(const std::array<int, 3>* shift) {
   axes_ = shift ? std::optional<std::array<int, 3>>(*shift) : std::nullopt;
 }
 
-// Sorts order_[L.begin, L.end) by cell and fills the level's cell offsets.
-void SortedGrid::sort_level(Level& L, const std::vector<std::int64_t>& cell) {
-  auto first = order_.begin() + L.begin, last = order_.begin() + L.end;
+// Writes order_[L.begin, L.end) sorted by cell (stable) to by_cell_[L.begin, L.end) and fills
+// the level's cell offsets.
+void SortedGrid::sort_level(Level& L, int threads) {
+  const int count = L.end - L.begin;
   if (L.dense) {
-    L.cell_start.assign(L.cells() + 1, 0);
-    for (auto it = first; it != last; ++it) ++L.cell_start[cell[*it] + 1];
-    L.cell_start[0] = L.begin;
-    for (std::int64_t c = 0; c < L.cells(); ++c) L.cell_start[c + 1] += L.cell_start[c];
-    std::vector<int> fill(L.cell_start.begin(), L.cell_start.end() - 1), sorted(last - first);
-    for (auto it = first; it != last; ++it) sorted[fill[cell[*it]]++ - L.begin] = *it;
-    std::copy(sorted.begin(), sorted.end(), first);
+    const int cells = static_cast<int>(L.cells());
+    group_by_key(cell_key_.data() + L.begin, count, cells, L.cell_start, level_items_, threads);
+#pragma omp parallel num_threads(threads)
+    {
+#pragma omp for schedule(static) nowait
+      for (int j = 0; j < count; ++j) by_cell_[L.begin + j] = order_[L.begin + level_items_[j]];
+#pragma omp for schedule(static)
+      for (int c = 0; c <= cells; ++c) L.cell_start[c] += L.begin;
+    }
     return;
   }
-  std::stable_sort(first, last, [&](int a, int b) { return cell[a] < cell[b]; });
+  auto first = by_cell_.begin() + L.begin, last = by_cell_.begin() + L.end;
+  std::copy(order_.begin() + L.begin, order_.begin() + L.end, first);
+  std::stable_sort(first, last, [&](int a, int b) { return cell_[a] < cell_[b]; });
   L.keys.clear();
   L.cell_start.clear();
   for (auto it = first; it != last; ++it)
-    if (L.keys.empty() || L.keys.back() != cell[*it]) {
-      L.keys.push_back(cell[*it]);
+    if (L.keys.empty() || L.keys.back() != cell_[*it]) {
+      L.keys.push_back(cell_[*it]);
       L.cell_start.push_back(L.begin + static_cast<int>(it - first));
     }
   L.cell_start.push_back(L.end);

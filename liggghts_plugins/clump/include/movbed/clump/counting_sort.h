@@ -1,7 +1,8 @@
 // Counting sort of indices by key: items grouped by the group they belong to, in compressed
 // rows (fix multisphere/pgs: a clump's spheres, for the force sum and for the placement, and
 // its candidate pairs by their first end, and the pair table's history records by atom; the
-// sorted grid: its spheres by level, and each pass of its radix sort of Morton codes).
+// sorted grid: its spheres by level, then each dense level's by cell, and each pass of its radix
+// sort of Morton codes).
 #pragma once
 
 #include <algorithm>

@@ -93,7 +93,7 @@ class SortedGrid {
     std::pair<int, int> row_range(int lo, int hi, int cy, int cz) const;
   };
   double set_bounds(const SphereSet& s, double skin, int threads);  // returns h_0
-  void sort_level(Level& level, const std::vector<std::int64_t>& cell);
+  void sort_level(Level& level, int threads);
   void gather_sorted(const SphereSet& s, int threads);
   int cell_coord(const Level& level, int axis, double x) const;
   NearQuery query(int p) const;  // sorted sphere p as the centre of a search
@@ -115,6 +115,9 @@ class SortedGrid {
   std::vector<int> level_;                  // build: sphere index -> its level
   std::vector<int> level_start_;            // build: the levels' first sorted positions
   std::vector<std::int64_t> cell_;          // build: sphere index -> its cell on that level
+  std::vector<int> cell_key_;               // build: sorted position -> cell if on a dense level
+  std::vector<int> level_items_;            // build: a dense level's positions, by cell
+  std::vector<int> by_cell_;                // build: order_ sorted by cell within each level
   MortonOrder morton_;                      // locality order: Morton rank -> sphere index
   std::optional<std::array<int, 3>> axes_;  // its axes' shifts, where given (set_axis_shifts)
   std::vector<std::int64_t> cell_of_;       // sorted position -> cell on its level
