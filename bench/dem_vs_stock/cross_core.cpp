@@ -1,10 +1,14 @@
 // bench/dem_vs_stock/cross_core.cpp: what moving data between two cores costs on this machine,
 // the limit of threads that share arrays (docs/theory/clump_contacts.md, "Performance and its
-// limit"). Two numbers, each the median of 5 trials, printed as one line for report.py:
+// limit"). Three numbers, each the median of several trials, printed as one line for report.py:
 //  - round trip: core A sets a flag, core B sees it and clears it, A sees that (one cache line
 //    moving there and back);
 //  - reading lines last written by the other core against lines this core wrote itself
-//    (8 MB, one double per 64-byte line in a scattered order), in ns per line.
+//    (8 MB, one double per 64-byte line in a scattered order), in ns per line;
+//  - reading memory in sequence (256 MB per core, far beyond the caches) on core A alone and
+//    on both cores at once, each its own array, in GB/s: what two threads can draw from memory
+//    together against one (a part of a step bound by memory gains nothing from a second core
+//    where the two at once draw no more than one).
 // Usage: cross_core CORE_A CORE_B   (build: g++ -O2 -pthread cross_core.cpp)
 #include <pthread.h>
 #include <sched.h>
@@ -78,6 +82,39 @@ double read_ns(int writer, int reader, std::vector<double>& data, const std::vec
   return 1e9 * t / static_cast<double>(order.size());
 }
 
+// Seconds for core `core` to read `data` in sequence (a sum the compiler cannot drop).
+double stream_seconds(int core, const std::vector<double>& data, double& sum) {
+  pin(core);
+  const auto start = std::chrono::steady_clock::now();
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  for (std::size_t k = 0; k + 3 < data.size(); k += 4) {
+    s0 += data[k];
+    s1 += data[k + 1];
+    s2 += data[k + 2];
+    s3 += data[k + 3];
+  }
+  const double t = seconds_since(start);
+  sum = s0 + s1 + s2 + s3;
+  return t;
+}
+
+// GB/s drawn from memory by core a alone (alone) and by cores a and b at once (both: the
+// bytes of both over the slower one's time).
+void stream_gbs(int a, int b, std::vector<double>& mine, std::vector<double>& theirs, double& alone,
+                double& both) {
+  const double bytes = 8.0 * static_cast<double>(mine.size());
+  double sum_a = 0.0, sum_b = 0.0, t_a = 0.0, t_b = 0.0;
+  std::thread solo([&] { t_a = stream_seconds(a, mine, sum_a); });
+  solo.join();
+  alone = bytes / t_a / 1e9;
+  std::thread ta([&] { t_a = stream_seconds(a, mine, sum_a); });
+  std::thread tb([&] { t_b = stream_seconds(b, theirs, sum_b); });
+  ta.join();
+  tb.join();
+  both = 2.0 * bytes / std::max(t_a, t_b) / 1e9;
+  if (sum_a + sum_b < 0) std::printf("%g\n", sum_a + sum_b);  // keeps the loops
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -101,9 +138,17 @@ int main(int argc, char** argv) {
     own.push_back(read_ns(a, a, data, order, trial));
     other.push_back(read_ns(b, a, data, order, trial));
   }
+  std::vector<double> mine((256u << 20) / 8, 1.0), theirs(mine.size(), 2.0), alone, both;
+  for (int trial = 0; trial < 3; ++trial) {
+    double one = 0.0, two = 0.0;
+    stream_gbs(a, b, mine, theirs, one, two);
+    alone.push_back(one);
+    both.push_back(two);
+  }
   std::printf(
       "cross_core: cores %d and %d: round trip %.0f ns; reading lines written by the "
-      "same core %.1f ns per line, by the other core %.1f ns per line\n",
-      a, b, median(trip), median(own), median(other));
+      "same core %.1f ns per line, by the other core %.1f ns per line; reading memory in "
+      "sequence %.1f GB/s on one core, %.1f GB/s on both at once\n",
+      a, b, median(trip), median(own), median(other), median(alone), median(both));
   return 0;
 }

@@ -34,7 +34,11 @@ RUNS = [("stock", "stock fix multisphere + pair gran", "1 x 1"),
         ("pgs_moved_np2", "multisphere/pgs, history liggghts, search moved", "2 x 1"),
         ("pgs_moved_threads2", "multisphere/pgs, history liggghts, search moved", "1 x 2"),
         ("pgs_core0", "multisphere/pgs, history liggghts, pinned to core 0", "1 x 1"),
-        ("pgs_core1", "multisphere/pgs, history liggghts, pinned to core 1", "1 x 1")]
+        ("pgs_core1", "multisphere/pgs, history liggghts, pinned to core 1", "1 x 1"),
+        ("pgs_pair0", "multisphere/pgs, history liggghts, core 0, pgs_pair1 at the same time",
+         "1 x 1"),
+        ("pgs_pair1", "multisphere/pgs, history liggghts, core 1, pgs_pair0 at the same time",
+         "1 x 1")]
 SCENES = {"bed": "the settled bed (bed.restart)",
           "rain": "a cloud of clumps falling at 2 m/s onto the settled bed (rain.restart)"}
 
@@ -189,6 +193,14 @@ def round_trip(path):
     return int(m.group(1)) if m else None
 
 
+def memory_gain(path):
+    """Both cores' sequential read from memory at once over one core's (cross_core), or None."""
+    if not os.path.exists(path):
+        return None
+    m = re.search(r"([0-9.]+) GB/s on one core, ([0-9.]+) GB/s on both", open(path).read())
+    return float(m.group(2)) / float(m.group(1)) if m else None
+
+
 def scene_table(tools, workdir, scene, repeats):
     """Rows of one scene: per run its loop times, atoms, steps and bulk results of repeat 1."""
     runs = {}
@@ -228,11 +240,16 @@ def scene_table(tools, workdir, scene, repeats):
     scaling = []
     trips = [round_trip(os.path.join(workdir, "cross_core_%s_%d.txt" % (scene, rep)))
              for rep in range(1, repeats + 1)]
+    memory = [memory_gain(os.path.join(workdir, "cross_core_%s_%d.txt" % (scene, rep)))
+              for rep in range(1, repeats + 1)]
     if "pgs_threads2" in runs and None not in trips:
+        both = (", and what both cores read from memory at once over one core"
+                if None not in memory else "")
         scaling.append("multisphere/pgs, 2 threads / 1 thread in each repeat, with the cores' "
-                       "round trip measured just before it: " + ", ".join(
-                           "%.2f (%d ns)" % (a / t, trip) for a, t, trip in
-                           zip(pgs, runs["pgs_threads2"]["times"], trips)))
+                       "round trip measured just before it%s: " % both + ", ".join(
+                           "%.2f (%d ns%s)" % (a / t, trip, "" if m is None else ", %.2f" % m)
+                           for a, t, trip, m in
+                           zip(pgs, runs["pgs_threads2"]["times"], trips, memory)))
     for name, label in (("stock_np2", "stock, 2 ranks / 1 rank"),
                         ("pgs_np2", "multisphere/pgs, 2 ranks / 1 rank"),
                         ("pgs_threads2", "multisphere/pgs, 2 threads / 1 thread"),
@@ -277,6 +294,22 @@ def scene_table(tools, workdir, scene, repeats):
                        "%s s; two equal halves on them gain at most %s over the faster core "
                        "(2 x fast / slow)" % (" / ".join("%.2f" % float(np.median(c))
                                                          for c in (c0, c1)), spread(ceiling)))
+    if all(k in runs for k in ("pgs_core0", "pgs_core1", "pgs_pair0", "pgs_pair1")):
+        # Two copies of the serial run at once share the host's caches and memory: what the
+        # second core gives when both work, as a guide to what 2 threads (one copy of the data
+        # between them, so less than two copies' traffic) can gain.
+        alone = [min(a, b) for a, b in zip(runs["pgs_core0"]["times"], runs["pgs_core1"]["times"])]
+        together = [max(a, b) for a, b in zip(runs["pgs_pair0"]["times"],
+                                              runs["pgs_pair1"]["times"])]
+        scaling.append("two serial multisphere/pgs runs at the same time, pinned to core 0 and "
+                       "core 1: %s s, against %s s alone; two copies at once do %s times the work "
+                       "of the faster core alone in the same time (2 x fast alone / slower "
+                       "together: the host's caches and memory shared; 2 threads share one copy "
+                       "of the data)" % (" / ".join("%.2f" % float(np.median(runs[k]["times"]))
+                                                    for k in ("pgs_pair0", "pgs_pair1")),
+                                         " / ".join("%.2f" % float(np.median(runs[k]["times"]))
+                                                    for k in ("pgs_core0", "pgs_core1")),
+                                         spread([2.0 * a / t for a, t in zip(alone, together)])))
     scaling += bounds(workdir, scene, runs)
     speedup = [a / t for a, t in zip(stock["times"], pgs)]
     moved = ([a / t for a, t in zip(stock["times"], runs["pgs_moved"]["times"])]
@@ -345,8 +378,9 @@ def main():
         f.write(machine + ".\n\n")
         if cores:
             f.write("Moving data between the two cores (bench/dem_vs_stock/cross_core.cpp: a "
-                    "cache line there and back, and reading 8 MB that this core or the other "
-                    "core wrote just before; the host places the virtual cores differently "
+                    "cache line there and back, reading 8 MB that this core or the other "
+                    "core wrote just before, and reading 256 MB per core in sequence from memory "
+                    "on one core and on both at once; the host places the virtual cores differently "
                     "over time, and threads that share arrays depend on it):\n\n")
             f.write("".join("- %s\n" % c for c in cores) + "\n")
         f.write("Speed ratios are loop times measured in the same command on the same machine, "

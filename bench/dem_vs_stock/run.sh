@@ -9,8 +9,9 @@
 #      starting and ending every few steps), time the same NSTEPS steps with stock (1 and 2 MPI
 #      ranks) and with multisphere/pgs (1 and 2 ranks, 2 OpenMP threads, both history modes,
 #      with stock's clump integrator: what movbed's integrator gains, with sort 0 at 1
-#      and 2 threads: what the clump order gains, and with ghost_update all at 2 ranks: what
-#      the restricted ghost update gains), REPEATS times,
+#      and 2 threads: what the clump order gains, with ghost_update all at 2 ranks: what
+#      the restricted ghost update gains, and pinned to each core alone and two at the same
+#      time: what the host's cores give, alone and sharing its caches and memory), REPEATS times,
 #      stock and movbed alternating so that the machine's drift falls on both;
 #   3. print the tables (speed with its spread, ns per sphere-step, bulk results side by side,
 #      what bounds 2 threads and 2 ranks, the cost of moving data between the cores before and
@@ -74,7 +75,9 @@ runs=(
   "pgs_moved_np2  2 multisphere/pgs none history_liggghts_search_moved"
   "pgs_moved_threads2 1 multisphere/pgs none history_liggghts_search_moved_threads_2"
 )
+both_cores=0
 if command -v taskset > /dev/null && [[ $(getconf _NPROCESSORS_ONLN) -ge 2 ]]; then
+  both_cores=1
   runs+=("pgs_core0      1 multisphere/pgs none history_liggghts 0"
          "pgs_core1      1 multisphere/pgs none history_liggghts 1")
 fi
@@ -98,6 +101,20 @@ for scene in $scenes; do
         -var options "$options" -var nsteps "$nsteps" -var tag "$tag" -var extra "$extra" \
         -log "log.$tag" > /dev/null
     done
+    if [[ $both_cores == 1 ]]; then
+      # two serial runs at the same time, one per core: what the shared caches and memory give
+      echo "$scene, repeat $rep: timing pgs_pair0 and pgs_pair1 (two serial runs at once) ..."
+      pids=()
+      for core in 0 1; do
+        taskset -c "$core" mpirun --bind-to none -np 1 "$movbed" -in in.time \
+          -var restart "$scene.restart" -var clumpfix multisphere/pgs -var pairstyle none \
+          -var options "history liggghts" -var nsteps "$nsteps" \
+          -var tag "${scene}_pgs_pair${core}_$rep" -var extra "f_clumps[2] f_clumps[3] f_clumps[7]" \
+          -log "log.${scene}_pgs_pair${core}_$rep" > /dev/null &
+        pids+=($!)
+      done
+      for pid in "${pids[@]}"; do wait "$pid"; done
+    fi
   done
   if [[ "${PROFILE:-0}" == 1 ]] && command -v perf > /dev/null; then
     perf record -o "perf.$scene.data" -- "$movbed" -in in.time -var restart "$scene.restart" \
