@@ -10,6 +10,17 @@
 //    together against one (a part of a step bound by memory gains nothing from a second core
 //    where the two at once draw no more than one).
 // Usage: cross_core CORE_A CORE_B   (build: g++ -O2 -pthread cross_core.cpp)
+// NOTE: hand runs on the bench machine, 2026-12-24. The sequential read gave 17-31 GB/s on one
+// core and 25-42 GB/s on both at once in a quiet hour (1.3-1.6x), and 10-19 GB/s on one core
+// and 15-26 GB/s on both in a busy one (once less on both than on one). In the quiet hour two
+// serial runs of the bench's rain (1000 steps, history liggghts, one per core, taskset) took
+// 2.8-3.3 and 3.6-4.0 s at once against 2.7-3.2 s alone, and a compute loop in registers lost
+// nothing to a second copy: the cores are separate, their caches and memory shared. In the busy
+// hour the serial rain's contact stage (1000 steps) took 2.2 and 2.4 s, best and median of 6
+// runs alternating with 2 threads, against 0.77 and 1.2 s on 2 threads (0.93 against 0.43 s in
+// a quieter moment), and a serial run was faster with a compute loop busy on the other core
+// (3.8 against 4.5-5.1 s): contention from outside falls more on a serial run than on one that
+// keeps both cores.
 #include <pthread.h>
 #include <sched.h>
 
