@@ -5,11 +5,13 @@ Reads, in --workdir, for each scene S, run NAME and repeat R of run.sh: log.S_NA
 'Loop time' line), spheres_S_NAME_R.txt (final spheres) and ke_S_NAME_R.txt (kinetic-energy
 history); prints a Markdown table per scene (loop time of every repeat, ns per sphere-step,
 speed against stock at 1 rank per repeat with median and spread, neighbour rebuilds, the pair
-counts of multisphere/pgs, 2-rank and 2-thread scaling, bulk results) and writes them, with the set-up and the profiles (profile_S.txt, if present), to
---out. The last line printed is `speedup_vs_stock_serial: S X (lo-hi), ...`: per scene, the
-median over repeats of the stock 1-rank loop time over the multisphere/pgs 1-rank loop time of
-the same repeat (history liggghts, the mode that reproduces stock), with its range; the line
-before it gives the same with keyword search moved (the default with history reset).
+counts of multisphere/pgs, 2-rank and 2-thread scaling, bulk results, how steady the host was)
+and writes them, with the set-up and the profiles (profile_S.txt, if present), to --out. The
+last line printed is `speedup_vs_stock_serial: S X (lo-hi), ...`: per scene, the median over
+repeats of the stock 1-rank loop time over the multisphere/pgs 1-rank loop time of the same
+repeat (history liggghts, the mode that reproduces stock), with its range, and the scenes
+during which the host was busy (BUSY_SPREAD); the line before it gives the same with keyword
+search moved (the default with history reset).
 """
 import argparse
 import datetime
@@ -39,6 +41,10 @@ RUNS = [("stock", "stock fix multisphere + pair gran", "1 x 1"),
          "1 x 1"),
         ("pgs_pair1", "multisphere/pgs, history liggghts, core 1, pgs_pair0 at the same time",
          "1 x 1")]
+# Above this spread of the same serial run within one bench run (largest over smallest, minus
+# one), the host was busy: in the run of 2026-12-24 that the docs quote the same serial run
+# spread by 11 % at most (the rain's, 6.78-7.49 s), in the runs the host spoiled by 47-139 %.
+BUSY_SPREAD = 0.15
 SCENES = {"bed": "the settled bed (bed.restart)",
           "rain": "a cloud of clumps falling at 2 m/s onto the settled bed (rain.restart)"}
 
@@ -238,6 +244,20 @@ def scene_table(tools, workdir, scene, repeats):
                         b["ke"], 100 * diff))
     pgs = runs["pgs"]["times"]
     scaling = []
+    # The host's steadiness over the scene: the same serial multisphere/pgs run three times in
+    # every repeat (pgs, pgs_core0, pgs_core1) and stock's serial run once.
+    same = [t for k in ("pgs", "pgs_core0", "pgs_core1") if k in runs for t in runs[k]["times"]]
+    vary = [max(v) / min(v) - 1.0 for v in (same, stock["times"])]
+    busy = max(vary) > BUSY_SPREAD
+    scaling.append("the host over this scene: the serial multisphere/pgs run (pgs, and pgs_core0 "
+                   "and pgs_core1 where timed, are the same run) took %.2f-%.2f s (+%.0f %%), "
+                   "stock's serial run %.2f-%.2f s (+%.0f %%)%s"
+                   % (min(same), max(same), 100 * vary[0], min(stock["times"]),
+                      max(stock["times"]), 100 * vary[1],
+                      "; more than %.0f %%: the host was busy and this scene's ratios are not "
+                      "reliable (a busy host slows the serial runs more than the parallel ones: "
+                      "docs/theory/clump_contacts.md, \"Performance and its limit\")"
+                      % (100 * BUSY_SPREAD) if busy else ""))
     trips = [round_trip(os.path.join(workdir, "cross_core_%s_%d.txt" % (scene, rep)))
              for rep in range(1, repeats + 1)]
     memory = [memory_gain(os.path.join(workdir, "cross_core_%s_%d.txt" % (scene, rep)))
@@ -317,7 +337,7 @@ def scene_table(tools, workdir, scene, repeats):
     b0 = stock["bulk"]
     head = ("%s: %d clumps, %d spheres, %d steps of 5e-5 s, %d repeats"
             % (SCENES.get(scene, scene), b0["clumps"], b0["spheres"], stock["steps"], repeats))
-    return head, "\n".join(lines), scaling, speedup, moved
+    return head, "\n".join(lines), scaling, speedup, moved, busy
 
 
 def main():
@@ -342,10 +362,12 @@ def main():
         if os.path.exists(path):
             text = open(path).read().strip().replace("cross_core: ", "")
             cores.append("at the %s of the bench, %s" % (when, text))
-    sections, headline, headline_moved = [], [], []
+    sections, headline, headline_moved, busy_scenes = [], [], [], []
     for scene in args.scenes:
-        head, table, scaling, speedup, moved = scene_table(tools, args.workdir, scene,
-                                                           args.repeats)
+        head, table, scaling, speedup, moved, busy = scene_table(tools, args.workdir, scene,
+                                                                 args.repeats)
+        if busy:
+            busy_scenes.append(scene)
         print(head)
         print(table)
         for line in scaling:
@@ -372,6 +394,8 @@ def main():
         sections.append(text)
 
     result = "speedup_vs_stock_serial: " + ", ".join(headline)
+    if busy_scenes:
+        result += " (the host was busy during %s: not reliable)" % " and ".join(busy_scenes)
     with open(args.out, "w") as f:
         f.write("# DEM benchmark: fix multisphere/pgs against stock fix multisphere\n\n")
         f.write("Generated by `bench/dem_vs_stock/run.sh` (do not edit by hand).\n\n")
