@@ -117,6 +117,28 @@ TEST(SortedGrid, ThreadsFindTheSamePairsInTheSameOrder) {
   }
 }
 
+// Levels of more than 4,096 spheres: each dense level's counting sort by cell runs on the
+// threads (clump::group_by_key above its serial threshold), and gives one thread's order.
+TEST(SortedGrid, LargeDenseLevelsSortOnThreadsAsOnOne) {
+  const RandomSpheres spheres = make_spheres(20000, 0.004, 2.0, 21);
+  SortedGrid grid;
+  grid.build(spheres.view(20000), 0.001);
+  int large_dense = 0;
+  for (int l = 0; l < grid.level_count(); ++l)
+    if (grid.dense(l) && grid.spheres_on_level(l) > 4096) ++large_dense;
+  ASSERT_GT(large_dense, 0);
+  std::vector<int> serial;
+  grid.find_pairs(serial, 1);
+  for (int threads : {2, 3}) {
+    SortedGrid built;
+    built.build(spheres.view(20000), 0.001, threads);
+    EXPECT_EQ(built.order(), grid.order()) << threads << " threads";
+    std::vector<int> pairs;
+    built.find_pairs(pairs, threads);
+    EXPECT_EQ(pairs, serial) << threads << " threads";
+  }
+}
+
 // The locality order: the Morton order of the centres over their box, its axes ranked by that
 // box (MortonOrder::axis_shifts) or given (set_axis_shifts: the clump order's).
 TEST(SortedGrid, LocalityOrderWithItsOwnOrGivenAxes) {
