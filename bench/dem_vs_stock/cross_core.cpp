@@ -111,8 +111,8 @@ double stream_seconds(int core, const std::vector<double>& data, double& sum) {
 
 // GB/s drawn from memory by core a alone (alone) and by cores a and b at once (both: the
 // bytes of both over the slower one's time).
-void stream_gbs(int a, int b, std::vector<double>& mine, std::vector<double>& theirs, double& alone,
-                double& both) {
+void stream_gbs(int a, int b, const std::vector<double>& mine, const std::vector<double>& theirs,
+                double& alone, double& both) {
   const double bytes = 8.0 * static_cast<double>(mine.size());
   double sum_a = 0.0, sum_b = 0.0, t_a = 0.0, t_b = 0.0;
   std::thread solo([&] { t_a = stream_seconds(a, mine, sum_a); });

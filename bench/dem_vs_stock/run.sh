@@ -81,36 +81,35 @@ if command -v taskset > /dev/null && [[ $(getconf _NPROCESSORS_ONLN) -ge 2 ]]; t
   runs+=("pgs_core0      1 multisphere/pgs none history_liggghts 0"
          "pgs_core1      1 multisphere/pgs none history_liggghts 1")
 fi
+# time_run SCENE REPEAT NAME NP FIX PAIRSTYLE OPTIONS [CORE]: one timed run, log.SCENE_NAME_REPEAT
+time_run() {
+  local scene=$1 rep=$2 name=$3 np=$4 fix=$5 pair=$6 options=$7 core=${8:-}
+  options=${options//__/@}  # "__": an underscore in a keyword; "_": a space
+  options=${options//_/ }
+  options=${options//@/_}
+  local pin=()
+  [[ -n "$core" ]] && pin=(taskset -c "$core")
+  [[ "$options" == "-" ]] && options=""
+  local tag="${scene}_${name}_${rep}"
+  local extra=""  # multisphere/pgs: candidate, touching and tested pairs in the thermo output
+  [[ "$fix" == multisphere/pgs ]] && extra="f_clumps[2] f_clumps[3] f_clumps[7]"
+  echo "$scene, repeat $rep: timing $name ($np rank(s), fix $fix $options${core:+, core $core}) ..."
+  "${pin[@]}" mpirun --bind-to none -np "$np" "$movbed" -in in.time \
+    -var restart "$scene.restart" -var clumpfix "$fix" -var pairstyle "$pair" \
+    -var options "$options" -var nsteps "$nsteps" -var tag "$tag" -var extra "$extra" \
+    -log "log.$tag" > /dev/null
+}
 for scene in $scenes; do
   for ((rep = 1; rep <= repeats; rep++)); do
     cross_core "${scene}_$rep"
     for run in "${runs[@]}"; do
-      read -r name np fix pair options core <<< "$run"
-      options=${options//__/@}  # "__": an underscore in a keyword; "_": a space
-      options=${options//_/ }
-      options=${options//@/_}
-      pin=()
-      [[ -n "${core:-}" ]] && pin=(taskset -c "$core")
-      [[ "$options" == "-" ]] && options=""
-      tag="${scene}_${name}_${rep}"
-      extra=""  # multisphere/pgs: candidate, touching and tested pairs in the thermo output
-      [[ "$fix" == multisphere/pgs ]] && extra="f_clumps[2] f_clumps[3] f_clumps[7]"
-      echo "$scene, repeat $rep: timing $name ($np rank(s), fix $fix $options) ..."
-      "${pin[@]}" mpirun --bind-to none -np "$np" "$movbed" -in in.time \
-        -var restart "$scene.restart" -var clumpfix "$fix" -var pairstyle "$pair" \
-        -var options "$options" -var nsteps "$nsteps" -var tag "$tag" -var extra "$extra" \
-        -log "log.$tag" > /dev/null
+      time_run "$scene" "$rep" $run
     done
     if [[ $both_cores == 1 ]]; then
       # two serial runs at the same time, one per core: what the shared caches and memory give
-      echo "$scene, repeat $rep: timing pgs_pair0 and pgs_pair1 (two serial runs at once) ..."
       pids=()
       for core in 0 1; do
-        taskset -c "$core" mpirun --bind-to none -np 1 "$movbed" -in in.time \
-          -var restart "$scene.restart" -var clumpfix multisphere/pgs -var pairstyle none \
-          -var options "history liggghts" -var nsteps "$nsteps" \
-          -var tag "${scene}_pgs_pair${core}_$rep" -var extra "f_clumps[2] f_clumps[3] f_clumps[7]" \
-          -log "log.${scene}_pgs_pair${core}_$rep" > /dev/null &
+        time_run "$scene" "$rep" "pgs_pair$core" 1 multisphere/pgs none history_liggghts "$core" &
         pids+=($!)
       done
       for pid in "${pids[@]}"; do wait "$pid"; done
