@@ -54,3 +54,6 @@ target_include_directories(movbed_styles PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sty
 target_link_libraries(movbed_styles PUBLIC LIGGGHTS::LIGGGHTS movbed::clump OpenMP::OpenMP_CXX
                       movbed::coupler)  # movbed/coupler/paired_comm.h: the ghost update
 movbed_target_warnings(movbed_styles)
+# NOTE: no fused multiply-add here either (MOVBED_NATIVE): the clump sums and the pass of fix
+# gravity done by fix multisphere/pgs repeat stock LIGGGHTS' arithmetic to the bit.
+target_compile_options(movbed_styles PRIVATE -ffp-contract=off)

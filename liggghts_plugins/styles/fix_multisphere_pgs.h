@@ -5,6 +5,7 @@
 // Use with `pair_style none`. docs/commands/fix_multisphere_pgs.md, docs/theory/clump_contacts.md
 #pragma once
 
+#include <cstddef>
 #include <cstdio>
 #include <string>
 #include <utility>
@@ -21,6 +22,7 @@
 #include "movbed/clump/spatial_order.h"
 
 namespace LAMMPS_NS {
+class FixGravity;
 class FixWallGran;
 class Integrate;
 }  // namespace LAMMPS_NS
@@ -50,7 +52,8 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void setup_pre_force(int vflag) override;
   void post_integrate() override;
   void pre_force(int vflag) override;
-  void post_force(int vflag) override;  // threaded primitive walls (fix_multisphere_pgs_walls.cpp)
+  void post_force(int vflag) override;  // threaded primitive walls, gravity outside the clumps
+                                        // (fix_multisphere_pgs_walls.cpp)
   void pre_final_integrate() override;
   void post_run() override;
   // The clump integrator (fix_multisphere_pgs_integrate.cpp): movbed's, or stock's hooks.
@@ -109,8 +112,12 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   void take_skin_check(bool take);
   bool skin_check_fires();
   bool may_thread_wall(LAMMPS_NS::Fix& fix) const;
+  bool may_take_gravity(LAMMPS_NS::Fix& fix) const;
   void take_walls(bool take);
-  void wall_contacts();
+  void build_wall_lists();
+  int find_wall_neighbours(const std::vector<char>& which);
+  void check_wall_lists();
+  void wall_contacts(std::size_t first, std::size_t last);
   void reset_body_forces();
   void store_history();
   void sort_clumps();
@@ -207,7 +214,23 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   std::vector<double> wall_rate_, wall_seconds_;
   std::vector<long> wall_target_, wall_entries_;
   std::vector<int> user_post_force_;
-  std::string walls_reported_;  // the walls named in the log line, last time
+  std::string walls_reported_;  // the walls and gravity named in the log line, last time
+  std::vector<std::vector<int>> wall_found_;  // find_wall_neighbours: per wall and thread
+  // the walls whose lists LIGGGHTS built at the run's first reneighbouring, to be checked
+  // against this fix's (check_wall_lists); then true: this fix builds them
+  std::vector<char> wall_check_;
+  bool wall_lists_checked_ = false;
+  // ... and fix gravity where it is in that run of post_force fixes (may_take_gravity): its
+  // pass over the atoms of its group that are in no clump (free_atoms, in index order, as of
+  // the last reneighbouring), before the walls from walls_[before_wall] on.
+  struct TakenGravity {
+    LAMMPS_NS::FixGravity* fix = nullptr;
+    std::size_t before_wall = 0;
+    std::vector<int> free_atoms;
+  };
+  std::vector<TakenGravity> gravities_;
+  void index_free_atoms();
+  void free_atom_gravity(const TakenGravity& gravity);
   std::vector<int> place_start_, place_atom_, place_scratch_;  // body -> all sphere images
   std::vector<int> place_image_;  // per atom: periodic image box counts (3)
   int place_nall_ = -1;           // atoms (owned + ghost) when the placement was indexed

@@ -535,6 +535,8 @@ void FixMultispherePgs::pre_neighbor() {
     check_lost_bodies(before, tags, xcm, speed);
   if (!update->setupflag) from_restart_ = false;
   if (integrator_ == Integrator::movbed) plan_clump_exchanges();  // the ghosts are new
+  build_wall_lists();  // the walls and gravity taken for the run (fix_multisphere_pgs_walls.cpp)
+  index_free_atoms();
 }
 
 // Clumps lost within the last kLostWindow steps, this loss included (lost delete: more than

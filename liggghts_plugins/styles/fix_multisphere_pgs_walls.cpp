@@ -6,7 +6,13 @@
 // post_force list during a run and runs the same contact loop on its threads, each thread a
 // range of atoms through all those walls (wall_contacts); every contact is LIGGGHTS' own model
 // call (the wall's IGranularWall::compute_force), and each atom gets its walls' contributions
-// in the walls' order, so the bits are those of LIGGGHTS' pass at any thread count.
+// in the walls' order, so the bits are those of LIGGGHTS' pass at any thread count. The walls'
+// neighbour lists, which their pre_force builds at each reneighbouring (a pass over all atoms
+// per wall), are built here on the threads too: the same test and the same lists. And a fix
+// gravity in that run of post_force fixes is done here as well: LIGGGHTS' gravity leaves the
+// atoms of clumps to the clump fix (their weight is added per clump), yet tests every atom at
+// every step; here its pass goes over the atoms of its group in no clump only, listed at each
+// reneighbouring, with its own arithmetic, in index order (the same forces and energy).
 #include <omp.h>
 
 #include <algorithm>
@@ -19,6 +25,7 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "fix_gravity.h"
 #include "fix_multisphere_pgs.h"
 #include "fix_property_atom.h"
 #include "fix_wall_gran.h"
@@ -59,9 +66,19 @@ bool FixMultispherePgs::may_thread_wall(LAMMPS_NS::Fix& fix) const {
          model_is("rolling_friction", {"off"}) && model_is("surface", {"default"});
 }
 
+// Whether a post_force fix is a fix gravity whose post_force is the pass replaced here
+// (free_atom_gravity): no variable (which its post_force would evaluate at each step), and
+// leaving this fix's clump atoms out.
+bool FixMultispherePgs::may_take_gravity(LAMMPS_NS::Fix& fix) const {
+  if (std::strcmp(fix.style, "gravity") != 0) return false;
+  const GravityView view = gravity_view(static_cast<LAMMPS_NS::FixGravity&>(fix));
+  return view.constant && view.multisphere == this;
+}
+
 // Taken in setup (Modify::init has just rebuilt the post_force list), given back in post_run:
-// the first run of consecutive walls that may be threaded leaves the list, and this fix's own
-// entry moves to where that run began, so that every other fix keeps its place and order.
+// the first run of consecutive walls that may be threaded (with a fix gravity among or next to
+// them; a gravity alone where no wall is taken) leaves the list, and this fix's own entry moves
+// to where that run began, so that every other fix keeps its place and order.
 void FixMultispherePgs::take_walls(bool take) {
   int*& list = post_force_list(*modify);
   if (!user_post_force_.empty()) {
@@ -71,22 +88,33 @@ void FixMultispherePgs::take_walls(bool take) {
   }
   walls_.clear();
   wall_views_.clear();
+  gravities_.clear();
+  wall_check_.clear();
+  wall_lists_checked_ = false;
   if (!take || update->whichflag != 1 || std::strcmp(update->integrate_style, "verlet") != 0 ||
       atom->radius == nullptr || atom->superquadric_flag || atom->shapetype_flag ||
       modify->find_fix_style("calculate/wall_dissipated_energy", 0) != nullptr)
     return;
   const int n = modify->n_post_force;
+  // the first run of consecutive fixes taken that holds a wall, else the first run (gravity)
   int first = -1, end = -1;
-  for (int k = 0; k < n; ++k) {
-    const bool wall = may_thread_wall(*modify->fix[list[k]]);
-    if (wall && first < 0) first = k;
-    if (first >= 0 && !wall) {
-      end = k;
-      break;
+  for (int k = 0; k < n;) {
+    int stop = k;
+    bool wall = false;
+    for (; stop < n; ++stop) {
+      LAMMPS_NS::Fix& fix = *modify->fix[list[stop]];
+      const bool threaded_wall = may_thread_wall(fix);
+      if (!threaded_wall && !may_take_gravity(fix)) break;
+      wall = wall || threaded_wall;
     }
+    if (stop > k && (first < 0 || wall)) {
+      first = k;
+      end = stop;
+    }
+    if (wall) break;
+    k = stop + 1;
   }
   if (first < 0) return;
-  if (end < 0) end = n;
   user_post_force_.assign(list, list + n);
   int mine = -1;
   for (int k = 0; k < modify->nfix; ++k)
@@ -95,7 +123,12 @@ void FixMultispherePgs::take_walls(bool take) {
   for (int k = 0; k < n; ++k) {
     if (k == first) order.push_back(mine);
     if (k >= first && k < end) {
-      walls_.push_back(static_cast<LAMMPS_NS::FixWallGran*>(modify->fix[list[k]]));
+      LAMMPS_NS::Fix* fix = modify->fix[list[k]];
+      if (std::strcmp(fix->style, "gravity") == 0) {
+        gravities_.push_back({static_cast<LAMMPS_NS::FixGravity*>(fix), walls_.size(), {}});
+        continue;
+      }
+      walls_.push_back(static_cast<LAMMPS_NS::FixWallGran*>(fix));
       wall_views_.push_back(wall_gran_view(*walls_.back()));
     } else if (list[k] != mine) {
       order.push_back(list[k]);
@@ -103,22 +136,165 @@ void FixMultispherePgs::take_walls(bool take) {
   }
   std::copy(order.begin(), order.end(), list);
   modify->n_post_force = static_cast<int>(order.size());
-  std::string names;
+  index_free_atoms();
+  std::string names, line;
   for (auto* wall : walls_) names += std::string(names.empty() ? "" : " ") + wall->id;
+  if (!walls_.empty())
+    line = "fix multisphere/pgs: fix wall/gran " + names + ": contacts and neighbour lists on " +
+           std::to_string(threads_) + " thread" + (threads_ > 1 ? "s" : "") +
+           " in this fix's post_force and pre_neighbor\n";
+  for (const TakenGravity& g : gravities_) {
+    names += std::string(" gravity ") + g.fix->id;
+    line += std::string("fix multisphere/pgs: fix gravity ") + g.fix->id +
+            ": on the atoms in no clump only, in this fix's post_force\n";
+  }
   if (names != walls_reported_ && comm->me == 0) {
-    const std::string line = "fix multisphere/pgs: fix wall/gran " + names + ": contacts on " +
-                             std::to_string(threads_) + " thread" + (threads_ > 1 ? "s" : "") +
-                             " in this fix's post_force\n";
     if (screen) std::fputs(line.c_str(), screen);
     if (logfile) std::fputs(line.c_str(), logfile);
   }
   walls_reported_ = names;
 }
 
-void FixMultispherePgs::post_force(int) {
-  if (walls_.empty()) return;
+// NOTE: hand runs 2026-12-24 on a busy host (the serial bed's first 1000 steps took 3.4-4.5 s,
+// about 1.3-1.5 s when quiet), bench rain, 1000 steps, history liggghts, 2 threads, 4 runs
+// alternating with the binary before: the loop outside the fix's stages took 0.124-0.29 s
+// (median 0.19) against 0.285-0.30 s (median 0.29), with the walls' stage (now their lists
+// too) 0.37 against 0.41 s (medians); the loops themselves spread too much to compare. The
+// rain's dumps after 600 steps are the same bits as before on 1 and 2 threads.
+// The atoms of each taken gravity's group that are in no clump, in index order: at the start
+// of a run and at each reneighbouring (pre_neighbor), the only steps at which atoms change
+// index, arrive, leave or join a clump (insertion and deletion come with a reneighbouring).
+void FixMultispherePgs::index_free_atoms() {
+  const int nlocal = atom->nlocal;
+  const int* mask = atom->mask;
+  for (TakenGravity& g : gravities_) {
+    g.free_atoms.clear();
+    const int bit = g.fix->groupbit;
+    for (int i = 0; i < nlocal; ++i)
+      if ((mask[i] & bit) && belongs_to(i) < 0) g.free_atoms.push_back(i);
+  }
+}
+
+// FixGravity::post_force (LIGGGHTS 3.8.0, rmass or per-type mass, no variable) over the free
+// atoms: the same forces and the same potential energy, summed in the same order.
+void FixMultispherePgs::free_atom_gravity(const TakenGravity& g) {
+  const GravityView view = gravity_view(*g.fix);
+  view.eflag = 0;
+  view.egrav = 0.0;
+  double** x = atom->x;
+  double** f = atom->f;
+  const double* rmass = atom->rmass;
+  const double* mass = atom->mass;
+  const int* type = atom->type;
+  const double ax = view.xacc, ay = view.yacc, az = view.zacc;
+  for (const int i : g.free_atoms) {
+    const double m = rmass ? rmass[i] : mass[type[i]];
+    f[i][0] += m * ax;
+    f[i][1] += m * ay;
+    f[i][2] += m * az;
+    view.egrav -= m * (ax * x[i][0] + ay * x[i][1] + az * x[i][2]);
+  }
+}
+
+// FixWallGran::pre_force's list of each taken wall that its pre_neighbor marked for a rebuild
+// (LIGGGHTS 3.8.0: the atoms within the skin of the surface, PrimitiveWall::buildNeighList,
+// with atoms that have a radius), each thread testing a range of atoms against every wall; the
+// lists in index order as there. The wall's pre_force, which still runs, then finds its list
+// built. Until a check was made on a list that held an atom, the walls' pre_force builds the
+// lists, and post_force checks that they are the lists this fix finds (check_wall_lists).
+void FixMultispherePgs::build_wall_lists() {
+  bool any = false;
+  for (const WallGranView& view : wall_views_) any = any || view.rebuild_list;
+  if (!any) return;
+  if (!wall_lists_checked_) {
+    wall_check_.clear();
+    for (const WallGranView& view : wall_views_) wall_check_.push_back(view.rebuild_list);
+    return;
+  }
   StageTimer stage(stage_seconds_[kWalls]);
-  wall_contacts();
+  std::vector<char> rebuild;
+  for (const WallGranView& view : wall_views_) rebuild.push_back(view.rebuild_list);
+  const int team = find_wall_neighbours(rebuild);
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    if (!rebuild[w]) continue;
+    LAMMPS_NS::ScalarContainer<int>& list = primitive_neighbours(*walls_[w]->primitiveWall());
+    list.clearContainer();
+    for (int t = 0; t < team; ++t)
+      for (const int i : wall_found_[w * threads_ + t]) list.add(i);
+    wall_views_[w].rebuild_list = false;
+  }
+}
+
+// The atoms within the skin of each wall with `which` set, per thread (wall_found_: each
+// thread a contiguous range of atoms, in index order); returns the threads.
+int FixMultispherePgs::find_wall_neighbours(const std::vector<char>& which) {
+  const std::size_t nwalls = walls_.size();
+  const int nlocal = atom->nlocal;
+  double** x = atom->x;
+  const double* radius = atom->radius;
+  const double threshold = neighbor->skin;
+  if (wall_found_.size() < nwalls * threads_) wall_found_.resize(nwalls * threads_);
+  int team = 1;
+#pragma omp parallel num_threads(threads_)
+  {
+    const int me = clump::thread_index();
+#pragma omp single
+    team = clump::team_size();
+    const auto [first, last] = clump::thread_range(nlocal);
+    for (std::size_t w = 0; w < nwalls; ++w) {
+      std::vector<int>& found = wall_found_[w * threads_ + me];
+      found.clear();
+      if (!which[w]) continue;
+      LAMMPS_NS::PrimitiveWall& primitive = *walls_[w]->primitiveWall();
+      for (int i = first; i < last; ++i)
+        if (primitive.resolveNeighlist(x[i], radius[i], threshold)) found.push_back(i);
+    }
+  }
+  return team;
+}
+
+// On the lists the walls' pre_force built, at each reneighbouring of a run until one of them
+// held an atom: the same atoms as build_wall_lists would give, else an error (a LIGGGHTS whose
+// wall/gran builds its lists otherwise, for example with half the skin as some versions do).
+void FixMultispherePgs::check_wall_lists() {
+  if (wall_lists_checked_ || wall_check_.empty()) return;
+  const int team = find_wall_neighbours(wall_check_);
+  bool compared = false;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    if (!wall_check_[w]) continue;
+    std::vector<int> mine;
+    for (int t = 0; t < team; ++t) {
+      const std::vector<int>& part = wall_found_[w * threads_ + t];
+      mine.insert(mine.end(), part.begin(), part.end());
+    }
+    int* list = nullptr;
+    const int count = walls_[w]->primitiveWall()->getNeighbors(list);
+    if (!std::equal(mine.begin(), mine.end(), list, list + count))
+      error->one(FLERR,
+                 (std::string("fix multisphere/pgs: the neighbour list of fix ") + walls_[w]->id +
+                  " (" + std::to_string(count) + " atoms) is not the one this fix builds for it (" +
+                  std::to_string(mine.size()) +
+                  " atoms within the skin of the wall): this LIGGGHTS builds its walls' "
+                  "lists otherwise")
+                     .c_str());
+    compared = compared || count > 0;
+  }
+  wall_check_.clear();
+  wall_lists_checked_ = compared;
+}
+
+// The taken fixes in their order: the walls between two gravities in one threaded pass.
+void FixMultispherePgs::post_force(int) {
+  if (walls_.empty() && gravities_.empty()) return;
+  StageTimer stage(stage_seconds_[kWalls]);
+  check_wall_lists();
+  std::size_t wall = 0;
+  for (std::size_t g = 0; g <= gravities_.size(); ++g) {
+    const std::size_t until = g < gravities_.size() ? gravities_[g].before_wall : walls_.size();
+    if (until > wall) wall_contacts(wall, until);
+    wall = until;
+    if (g < gravities_.size()) free_atom_gravity(gravities_[g]);
+  }
 }
 
 namespace {
@@ -198,8 +374,9 @@ int wall_split(const std::vector<std::pair<const int*, int>>& lists, long entrie
 // 0.25 s (0.237 against 0.132 s: the second thread's entries cost more), with the measured
 // rates 0.178-0.18 s. The loop 2.06-2.09 s against 2.31-2.40 s with the walls left to
 // LIGGGHTS (the code before, alternating), the same kinetic energy.
-void FixMultispherePgs::wall_contacts() {
-  for (WallGranView& view : wall_views_) {
+void FixMultispherePgs::wall_contacts(std::size_t first_wall, std::size_t last_wall) {
+  for (std::size_t w = first_wall; w < last_wall; ++w) {
+    WallGranView& view = wall_views_[w];
     view.computeflag = 1;
     view.shearupdate = update->setupflag ? 0 : 1;
     view.addflag = 0;
@@ -211,16 +388,16 @@ void FixMultispherePgs::wall_contacts() {
     view.cutneighmax = neighbor->cutneighmax;
   }
   const int nlocal = atom->nlocal;
-  const int nwalls = static_cast<int>(walls_.size());
   wall_lists_.clear();
   long total = 0;
-  for (auto* wall : walls_) {
+  for (std::size_t w = first_wall; w < last_wall; ++w) {
+    LAMMPS_NS::FixWallGran* wall = walls_[w];
     int* list = nullptr;
     const int count = wall->primitiveWall()->getNeighbors(list);
     wall_lists_.emplace_back(list, count);
     total += count;
-    // each list is in index order (PrimitiveWall::buildNeighList, in the walls' pre_force of a
-    // rebuild step), which the threads' ranges rely on: checked where it was built
+    // each list is in index order (build_wall_lists, or PrimitiveWall::buildNeighList in the
+    // wall's pre_force, at a rebuild step), which the threads' ranges rely on: checked then
     if (neighbor->ago == 0 && !std::is_sorted(list, list + count))
       error->one(FLERR, (std::string("fix multisphere/pgs: the neighbour list of fix ") + wall->id +
                          " is not in atom order")
@@ -241,7 +418,7 @@ void FixMultispherePgs::wall_contacts() {
     const int first = me == 0 ? 0 : wall_split(lists, begin, nlocal);
     const int last = me + 1 == team ? nlocal : wall_split(lists, end, nlocal);
     const double start = omp_get_wtime();
-    for (int w = 0; w < nwalls; ++w)
+    for (std::size_t w = first_wall; w < last_wall; ++w)
       primitive_wall_contacts(*walls_[w], wall_views_[w], *atom, multiplier, first, last);
     if (team == parts) {
       wall_seconds_[me] = omp_get_wtime() - start;

@@ -7,11 +7,13 @@
 #include <cstring>
 
 #include "comm.h"
+#include "fix_gravity.h"
 #include "fix_template_multisphere.h"
 #include "fix_wall_gran.h"
 #include "integrate.h"
 #include "modify.h"
 #include "neighbor.h"
+#include "primitive_wall.h"
 
 namespace movbed::styles {
 namespace {
@@ -90,6 +92,20 @@ MOVBED_EXPOSE(WallPrimitive, FixWallGran, PrimitivePtr, primitiveWall_);
 MOVBED_EXPOSE(WallShear, FixWallGran, int, shear_);
 MOVBED_EXPOSE(WallMulticontact, FixWallGran, ContactDataPtr, fix_store_multicontact_data_);
 MOVBED_EXPOSE(WallR0, FixWallGran, double, r0_);
+MOVBED_EXPOSE(WallRebuildList, FixWallGran, bool, rebuildPrimitiveNeighlist_);
+using IntContainer = LAMMPS_NS::ScalarContainer<int>;
+MOVBED_EXPOSE(PrimitiveNeighbours, LAMMPS_NS::PrimitiveWall, IntContainer, neighlist);
+using LAMMPS_NS::FixGravity;
+using MultispherePtr = LAMMPS_NS::FixMultisphere*;
+MOVBED_EXPOSE(GravityVarFlag, FixGravity, int, varflag);
+MOVBED_EXPOSE(GravityXAcc, FixGravity, double, xacc);
+MOVBED_EXPOSE(GravityYAcc, FixGravity, double, yacc);
+MOVBED_EXPOSE(GravityZAcc, FixGravity, double, zacc);
+MOVBED_EXPOSE(GravityEFlag, FixGravity, int, eflag);
+MOVBED_EXPOSE(GravityEnergy, FixGravity, double, egrav);
+MOVBED_EXPOSE(GravityMultisphere, FixGravity, MultispherePtr, fm);
+// fix_gravity.cpp's enum {CONSTANT, EQUAL} for varflag (not in its header)
+constexpr int kGravityConstant = 0;
 #undef MOVBED_EXPOSE
 
 }  // namespace
@@ -144,7 +160,22 @@ WallGranView wall_gran_view(FixWallGran& w) {
           w.*member_of(WallCutNeighMax{}), w.*member_of(WallModel{}),
           w.*member_of(WallHistory{}),     w.*member_of(WallPrimitive{}),
           w.*member_of(WallShear{}) != 0,  w.*member_of(WallMulticontact{}) != nullptr,
-          w.store_sum_normal_force(),      w.*member_of(WallR0{})};
+          w.store_sum_normal_force(),      w.*member_of(WallR0{}),
+          w.*member_of(WallRebuildList{})};
+}
+
+LAMMPS_NS::ScalarContainer<int>& primitive_neighbours(LAMMPS_NS::PrimitiveWall& wall) {
+  return wall.*member_of(PrimitiveNeighbours{});
+}
+
+GravityView gravity_view(FixGravity& g) {
+  return {g.*member_of(GravityVarFlag{}) == kGravityConstant,
+          g.*member_of(GravityXAcc{}),
+          g.*member_of(GravityYAcc{}),
+          g.*member_of(GravityZAcc{}),
+          g.*member_of(GravityEFlag{}),
+          g.*member_of(GravityEnergy{}),
+          g.*member_of(GravityMultisphere{})};
 }
 
 }  // namespace movbed::styles

@@ -5,12 +5,16 @@
 // the ghost swaps of Comm (for the fix's own clump exchanges between ranks), the flag by which
 // an integrator leaves the clearing of the atoms' forces to others, and what Neighbor's skin
 // check reads (for the fix's own, threaded check), Modify's post_force list and what a
-// primitive fix wall/gran's post_force sets and reads (for the fix's threaded wall contacts).
+// primitive fix wall/gran's post_force sets and reads (for the fix's threaded wall contacts and
+// neighbour lists), and what fix gravity's post_force reads and sets (for its pass, done by the
+// fix on the atoms outside clumps only).
 // The only file of movbed::styles that touches protected LIGGGHTS members (liggghts_access.cpp).
 #pragma once
 
 namespace LAMMPS_NS {
 class Comm;
+class FixGravity;
+class FixMultisphere;
 class FixPropertyAtom;
 class FixTemplateMultisphere;
 class FixWallGran;
@@ -18,6 +22,8 @@ class Integrate;
 class Modify;
 class Neighbor;
 class PrimitiveWall;
+template <typename T>
+class ScalarContainer;
 }  // namespace LAMMPS_NS
 namespace LIGGGHTS::Walls {
 class IGranularWall;
@@ -108,7 +114,28 @@ struct WallGranView {
   bool multicontact;                      // multi-contact data (fix_store_multicontact_data_)
   bool sum_normal_force;                  // a per-atom sum of normal forces is kept
   double r0;                              // the radius for atoms without one
+  bool& rebuild_list;  // set by its pre_neighbor: its pre_force then builds the neighbour list
 };
 WallGranView wall_gran_view(LAMMPS_NS::FixWallGran& wall);
+
+// A primitive wall's neighbour list (PrimitiveWall::buildNeighList: the owned atoms within the
+// threshold of its surface, in index order), to be filled by the fix's threads.
+LAMMPS_NS::ScalarContainer<int>& primitive_neighbours(LAMMPS_NS::PrimitiveWall& wall);
+
+// One fix gravity: what its post_force reads and sets (LIGGGHTS 3.8.0 fix_gravity.cpp): the
+// acceleration (magnitude times the unit direction; set once where no part is a variable), the
+// potential energy it sums over the atoms it pulls (egrav; eflag 0: not yet summed over the
+// ranks for compute_scalar) and the clump fix whose atoms it leaves out (fm: their weight is
+// added per clump).
+struct GravityView {
+  bool constant;  // varflag CONSTANT: no variable to evaluate at each step
+  const double& xacc;
+  const double& yacc;
+  const double& zacc;
+  int& eflag;
+  double& egrav;
+  LAMMPS_NS::FixMultisphere* multisphere;
+};
+GravityView gravity_view(LAMMPS_NS::FixGravity& gravity);
 
 }  // namespace movbed::styles

@@ -25,6 +25,18 @@ movbed_tutorial_test(multisphere_stone_restitution in.multisphere 0.5 1000)
 movbed_add_test(NAME launcher.tutorial.multisphere_stone_restitution.pgs NP 1 2 LABELS quick
   DRIVER ${_compare} --tutorial ${LIGGGHTS_TUTORIALS_DIR}/multisphere_stone_restitution
          --script in.multisphere --scale 0.1 --thermo 1000 --min-rows 4 --pgs)
+# Clumps and free spheres (in no clump, fix nve/sphere) under gravity between primitive walls:
+# fix multisphere/pgs builds the walls' neighbour lists, computes their contacts and does
+# gravity's pass on the free spheres itself (fix_multisphere_pgs_walls.cpp). Identical thermo
+# to stock (gravity's energy of the free spheres, kinetic energy, a free sphere's height and
+# speed) at 1 and 2 ranks and on 2 threads; sort 0 keeps the atoms in stock's order for the
+# sums over atoms.
+movbed_add_test(NAME styles.multisphere_pgs.free_spheres NP 1 2 LABELS quick
+  DRIVER ${_compare} --tutorial ${CMAKE_CURRENT_SOURCE_DIR}/inputs --script in.free_spheres
+         --thermo 500 --min-rows 12 --pgs --pgs-options "sort 0")
+movbed_add_test(NAME styles.multisphere_pgs.free_spheres_threads2 NP 1 LABELS quick
+  DRIVER ${_compare} --tutorial ${CMAKE_CURRENT_SOURCE_DIR}/inputs --script in.free_spheres
+         --thermo 500 --min-rows 12 --pgs --pgs-options "sort 0 threads 2")
 movbed_tutorial_test(packing in.packing 0.1 500)
 movbed_tutorial_test(meshGran in.meshGran 0.4 1000)
 
@@ -142,8 +154,9 @@ movbed_clump_test(bed LABELS quick ARGS
   --expect "pgs_np2_all_ghosts:every ghost, as LIGGGHTS does \\(keyword ghost_update all"
   --expect "pgs_np2_liggghts_comm:every ghost, as LIGGGHTS does \\(LIGGGHTS' own Comm"
   --reject "pgs:ghost update|ghosts per rank"
-  --expect "pgs_threads2:fix wall/gran xw1 xw2 yw1 yw2 zw1: contacts on 2 threads"
-  --reject "pgs_walls_liggghts:fix wall/gran .*: contacts on")
+  --expect "pgs_threads2:fix wall/gran xw1 xw2 yw1 yw2 zw1: contacts and neighbour lists on 2 threads"
+  --expect "pgs_threads2:fix gravity gravi: on the atoms in no clump only"
+  --reject "pgs_walls_liggghts:fix wall/gran .*: contacts and neighbour lists on")
 
 # The same scene with periodic side boundaries (clumps touch across them, and have ghost images
 # on their own rank) on 1, 2 and 4 ranks (2 x 2: ghosts of the corner neighbour come through
@@ -216,7 +229,7 @@ movbed_add_test(NAME styles.multisphere_pgs.sleep NP 2 LABELS quick
     --agree "sleep_threads2=sleep:0" --bulk "sleep=pgs:0.03" --bulk "sleep_np2=pgs:0.03"
     --agree "pgs_searchfull=pgs:0" --agree "pgs_searchfull_np2=pgs_np2:0"
     --agree "pgs=pgs_walls_liggghts:0" --agree "pgs_threads2=pgs_walls_liggghts:0"
-    --reject "pgs_walls_liggghts:fix wall/gran .*: contacts on"
+    --reject "pgs_walls_liggghts:fix wall/gran .*: contacts and neighbour lists on"
     --expect "sleep:sleep: (2[5-9][0-9]|[34][0-9][0-9]|500) of 500 clumps asleep at the end of the run"
     --expect "sleep:sleep: [0-9]+ of 540 clumps asleep at the end of the run. [0-9]+ put to sleep and [1-9][0-9][0-9]+ woken"
     --expect "sleep_np2:sleep: (2[5-9][0-9]|[34][0-9][0-9]|500) of 500 clumps asleep")

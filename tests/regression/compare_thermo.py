@@ -15,11 +15,13 @@ With --pgs the movbed run uses the script switched to movbed's clump contacts as
 switch it: `fix ... multisphere` becomes `multisphere/pgs history liggghts mass_properties
 template` (stock's history rule and mass properties, so the trajectories stay bit-identical),
 `pair_style gran ...` becomes `pair_style none` (no pair_coeff), and `fix check/timestep/gran`
-becomes `fix check/timestep/pgs` (same arguments and outputs).
+becomes `fix check/timestep/pgs` (same arguments and outputs). --pgs-options adds keywords to
+that fix (for example `threads 2`, or `sort 0`: without it the fix reorders the atoms every
+1000 steps, so that thermo's sums over atoms, such as ke, may differ in the last digit).
 
 Usage: compare_thermo.py --liggghts EXE --movbed EXE --mpiexec EXE --np N
                          --tutorial DIR --script in.x [--scale S] [--thermo K] [--workdir D]
-                         [--pgs]
+                         [--pgs [--pgs-options "KEYWORDS"]]
 """
 import argparse
 import difflib
@@ -63,7 +65,7 @@ def shorten(text, scale, thermo, np):
     return "\n".join(out) + "\n"
 
 
-def to_pgs(text):
+def to_pgs(text, options=""):
     """The script switched to fix multisphere/pgs (see the module docstring)."""
     out = []
     for line in text.splitlines():
@@ -74,7 +76,8 @@ def to_pgs(text):
             line = "pair_style none"
         elif words[:1] == ["fix"] and len(words) >= 4 and words[3] == "multisphere":
             line = " ".join(words[:3] + ["multisphere/pgs", "history", "liggghts",
-                                         "mass_properties", "template"] + words[4:])
+                                         "mass_properties", "template"] + words[4:]
+                            + options.split())
         elif words[:1] == ["fix"] and len(words) >= 4 and words[3] == "check/timestep/gran":
             line = " ".join(words[:3] + ["check/timestep/pgs"] + words[4:])
         out.append(line)
@@ -130,6 +133,7 @@ def main():
     p.add_argument("--workdir", default=".")
     p.add_argument("--timeout", type=float, default=900)
     p.add_argument("--pgs", action="store_true", help="movbed runs the script switched to pgs")
+    p.add_argument("--pgs-options", default="", help="keywords added to fix multisphere/pgs")
     args = p.parse_args()
     args.mpiexec_flags = args.mpiexec_flags.split()
 
@@ -137,7 +141,7 @@ def main():
         text = shorten(f.read(), args.scale, args.thermo, args.np)
     screens = {}
     for name, exe in (("liggghts", args.liggghts), ("movbed", args.movbed)):
-        script = to_pgs(text) if name == "movbed" and args.pgs else text
+        script = to_pgs(text, args.pgs_options) if name == "movbed" and args.pgs else text
         screens[name] = run_case(exe, args, os.path.join(args.workdir, name), script, args.script)
 
     ref, new = thermo_lines(screens["liggghts"]), thermo_lines(screens["movbed"])

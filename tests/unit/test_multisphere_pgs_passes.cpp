@@ -1,8 +1,9 @@
-// fix multisphere/pgs does three of LIGGGHTS' per-step passes over the atoms itself during a
-// run, threaded: the clearing of the atoms' forces (Verlet::force_clear), the neighbour skin
-// check (Neighbor::decide) and the contacts of primitive walls (fix wall/gran's post_force). It
-// takes them at a run's set-up and gives them back at its end, so that between runs LIGGGHTS
-// clears, checks and calls the walls again.
+// fix multisphere/pgs does four of LIGGGHTS' passes over the atoms itself during a run: the
+// clearing of the atoms' forces (Verlet::force_clear), the neighbour skin check
+// (Neighbor::decide) and the contacts and neighbour lists of primitive walls (fix wall/gran's
+// post_force and pre_force), threaded, and fix gravity's pass (on the atoms in no clump only).
+// It takes them at a run's set-up and gives them back at its end, so that between runs
+// LIGGGHTS clears, checks and calls the walls and gravity again.
 // Oracles: the user's neigh_modify settings and Verlet's own clearing after each run, and
 // LIGGGHTS' rule for the steps at which the check may rebuild (the fix cannot be unfixed: stock
 // fix multisphere holds the clump data). That the forces and the rebuild steps are those of
@@ -12,6 +13,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <initializer_list>
 #include <string>
 
 #include "lammps.h"
@@ -29,7 +31,7 @@ class PgsPasses : public ::testing::Test {
   static void SetUpTestSuite() {
     li_ = new LiggghtsInstance;
     li_->commands(flying_clumps(
-        {"pair_style none",
+        {"pair_style none", "fix gravi all gravity 9.81 vector 0.0 0.0 -1.0",
          "fix floor all wall/gran model hertz tangential history primitive type 1 zplane -0.5"},
         "fix clumps all multisphere/pgs"));
     li_->commands({"run 50"});
@@ -73,12 +75,16 @@ TEST_F(PgsPasses, TakenDuringTheRunGivenBackAfter) {
   EXPECT_NE(stages.find("walls"), std::string::npos) << stages;
   const std::string taken = last_log_line("fix multisphere/pgs: fix wall/gran");
   EXPECT_EQ(taken,
-            "fix multisphere/pgs: fix wall/gran floor: contacts on 1 thread in this fix's "
-            "post_force");
-  const int floor = lmp.modify->find_fix("floor");
+            "fix multisphere/pgs: fix wall/gran floor: contacts and neighbour lists on 1 thread "
+            "in this fix's post_force and pre_neighbor");
+  EXPECT_EQ(last_log_line("fix multisphere/pgs: fix gravity"),
+            "fix multisphere/pgs: fix gravity gravi: on the atoms in no clump only, in this "
+            "fix's post_force");
   const int* list = styles::post_force_list(*lmp.modify);
   const int* end = list + lmp.modify->n_post_force;
-  EXPECT_NE(std::find(list, end, floor), end) << "the wall's post_force not given back";
+  for (const char* id : {"gravi", "floor"})
+    EXPECT_NE(std::find(list, end, lmp.modify->find_fix(id)), end)
+        << "the post_force of fix " << id << " not given back";
 }
 
 // A later run with other neigh_modify settings: the fix checks with those (rebuilds only at
