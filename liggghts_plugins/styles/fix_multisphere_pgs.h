@@ -216,8 +216,9 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   std::vector<int> user_post_force_;
   std::string walls_reported_;  // the walls and gravity named in the log line, last time
   std::vector<std::vector<int>> wall_found_;  // find_wall_neighbours: per wall and thread
-  // the walls whose lists LIGGGHTS built at the run's first reneighbouring, to be checked
-  // against this fix's (check_wall_lists); then true: this fix builds them
+  // the walls whose lists their pre_force built at this reneighbouring, to be checked against
+  // this fix's (check_wall_lists); checked: true once a checked list held an atom (from then
+  // on this fix builds them)
   std::vector<char> wall_check_;
   bool wall_lists_checked_ = false;
   // ... and fix gravity where it is in that run of post_force fixes (may_take_gravity): its
