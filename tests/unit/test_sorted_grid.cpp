@@ -3,8 +3,8 @@
 // with spheres grouped into bodies and only some owned, the grid must return exactly the
 // brute-force set of pairs (different bodies, at least one owned, |dx| < r_i + r_j + skin),
 // each pair once. The distance test over runs of spheres (near_mask.h): every kernel this CPU
-// has gives the bits of the scalar loop and of the formula written out, for every run length,
-// with spheres exactly at reach and non-finite ones.
+// has gives the spheres of the formula written out, in order, for runs of every length and
+// offset, several per call, with spheres exactly at reach and non-finite ones.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -221,7 +221,7 @@ TEST(SortedGrid, EmptyAndSingle) {
   }
 }
 
-TEST(NearMask, EveryKernelGivesTheBitsOfTheFormula) {
+TEST(NearList, EveryKernelGivesTheSpheresOfTheFormula) {
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> u(-0.03, 0.03);
   const int n = 200;
@@ -245,35 +245,48 @@ TEST(NearMask, EveryKernelGivesTheBitsOfTheFormula) {
   x[40] = std::numeric_limits<double>::quiet_NaN();
   y[41] = std::numeric_limits<double>::infinity();
   const SphereColumns columns{x.data(), y.data(), z.data(), r.data()};
-  const auto formula = [&](int q0, int count) {
-    std::uint64_t mask = 0;
-    for (int k = 0; k < count; ++k) {
-      const int q = q0 + k;
-      const double dx = query.x - x[q], dy = query.y - y[q], dz = query.z - z[q];
-      const double reach = query.r + r[q] + query.skin;
-      if (dx * dx + dy * dy + dz * dz < reach * reach) mask |= std::uint64_t{1} << k;
-    }
-    return mask;
+  const auto within = [&](int q) {
+    const double dx = query.x - x[q], dy = query.y - y[q], dz = query.z - z[q];
+    const double reach = query.r + r[q] + query.skin;
+    return dx * dx + dy * dy + dz * dz < reach * reach;
   };
+  // runs of every length from 0 to 40 at every offset, one to three runs per call (apart,
+  // touching, or out of order: each run is taken as given)
+  std::vector<std::vector<NearRange>> calls;
+  for (int first = 0; first + 40 <= n; first += 7)
+    for (int length = 0; length <= 40; ++length) {
+      calls.push_back({{first, first + length}});
+      calls.push_back({{first, first + length}, {first + length + 3, first + length + 11}});
+      calls.push_back({{n - 9, n}, {first, first + length}, {first, first + length / 2}});
+    }
   int kernels = 0, hits = 0;
   for (const NearMaskIsa isa : {NearMaskIsa::scalar, NearMaskIsa::avx2, NearMaskIsa::avx512}) {
-    const NearMaskFn kernel = near_mask_kernel(isa);
+    const NearListFn kernel = near_list_kernel(isa);
     if (!kernel) continue;
     ++kernels;
-    for (int q0 = 0; q0 + 64 <= n; q0 += 7)
-      for (int count = 1; count <= 64; ++count) {
-        const std::uint64_t want = formula(q0, count);
-        ASSERT_EQ(kernel(columns, q0, count, query), want)
-            << "kernel " << static_cast<int>(isa) << ", spheres " << q0 << " + " << count;
-        hits += __builtin_popcountll(want);
+    for (const std::vector<NearRange>& ranges : calls) {
+      std::vector<int> want;
+      int total = 0;
+      for (const NearRange& run : ranges) {
+        total += run.last - run.first;
+        for (int q = run.first; q < run.last; ++q)
+          if (within(q)) want.push_back(q);
       }
+      std::vector<int> got(static_cast<std::size_t>(total + kNearSlack), -1);
+      const int count =
+          kernel(columns, ranges.data(), static_cast<int>(ranges.size()), query, got.data());
+      got.resize(static_cast<std::size_t>(std::max(count, 0)));
+      ASSERT_EQ(got, want) << "kernel " << static_cast<int>(isa) << ", " << ranges.size()
+                           << " runs from " << ranges[0].first;
+      hits += count;
+    }
   }
   EXPECT_GE(kernels, 1);
   EXPECT_GT(hits, 0);
-  EXPECT_NE(near_mask(), nullptr);
+  EXPECT_NE(near_list(), nullptr);
   // the spheres exactly at reach are out, those just inside in
-  EXPECT_EQ(formula(5, 1), 0u);
-  EXPECT_EQ(formula(9, 1), 1u);
+  EXPECT_FALSE(within(5));
+  EXPECT_TRUE(within(9));
 }
 
 }  // namespace

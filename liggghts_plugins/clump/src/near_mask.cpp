@@ -15,59 +15,82 @@ inline bool near(const SphereColumns& s, int q, const NearQuery& p) {
   return dx * dx + dy * dy + dz * dz < reach * reach;
 }
 
-std::uint64_t near_scalar(const SphereColumns& s, int q0, int n, const NearQuery& p) {
-  std::uint64_t mask = 0;
-  for (int k = 0; k < n; ++k) mask |= static_cast<std::uint64_t>(near(s, q0 + k, p)) << k;
-  return mask;
+int near_scalar(const SphereColumns& s, const NearRange* ranges, int count, const NearQuery& p,
+                int* out) {
+  int n = 0;
+  for (int r = 0; r < count; ++r)
+    for (int q = ranges[r].first; q < ranges[r].last; ++q)
+      if (near(s, q, p)) out[n++] = q;
+  return n;
 }
 
-// Four spheres per step; the last n % 4 one by one.
-__attribute__((target("avx2"))) std::uint64_t near_avx2(const SphereColumns& s, int q0, int n,
-                                                        const NearQuery& p) {
+// Four spheres per step, the hits' positions from the comparison's bits; the last spheres of a
+// range one by one.
+__attribute__((target("avx2"))) int near_avx2(const SphereColumns& s, const NearRange* ranges,
+                                              int count, const NearQuery& p, int* out) {
   const __m256d px = _mm256_set1_pd(p.x), py = _mm256_set1_pd(p.y), pz = _mm256_set1_pd(p.z);
   const __m256d pr = _mm256_set1_pd(p.r), skin = _mm256_set1_pd(p.skin);
-  std::uint64_t mask = 0;
-  int k = 0;
-  for (; k + 4 <= n; k += 4) {
-    const int q = q0 + k;
-    const __m256d dx = _mm256_sub_pd(px, _mm256_loadu_pd(s.x + q));
-    const __m256d dy = _mm256_sub_pd(py, _mm256_loadu_pd(s.y + q));
-    const __m256d dz = _mm256_sub_pd(pz, _mm256_loadu_pd(s.z + q));
-    const __m256d reach = _mm256_add_pd(_mm256_add_pd(pr, _mm256_loadu_pd(s.r + q)), skin);
-    const __m256d d2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
-                                     _mm256_mul_pd(dz, dz));
-    const int hit = _mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ));
-    mask |= static_cast<std::uint64_t>(hit) << k;
+  int n = 0;
+  for (int r = 0; r < count; ++r) {
+    const int last = ranges[r].last;
+    int q = ranges[r].first;
+    for (; q + 4 <= last; q += 4) {
+      const __m256d dx = _mm256_sub_pd(px, _mm256_loadu_pd(s.x + q));
+      const __m256d dy = _mm256_sub_pd(py, _mm256_loadu_pd(s.y + q));
+      const __m256d dz = _mm256_sub_pd(pz, _mm256_loadu_pd(s.z + q));
+      const __m256d reach = _mm256_add_pd(_mm256_add_pd(pr, _mm256_loadu_pd(s.r + q)), skin);
+      const __m256d d2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                       _mm256_mul_pd(dz, dz));
+      for (unsigned hit = static_cast<unsigned>(
+               _mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ)));
+           hit != 0; hit &= hit - 1)
+        out[n++] = q + __builtin_ctz(hit);
+    }
+    for (; q < last; ++q)
+      if (near(s, q, p)) out[n++] = q;
   }
-  for (; k < n; ++k) mask |= static_cast<std::uint64_t>(near(s, q0 + k, p)) << k;
-  return mask;
+  return n;
 }
 
-// Eight spheres per step, the last step masked (no load past the run).
-__attribute__((target("avx512f"))) std::uint64_t near_avx512(const SphereColumns& s, int q0, int n,
-                                                             const NearQuery& p) {
+// Eight spheres per step, the last step of a range masked (no load past it); the hits'
+// positions packed in a register (vpcompressd) and stored as a whole vector.
+// NOTE: one call per searched sphere for all its rows, against one per row with a 64-bit mask
+// before (the rain's 0.6 million rows per rebuild, 6.6 spheres a row): SortedGrid::find_pairs
+// on the rain's 48,982 spheres (the dump after 600 steps, 87,254 pairs, the same order), best
+// of 40 calls in 6 runs alternating with the code before, took 12.6-12.9 ms against
+// 13.9-14.3 ms on one thread and 7.6-9.5 ms against 8.4-10.6 ms on two (a stand-alone
+// program on the clump core, -O3, 2026-12-24, busy host).
+__attribute__((target("avx512f"))) int near_avx512(const SphereColumns& s, const NearRange* ranges,
+                                                   int count, const NearQuery& p, int* out) {
   const __m512d px = _mm512_set1_pd(p.x), py = _mm512_set1_pd(p.y), pz = _mm512_set1_pd(p.z);
   const __m512d pr = _mm512_set1_pd(p.r), skin = _mm512_set1_pd(p.skin);
-  std::uint64_t mask = 0;
-  for (int k = 0; k < n; k += 8) {
-    const int q = q0 + k;
-    const __mmask8 live = n - k >= 8 ? 0xff : static_cast<__mmask8>((1u << (n - k)) - 1);
-    const __m512d dx = _mm512_sub_pd(px, _mm512_maskz_loadu_pd(live, s.x + q));
-    const __m512d dy = _mm512_sub_pd(py, _mm512_maskz_loadu_pd(live, s.y + q));
-    const __m512d dz = _mm512_sub_pd(pz, _mm512_maskz_loadu_pd(live, s.z + q));
-    const __m512d reach =
-        _mm512_add_pd(_mm512_add_pd(pr, _mm512_maskz_loadu_pd(live, s.r + q)), skin);
-    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
-                                     _mm512_mul_pd(dz, dz));
-    const __mmask8 hit = _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
-    mask |= static_cast<std::uint64_t>(hit) << k;
+  const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 0, 0, 0, 0, 0, 0, 0, 0);
+  int n = 0;
+  for (int r = 0; r < count; ++r) {
+    const int last = ranges[r].last;
+    for (int q = ranges[r].first; q < last; q += 8) {
+      const __mmask8 live = last - q >= 8 ? 0xff : static_cast<__mmask8>((1u << (last - q)) - 1);
+      const __m512d dx = _mm512_sub_pd(px, _mm512_maskz_loadu_pd(live, s.x + q));
+      const __m512d dy = _mm512_sub_pd(py, _mm512_maskz_loadu_pd(live, s.y + q));
+      const __m512d dz = _mm512_sub_pd(pz, _mm512_maskz_loadu_pd(live, s.z + q));
+      const __m512d reach =
+          _mm512_add_pd(_mm512_add_pd(pr, _mm512_maskz_loadu_pd(live, s.r + q)), skin);
+      const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+                                       _mm512_mul_pd(dz, dz));
+      const __mmask8 hit =
+          _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
+      if (hit == 0) continue;
+      const __m512i at = _mm512_add_epi32(_mm512_set1_epi32(q), lanes);
+      _mm512_storeu_si512(out + n, _mm512_maskz_compress_epi32(hit, at));
+      n += __builtin_popcount(hit);
+    }
   }
-  return mask;
+  return n;
 }
 
 }  // namespace
 
-NearMaskFn near_mask_kernel(NearMaskIsa isa) {
+NearListFn near_list_kernel(NearMaskIsa isa) {
   __builtin_cpu_init();
   switch (isa) {
     case NearMaskIsa::avx512:
@@ -80,10 +103,10 @@ NearMaskFn near_mask_kernel(NearMaskIsa isa) {
   return near_scalar;
 }
 
-NearMaskFn near_mask() {
-  static const NearMaskFn widest = [] {
+NearListFn near_list() {
+  static const NearListFn widest = [] {
     for (const NearMaskIsa isa : {NearMaskIsa::avx512, NearMaskIsa::avx2})
-      if (const NearMaskFn kernel = near_mask_kernel(isa)) return kernel;
+      if (const NearListFn kernel = near_list_kernel(isa)) return kernel;
     return near_scalar;
   }();
   return widest;

@@ -194,24 +194,19 @@ inline bool SortedGrid::pairable(int p, int q) const {
   return bodies_[p] < 0 || bodies_[p] != bodies_[q];
 }
 
-// Calls hit(q) for each sorted sphere q in [first, last) within reach of the query, in
-// increasing q (the distance test 64 spheres at a time: near_mask.h).
+// Calls hit(q) for each sorted sphere q of the runs `ranges` within reach of the query, run by
+// run, each in increasing q: the distance test over all of them in one call (near_mask.h).
 template <class Hit>
-inline void SortedGrid::for_near(const NearQuery& query, int first, int last, Hit&& hit) const {
+inline void SortedGrid::for_near(const NearQuery& query, const std::vector<NearRange>& ranges,
+                                 Hit&& hit) const {
+  thread_local std::vector<int> found;
+  std::size_t total = kNearSlack;
+  for (const NearRange& r : ranges)
+    total += static_cast<std::size_t>(std::max(0, r.last - r.first));
+  if (found.size() < total) found.resize(total);
   const SphereColumns columns{xs_.data(), ys_.data(), zs_.data(), rs_.data()};
-  for (int q0 = first; q0 < last; q0 += 64)
-    for (std::uint64_t m = near_(columns, q0, std::min(64, last - q0), query); m != 0; m &= m - 1)
-      hit(q0 + __builtin_ctzll(m));
-}
-
-inline void SortedGrid::test_range(int p, const NearQuery& query, std::pair<int, int> r,
-                                   std::vector<int>& pairs) const {
-  for_near(query, r.first, r.second, [&](int q) {
-    if (pairable(p, q)) {
-      pairs.push_back(p);
-      pairs.push_back(q);
-    }
-  });
+  const int n = near_(columns, ranges.data(), static_cast<int>(ranges.size()), query, found.data());
+  for (int k = 0; k < n; ++k) hit(found[k]);
 }
 
 // Cells of `level` that can hold the centre of a sphere within `reach` of x, per axis.
@@ -224,20 +219,36 @@ inline void SortedGrid::reach_box(const Level& level, const NearQuery& centre, d
   }
 }
 
+// The rows of the reach box of `level` around the query (reach_box) as runs of sorted
+// positions from `from` on, appended to `ranges`.
+inline void SortedGrid::add_rows(const Level& level, const NearQuery& centre, double reach,
+                                 int from, std::vector<NearRange>& ranges) const {
+  int lo[3], hi[3];
+  reach_box(level, centre, reach, lo, hi);
+  for (int nz = lo[2]; nz <= hi[2]; ++nz)
+    for (int ny = lo[1]; ny <= hi[1]; ++ny) {
+      const std::pair<int, int> r = level.row_range(lo[0], hi[0], ny, nz);
+      const int first = std::max(r.first, from);
+      if (first < r.second) ranges.push_back({first, r.second});
+    }
+}
+
 // On one level: candidates lie within r_p + r_max(level) + skin <= h of the sphere, so in the
 // at most 3 x 3 x 3 cells of its reach box (a half-width of at most one cell); later sorted
 // positions only, so each pair once.
 void SortedGrid::search_own_level(const Level& L, int begin, int end,
                                   std::vector<int>& pairs) const {
+  thread_local std::vector<NearRange> ranges;
   for (int p = begin; p < end; ++p) {
     const NearQuery centre = query(p);
-    int lo[3], hi[3];
-    reach_box(L, centre, rs_[p] + L.r_max + skin_, lo, hi);
-    for (int nz = lo[2]; nz <= hi[2]; ++nz)
-      for (int ny = lo[1]; ny <= hi[1]; ++ny) {
-        const std::pair<int, int> r = L.row_range(lo[0], hi[0], ny, nz);
-        test_range(p, centre, {std::max(r.first, p + 1), r.second}, pairs);
+    ranges.clear();
+    add_rows(L, centre, rs_[p] + L.r_max + skin_, p + 1, ranges);
+    for_near(centre, ranges, [&](int q) {
+      if (pairable(p, q)) {
+        pairs.push_back(p);
+        pairs.push_back(q);
       }
+    });
   }
 }
 
@@ -245,17 +256,20 @@ void SortedGrid::search_own_level(const Level& L, int begin, int end,
 // at most 3 x 3 x 3 coarse cells; every cross-level pair is found from its finer sphere only.
 void SortedGrid::search_coarser_levels(int fine, int begin, int end,
                                        std::vector<int>& pairs) const {
+  thread_local std::vector<NearRange> ranges;
   for (int p = begin; p < end; ++p) {
     const NearQuery centre = query(p);
+    ranges.clear();
     for (int m = 0; m < fine; ++m) {
       const Level& C = levels_[m];
-      if (C.end == C.begin) continue;
-      int lo[3], hi[3];
-      reach_box(C, centre, rs_[p] + C.r_max + skin_, lo, hi);
-      for (int nz = lo[2]; nz <= hi[2]; ++nz)
-        for (int ny = lo[1]; ny <= hi[1]; ++ny)
-          test_range(p, centre, C.row_range(lo[0], hi[0], ny, nz), pairs);
+      if (C.end > C.begin) add_rows(C, centre, rs_[p] + C.r_max + skin_, 0, ranges);
     }
+    for_near(centre, ranges, [&](int q) {
+      if (pairable(p, q)) {
+        pairs.push_back(p);
+        pairs.push_back(q);
+      }
+    });
   }
 }
 
@@ -268,26 +282,21 @@ void SortedGrid::moving_positions(const std::vector<char>& moving,
 
 void SortedGrid::find_pairs_of(const std::vector<char>& moving, const int* positions, int count,
                                std::vector<int>& pairs) const {
+  thread_local std::vector<NearRange> ranges;
   for (int k = 0; k < count; ++k) {
     const int p = positions[k];
     const NearQuery centre = query(p);
-    for (const Level& L : levels_) {  // every level, finer ones too (reach over more cells)
-      if (L.end == L.begin) continue;
-      int lo[3], hi[3];
-      reach_box(L, centre, rs_[p] + L.r_max + skin_, lo, hi);
-      for (int nz = lo[2]; nz <= hi[2]; ++nz)
-        for (int ny = lo[1]; ny <= hi[1]; ++ny) {
-          const std::pair<int, int> r = L.row_range(lo[0], hi[0], ny, nz);
-          for_near(centre, r.first, r.second, [&](int q) {
-            // a pair of two moving spheres from the lower sorted position only
-            if (q == p || (q < p && moving[order_[q]])) return;
-            if (pairable(p, q)) {
-              pairs.push_back(order_[p]);
-              pairs.push_back(order_[q]);
-            }
-          });
-        }
-    }
+    ranges.clear();
+    for (const Level& L : levels_)  // every level, finer ones too (reach over more cells)
+      if (L.end > L.begin) add_rows(L, centre, rs_[p] + L.r_max + skin_, 0, ranges);
+    for_near(centre, ranges, [&](int q) {
+      // a pair of two moving spheres from the lower sorted position only
+      if (q == p || (q < p && moving[order_[q]])) return;
+      if (pairable(p, q)) {
+        pairs.push_back(order_[p]);
+        pairs.push_back(order_[q]);
+      }
+    });
   }
 }
 

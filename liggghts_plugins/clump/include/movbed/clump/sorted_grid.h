@@ -99,11 +99,11 @@ class SortedGrid {
   NearQuery query(int p) const;  // sorted sphere p as the centre of a search
   bool pairable(int p, int q) const;
   template <class Hit>
-  void for_near(const NearQuery& query, int first, int last, Hit&& hit) const;
-  void test_range(int p, const NearQuery& query, std::pair<int, int> range,
-                  std::vector<int>& pairs) const;
+  void for_near(const NearQuery& query, const std::vector<NearRange>& ranges, Hit&& hit) const;
   void reach_box(const Level& level, const NearQuery& centre, double reach, int lo[3],
                  int hi[3]) const;
+  void add_rows(const Level& level, const NearQuery& centre, double reach, int from,
+                std::vector<NearRange>& ranges) const;
   // The searches from sorted positions [begin, end) of the level (of level `fine`).
   void search_own_level(const Level& level, int begin, int end, std::vector<int>& pairs) const;
   void search_coarser_levels(int fine, int begin, int end, std::vector<int>& pairs) const;
@@ -122,7 +122,7 @@ class SortedGrid {
   std::optional<std::array<int, 3>> axes_;  // its axes' shifts, where given (set_axis_shifts)
   std::vector<std::int64_t> cell_of_;       // sorted position -> cell on its level
   std::vector<double> xs_, ys_, zs_, rs_;   // positions (one array per axis) and radii, sorted
-  NearMaskFn near_ = near_mask();           // the distance test over a run of them
+  NearListFn near_ = near_list();           // the distance test over the runs near a sphere
   std::vector<int> bodies_;                 // body ids, sorted
   std::vector<char> owned_;                 // 1 if owned, sorted
   mutable std::vector<std::vector<int>> thread_pairs_;  // find_pairs' per-thread lists
