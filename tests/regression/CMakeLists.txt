@@ -25,7 +25,8 @@ movbed_tutorial_test(multisphere_stone_restitution in.multisphere 0.5 1000)
 movbed_add_test(NAME launcher.tutorial.multisphere_stone_restitution.pgs NP 1 2 LABELS quick
   DRIVER ${_compare} --tutorial ${LIGGGHTS_TUTORIALS_DIR}/multisphere_stone_restitution
          --script in.multisphere --scale 0.1 --thermo 1000 --min-rows 4 --pgs)
-# Clumps and free spheres (in no clump, fix nve/sphere) under gravity between primitive walls:
+# Clumps and free spheres (in no clump, fix nve/sphere; more inserted during the run) under
+# gravity between primitive walls:
 # fix multisphere/pgs builds the walls' neighbour lists, computes their contacts and does
 # gravity's pass on the free spheres itself (fix_multisphere_pgs_walls.cpp). Identical thermo
 # to stock (gravity's energy of the free spheres, kinetic energy, a free sphere's height and
