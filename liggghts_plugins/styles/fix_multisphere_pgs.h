@@ -216,10 +216,10 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   std::vector<int> user_post_force_;
   std::string walls_reported_;  // the walls and gravity named in the log line, last time
   std::vector<std::vector<int>> wall_found_;  // find_wall_neighbours: per wall and thread
-  // the walls whose lists their pre_force built at this reneighbouring, to be checked against
-  // this fix's (check_wall_lists); checked: true once a checked list held an atom (from then
-  // on this fix builds them)
-  std::vector<char> wall_check_;
+  // per wall, whether its pre_neighbor marked its list for a rebuild at this reneighbouring
+  // (until post_force checked the lists the walls built: check_wall_lists); checked: true once
+  // a checked list held an atom (from then on this fix builds them)
+  std::vector<char> wall_marked_;
   bool wall_lists_checked_ = false;
   // ... and fix gravity where it is in that run of post_force fixes (may_take_gravity): its
   // pass over the atoms of its group that are in no clump (free_atoms, in index order, as of

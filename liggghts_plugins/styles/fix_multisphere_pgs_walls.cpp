@@ -89,7 +89,7 @@ void FixMultispherePgs::take_walls(bool take) {
   walls_.clear();
   wall_views_.clear();
   gravities_.clear();
-  wall_check_.clear();
+  wall_marked_.clear();
   wall_lists_checked_ = false;
   if (!take || update->whichflag != 1 || std::strcmp(update->integrate_style, "verlet") != 0 ||
       atom->radius == nullptr || atom->superquadric_flag || atom->shapetype_flag ||
@@ -203,26 +203,24 @@ void FixMultispherePgs::free_atom_gravity(const TakenGravity& g) {
 // built. Until a check was made on a list that held an atom, the walls' pre_force builds the
 // lists, and post_force checks that they are the lists this fix finds (check_wall_lists).
 void FixMultispherePgs::build_wall_lists() {
-  bool any = false;
-  for (const WallGranView& view : wall_views_) any = any || view.rebuild_list;
-  if (!any) return;
-  if (!wall_lists_checked_) {
-    wall_check_.clear();
-    for (const WallGranView& view : wall_views_) wall_check_.push_back(view.rebuild_list);
+  wall_marked_.clear();
+  for (const WallGranView& view : wall_views_) wall_marked_.push_back(view.rebuild_list);
+  if (std::find(wall_marked_.begin(), wall_marked_.end(), 1) == wall_marked_.end()) {
+    wall_marked_.clear();
     return;
   }
+  if (!wall_lists_checked_) return;  // the walls build them; post_force checks them
   StageTimer stage(stage_seconds_[kWalls]);
-  std::vector<char> rebuild;
-  for (const WallGranView& view : wall_views_) rebuild.push_back(view.rebuild_list);
-  const int team = find_wall_neighbours(rebuild);
+  const int team = find_wall_neighbours(wall_marked_);
   for (std::size_t w = 0; w < walls_.size(); ++w) {
-    if (!rebuild[w]) continue;
+    if (!wall_marked_[w]) continue;
     LAMMPS_NS::ScalarContainer<int>& list = primitive_neighbours(*walls_[w]->primitiveWall());
     list.clearContainer();
     for (int t = 0; t < team; ++t)
       for (const int i : wall_found_[w * threads_ + t]) list.add(i);
     wall_views_[w].rebuild_list = false;
   }
+  wall_marked_.clear();
 }
 
 // The atoms within the skin of each wall with `which` set, per thread (wall_found_: each
@@ -257,11 +255,11 @@ int FixMultispherePgs::find_wall_neighbours(const std::vector<char>& which) {
 // held an atom: the same atoms as build_wall_lists would give, else an error (a LIGGGHTS whose
 // wall/gran builds its lists otherwise, for example with half the skin as some versions do).
 void FixMultispherePgs::check_wall_lists() {
-  if (wall_lists_checked_ || wall_check_.empty()) return;
-  const int team = find_wall_neighbours(wall_check_);
+  if (wall_lists_checked_ || wall_marked_.empty()) return;
+  const int team = find_wall_neighbours(wall_marked_);
   bool compared = false;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
-    if (!wall_check_[w]) continue;
+    if (!wall_marked_[w]) continue;
     std::vector<int> mine;
     for (int t = 0; t < team; ++t) {
       const std::vector<int>& part = wall_found_[w * threads_ + t];
@@ -279,7 +277,7 @@ void FixMultispherePgs::check_wall_lists() {
                      .c_str());
     compared = compared || count > 0;
   }
-  wall_check_.clear();
+  wall_marked_.clear();
   wall_lists_checked_ = compared;
 }
 
