@@ -33,6 +33,7 @@
 #include "liggghts_access.h"
 #include "modify.h"
 #include "movbed/clump/counting_sort.h"
+#include "movbed/clump/thread_range.h"
 #include "movbed/coupler/paired_comm.h"
 #include "multisphere.h"
 #include "neighbor.h"
@@ -184,6 +185,7 @@ void FixMultispherePgs::setup_pre_force(int vflag) {
 
 void FixMultispherePgs::init() {
   FixMultisphere::init();
+  find_body_columns();
   if (integrator_ == Integrator::movbed && atom->quaternion)
     error->all(FLERR,
                "fix multisphere/pgs: 'integrator movbed' does not set per-atom quaternions (an "
@@ -701,10 +703,8 @@ void FixMultispherePgs::index_bodies() {
 // Stock's pre_force (Multisphere::reset_forces(false): each clump's force and torque to zero,
 // the external ones kept), threaded over the clumps as the integrator and the clump sums are.
 void FixMultispherePgs::reset_body_forces() {
-  using V3 = LAMMPS_NS::VectorContainer<double, 3>;
-  LAMMPS_NS::CustomValueTracker& prop = multisphere_.prop();
-  double** fcm = prop.getElementProperty<V3>("fcm")->begin();
-  double** torquecm = prop.getElementProperty<V3>("torque")->begin();
+  double** fcm = columns_.fcm->begin();
+  double** torquecm = columns_.torque->begin();
   const int nbody = multisphere_.n_body();
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (int b = 0; b < nbody; ++b)
@@ -896,15 +896,12 @@ void FixMultispherePgs::check_overlap(const clump::ContactStats& stats) {
 // atoms; here one loop over clumps, each adding only its own members, so threads need no locks).
 // Sphere forces on ghosts were forwarded in pre_final_integrate.
 void FixMultispherePgs::calc_force(bool) {
-  using V3 = LAMMPS_NS::VectorContainer<double, 3>;
-  LAMMPS_NS::CustomValueTracker& prop = multisphere_.prop();
-  double** xcm = prop.getElementProperty<V3>("xcm")->begin();
-  double** fcm = prop.getElementProperty<V3>("fcm")->begin();
-  double** torquecm = prop.getElementProperty<V3>("torque")->begin();
-  double** dragforce_cm = prop.getElementProperty<V3>("dragforce_cm")->begin();
-  double** hdtorque_cm = prop.getElementProperty<V3>("hdtorque_cm")->begin();
-  double* masstotal =
-      prop.getElementProperty<LAMMPS_NS::ScalarContainer<double>>("masstotal")->begin();
+  double** xcm = columns_.xcm->begin();
+  double** fcm = columns_.fcm->begin();
+  double** torquecm = columns_.torque->begin();
+  double** dragforce_cm = columns_.dragforce->begin();
+  double** hdtorque_cm = columns_.hdtorque->begin();
+  double* masstotal = columns_.masstotal->begin();
   const int nbody = multisphere_.n_body();
   if (static_cast<int>(body_start_.size()) != nbody + 1)
     error->one(FLERR, "fix multisphere/pgs: internal error: body index out of date");
@@ -953,8 +950,10 @@ void FixMultispherePgs::calc_force(bool) {
   // 0.08 s of 2.95 s on one thread, 0.09 s of 2.08 s on two. Two serial runs at once, one per core,
   // each took what it takes alone (3.06 / 2.98 against 3.05 / 2.99 s): the cores share no bandwidth
   // limit here.
-#pragma omp parallel for schedule(static) num_threads(threads_) firstprivate(grav)
-  for (int b = 0; b < nbody; ++b) {
+  // (the clumps' ranges as the placement's, a late thread's last blocks taken by another)
+  clump::StealingRanges share;
+  share.reset_equal(nbody, threads_, 64);
+  const auto sum_body = [&](int b) {
     double F[3] = {fcm[b][0], fcm[b][1], fcm[b][2]};
     double T[3] = {torquecm[b][0], torquecm[b][1], torquecm[b][2]};
     const double centre[3] = {xcm[b][0], xcm[b][1], xcm[b][2]};
@@ -976,6 +975,12 @@ void FixMultispherePgs::calc_force(bool) {
     if (drag)
       for (int a = 0; a < 3; ++a) F[a] += dragforce_cm[b][a], T[a] += hdtorque_cm[b][a];
     for (int a = 0; a < 3; ++a) fcm[b][a] = F[a], torquecm[b][a] = T[a];
+  };
+#pragma omp parallel num_threads(threads_)
+  {
+    clump::StealingRanges::Block block;
+    while (share.next(clump::thread_index(), block))
+      for (int b = block.first; b < block.last; ++b) sum_body(b);
   }
 }
 

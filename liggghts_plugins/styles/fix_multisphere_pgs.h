@@ -20,6 +20,7 @@
 #include "movbed/clump/sorted_grid.h"
 #include "movbed/clump/sorted_spheres.h"
 #include "movbed/clump/spatial_order.h"
+#include "movbed/clump/thread_range.h"
 
 namespace LAMMPS_NS {
 class FixGravity;
@@ -126,6 +127,22 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
                          const std::vector<double>& xcm, const std::vector<double>& speed);
   int lost_in_window(int lost);
   clump::StepConstants step_constants() const;
+  // The stock body table's containers, found by name once per run (find_body_columns, in
+  // init): CustomValueTracker finds a name by comparing it with every property's, and the
+  // hooks of each step read 25 of them. The containers live as long as the table; their rows
+  // move when it grows, so the rows are read at each use.
+  struct BodyColumns {
+    using V3 = LAMMPS_NS::VectorContainer<double, 3>;
+    V3 *xcm = nullptr, *vcm = nullptr, *angmom = nullptr, *omega = nullptr, *ex = nullptr,
+       *ey = nullptr, *ez = nullptr, *fcm = nullptr, *torque = nullptr, *inertia = nullptr,
+       *v_integrate = nullptr, *dragforce = nullptr, *hdtorque = nullptr;
+    LAMMPS_NS::VectorContainer<double, 4>* quat = nullptr;
+    LAMMPS_NS::ScalarContainer<double>*masstotal = nullptr, *density = nullptr;
+    LAMMPS_NS::VectorContainer<bool, 3>*fflag = nullptr, *tflag = nullptr;
+    LAMMPS_NS::ScalarContainer<int>* start_step = nullptr;
+  };
+  BodyColumns columns_;
+  void find_body_columns();
   clump::BodySet stock_bodies();
   void index_placement();
   clump::Members placement();
@@ -213,6 +230,9 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   // the entries (targets: the entries before each thread's range), seconds and entries
   std::vector<double> wall_rate_, wall_seconds_;
   std::vector<long> wall_target_, wall_entries_;
+  std::vector<int> wall_bounds_;
+  static constexpr int kWallBlock = 256;  // entries
+  clump::StealingRanges wall_share_;
   std::vector<int> user_post_force_;
   std::string walls_reported_;  // the walls and gravity named in the log line, last time
   std::vector<std::vector<int>> wall_found_;  // find_wall_neighbours: per wall and thread

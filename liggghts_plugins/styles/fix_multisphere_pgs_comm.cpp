@@ -296,10 +296,30 @@ int FixMultispherePgs::plan_ghost_update() {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   std::vector<unsigned char>& wanted = ghost_wanted_;
   wanted.assign(nall, 0);
-  const clump::SphereData sorted = sorted_.view();
-  for (const int c : candidates_) wanted[sorted.atom_index(c)] = 1;
-  for (int i = nlocal; i < nall; ++i)
-    if (body_[i] >= 0 && multisphere_.map(body_[i]) >= 0) wanted[i] = 1;
+  // only ghosts are asked (the swaps' received atoms); none at all on one rank without a
+  // periodic axis
+  if (nall > nlocal) {
+    const clump::SphereData sorted = sorted_.view();
+    const int nends = static_cast<int>(candidates_.size());
+    unsigned char* mark = wanted.data();
+#pragma omp parallel num_threads(threads_)
+    {
+#pragma omp for schedule(static) nowait
+      for (int k = 0; k < nends; ++k) {
+        const std::size_t i = sorted.atom_index(candidates_[k]);
+        if (i >= static_cast<std::size_t>(nlocal)) {
+#pragma omp atomic write
+          mark[i] = 1;
+        }
+      }
+#pragma omp for schedule(static)
+      for (int i = nlocal; i < nall; ++i)
+        if (body_[i] >= 0 && multisphere_.map(body_[i]) >= 0) {
+#pragma omp atomic write
+          mark[i] = 1;
+        }
+    }
+  }
   // reverse: the ghosts wanted tell their senders, which mark what they relay as wanted
   const GhostSwaps sw = ghost_swaps(*comm);
   std::vector<std::vector<int>> ghosts(sw.nswap), senders(sw.nswap);

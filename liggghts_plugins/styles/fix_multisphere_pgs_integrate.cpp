@@ -6,6 +6,7 @@
 // `integrator stock` calls stock's hooks (the tests' oracle).
 #include <cstddef>
 #include <string>
+#include <type_traits>
 
 #include "atom.h"
 #include "domain.h"
@@ -27,11 +28,30 @@ using S = LAMMPS_NS::ScalarContainer<double>;
 using I = LAMMPS_NS::ScalarContainer<int>;
 }  // namespace
 
+void FixMultispherePgs::find_body_columns() {
+  LAMMPS_NS::CustomValueTracker& p = multisphere_.prop();
+  const auto find = [&](auto*& column, const char* name) {
+    column = p.getElementProperty<std::remove_reference_t<decltype(*column)>>(name);
+    if (column == nullptr)
+      error->all(FLERR, (std::string("fix multisphere/pgs: internal error: the body table of this "
+                                     "LIGGGHTS has no '") +
+                         name + "' of the expected type (use integrator stock)")
+                            .c_str());
+  };
+  BodyColumns& c = columns_;
+  find(c.xcm, "xcm"), find(c.vcm, "vcm"), find(c.angmom, "angmom"), find(c.omega, "omega");
+  find(c.ex, "ex_space"), find(c.ey, "ey_space"), find(c.ez, "ez_space");
+  find(c.fcm, "fcm"), find(c.torque, "torque"), find(c.inertia, "inertia");
+  find(c.v_integrate, "v_integrate"), find(c.dragforce, "dragforce_cm");
+  find(c.hdtorque, "hdtorque_cm"), find(c.quat, "quat"), find(c.masstotal, "masstotal");
+  find(c.density, "density"), find(c.fflag, "fflag"), find(c.tflag, "tflag");
+  find(c.start_step, "start_step");
+}
+
 // The integrator's view of the stock body table (each container holds its bodies' values in one
-// contiguous block, body after body, as clump::BodySet expects), looked up once per hook: the
+// contiguous block, body after body, as clump::BodySet expects), read once per hook: the
 // storage moves when the table grows.
 clump::BodySet FixMultispherePgs::stock_bodies() {
-  LAMMPS_NS::CustomValueTracker& p = multisphere_.prop();
   clump::BodySet o;
   o.n = multisphere_.n_body();
   if (o.n == 0) return o;
@@ -45,17 +65,18 @@ clump::BodySet FixMultispherePgs::stock_bodies() {
                             .c_str());
     return rows[0];
   };
-  const auto v3 = [&](const char* name) { return block(p.getElementProperty<V3>(name), name, 3); };
-  o.x = v3("xcm"), o.v = v3("vcm"), o.angmom = v3("angmom"), o.omega = v3("omega");
-  o.ex = v3("ex_space"), o.ey = v3("ey_space"), o.ez = v3("ez_space");
-  o.quat = block(p.getElementProperty<V4>("quat"), "quat", 4);
-  o.f = v3("fcm"), o.torque = v3("torque"), o.inertia = v3("inertia");
-  o.v_stream = v3("v_integrate");
-  o.mass = p.getElementProperty<S>("masstotal")->begin();
-  o.density = p.getElementProperty<S>("density")->begin();
-  o.free_force = block(p.getElementProperty<B3>("fflag"), "fflag", 3);
-  o.free_torque = block(p.getElementProperty<B3>("tflag"), "tflag", 3);
-  o.start_step = p.getElementProperty<I>("start_step")->begin();
+  const BodyColumns& c = columns_;
+  o.x = block(c.xcm, "xcm", 3), o.v = block(c.vcm, "vcm", 3);
+  o.angmom = block(c.angmom, "angmom", 3), o.omega = block(c.omega, "omega", 3);
+  o.ex = block(c.ex, "ex_space", 3), o.ey = block(c.ey, "ey_space", 3);
+  o.ez = block(c.ez, "ez_space", 3), o.quat = block(c.quat, "quat", 4);
+  o.f = block(c.fcm, "fcm", 3), o.torque = block(c.torque, "torque", 3);
+  o.inertia = block(c.inertia, "inertia", 3), o.v_stream = block(c.v_integrate, "v_integrate", 3);
+  o.mass = c.masstotal->begin();
+  o.density = c.density->begin();
+  o.free_force = block(c.fflag, "fflag", 3);
+  o.free_torque = block(c.tflag, "tflag", 3);
+  o.start_step = c.start_step->begin();
   return o;
 }
 

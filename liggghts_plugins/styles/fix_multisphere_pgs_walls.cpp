@@ -365,7 +365,9 @@ int wall_split(const std::vector<std::pair<const int*, int>>& lists, long entrie
 // atoms near the walls do not lie evenly in index order (the bench bed's three to one in the
 // first half), and an entry costs more on the core that did not write the atom's force in
 // the contact pass. So the ranges share out the walls' entries by each thread's measured
-// seconds per entry (smoothed over the steps): equal times, not equal counts.
+// seconds per entry (smoothed over the steps): equal times, not equal counts; and in blocks of
+// entries (the atoms that hold them), so that a thread late at one step has its last blocks
+// taken by the other (clump::StealingRanges).
 // NOTE: hand runs, bench bed, 2000 steps, history liggghts, 2026-12-24, the cores about 400 ns
 // apart: the walls took 0.30 s on one thread. On two, with the contact pass's atom ranges
 // 0.234 s (3,119 against 1,006 entries; 0.217 against 0.088 s per thread), with equal entries
@@ -408,19 +410,30 @@ void FixMultispherePgs::wall_contacts(std::size_t first_wall, std::size_t last_w
   wall_entries_.assign(parts, 0);
   clump::split_by_rate(wall_rate_, total, wall_target_);
   const auto& lists = wall_lists_;
+  // the threads' ranges of entries in blocks, a late thread's last blocks taken by another
+  // (clump::StealingRanges); a block's entries are those of a range of atoms, every wall
+  wall_bounds_.resize(static_cast<std::size_t>(parts) + 1);
+  for (int t = 0; t <= parts; ++t) wall_bounds_[t] = static_cast<int>(wall_target_[t]);
+  wall_share_.reset(wall_bounds_.data(), parts, kWallBlock);
+  const int total_entries = static_cast<int>(total);
+  const auto atom_at = [&](int entry) {
+    return entry == 0 ? 0 : entry == total_entries ? nlocal : wall_split(lists, entry, nlocal);
+  };
 #pragma omp parallel num_threads(parts) if (parts > 1)
   {
     const int team = clump::team_size(), me = clump::thread_index();
-    const long begin = team == parts ? wall_target_[me] : total * me / team;
-    const long end = team == parts ? wall_target_[me + 1] : total * (me + 1) / team;
-    const int first = me == 0 ? 0 : wall_split(lists, begin, nlocal);
-    const int last = me + 1 == team ? nlocal : wall_split(lists, end, nlocal);
     const double start = omp_get_wtime();
-    for (std::size_t w = first_wall; w < last_wall; ++w)
-      primitive_wall_contacts(*walls_[w], wall_views_[w], *atom, multiplier, first, last);
+    long entries = 0;
+    clump::StealingRanges::Block block;
+    while (wall_share_.next(me, block)) {
+      const int first = atom_at(block.first), last = atom_at(block.last);
+      for (std::size_t w = first_wall; w < last_wall; ++w)
+        primitive_wall_contacts(*walls_[w], wall_views_[w], *atom, multiplier, first, last);
+      entries += block.last - block.first;
+    }
     if (team == parts) {
       wall_seconds_[me] = omp_get_wtime() - start;
-      wall_entries_[me] = entries_below(lists, last) - entries_below(lists, first);
+      wall_entries_[me] = entries;
     }
   }
   for (int t = 0; t < parts && parts > 1; ++t) {

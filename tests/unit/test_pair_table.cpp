@@ -6,9 +6,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <random>
+#include <thread>
 #include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "movbed/clump/contact_history.h"
 #include "movbed/clump/pair_table.h"
@@ -124,6 +130,68 @@ TEST(ThreadRange, SplitByRateSharesByInverseCost) {
   EXPECT_GE(big[1], 4999999000L);
   EXPECT_LE(big[1], big[2]);
 }
+
+// StealingRanges on one thread, which takes every block: its own range's from the front, then
+// the last block left of the range with the most left, the first such range on a tie (here:
+// range 2 twice, then 1 and 2 in turn);
+// every item once; the blocks taken from other ranges are each range's last ones.
+TEST(ThreadRange, StealingRangesOwnFrontThenOthersBack) {
+  const int bounds[] = {0, 10, 25, 47, 47};  // blocks of 4: 3, 4 and 6 blocks, the last empty
+  StealingRanges share;
+  share.reset(bounds, 4, 4);
+  EXPECT_EQ(share.blocks(), 13);
+  std::vector<int> seen(47, 0), ranges;
+  StealingRanges::Block b;
+  while (share.next(0, b)) {
+    ranges.push_back(b.range);
+    ASSERT_LE(bounds[b.range], b.first);
+    ASSERT_LE(b.last, bounds[b.range + 1]);
+    ASSERT_EQ(b.index, share.first_block(b.range) + (b.first - bounds[b.range]) / 4);
+    for (int i = b.first; i < b.last; ++i) ++seen[i];
+  }
+  EXPECT_EQ(seen, std::vector<int>(47, 1));
+  EXPECT_EQ(ranges, (std::vector<int>{0, 0, 0, 2, 2, 1, 2, 1, 2, 1, 2, 1, 2}));
+  EXPECT_EQ(share.first_stolen(0), 3);  // none of range 0 taken by another
+  EXPECT_EQ(share.first_stolen(1), 3);  // all of range 1 ...
+  EXPECT_EQ(share.first_stolen(2), 7);  // ... and of range 2
+  EXPECT_EQ(share.first_block(3), 13);
+  EXPECT_EQ(share.first_block(4), 13);
+  share.reset_equal(10, 3, 100);  // thread_range's shares, one block each
+  std::vector<int> firsts;
+  while (share.next(1, b)) firsts.push_back(b.first);
+  EXPECT_EQ(firsts, (std::vector<int>{3, 0, 6}));  // its own, then range 0 (a tie with 2), 2
+}
+
+#ifdef _OPENMP
+// On 4 threads with thread 0 held back: the others take its blocks from the back; every item
+// once, and range 0's blocks another thread took are exactly those from first_stolen(0) on.
+TEST(ThreadRange, StealingRangesLateThreadLosesItsLastBlocks) {
+  const int n = 4000, parts = 4;
+  StealingRanges share;
+  share.reset_equal(n, parts, 50);
+  std::vector<int> taken_by(n, -1), block_thread(share.blocks(), -1);
+  int team = 1;
+#pragma omp parallel num_threads(parts)
+  {
+    const int me = omp_get_thread_num();
+#pragma omp single nowait
+    team = omp_get_num_threads();
+    if (me == 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    StealingRanges::Block b;
+    while (share.next(me, b)) {
+      block_thread[b.index] = me;
+      for (int i = b.first; i < b.last; ++i) taken_by[i] = me;
+      if (me != 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  }
+  EXPECT_EQ(std::count(taken_by.begin(), taken_by.end(), -1), 0);
+  if (team < 2) GTEST_SKIP() << "a team of one thread";
+  const int stolen = share.first_stolen(0);
+  EXPECT_LT(stolen, share.first_block(1)) << "thread 0, held back, lost no block";
+  for (int k = share.first_block(0); k < share.first_block(1); ++k)
+    EXPECT_EQ(block_thread[k] != 0, k >= stolen) << "block " << k;
+}
+#endif
 
 // The history's lists in one pool (contact_history.h): a list copied to another atom (LIGGGHTS'
 // copy_arrays) and then added to on either atom, cleared, unpacked or assigned anew keeps every
@@ -310,6 +378,37 @@ TEST(PairTable, ThreadedBitIdenticalToSerial) {
     }
     advance(s);  // pairs come into and out of contact
   }
+}
+
+// The pair loop on more threads than cores (8 on the CI machine's 2): threads start late and
+// lose blocks of their ranges of pairs to the others (StealingRanges), whose ends then go
+// through lists of their own; the sphere forces keep the serial run's bits.
+TEST(PairTable, StolenBlocksKeepTheSerialBits) {
+  Spheres s = make_spheres(4000, 17);
+  const std::vector<int> cand = candidates(s, kSkin);
+  const int n = static_cast<int>(s.radius.size());
+  ContactHistory history;
+  history.resize(n);
+  PairTable serial, threaded;
+  serial.rebuild(cand, s.view(), history, HistoryMode::liggghts);
+  threaded.rebuild(cand, s.view(), history, HistoryMode::liggghts, 8);
+  for (int step = 0; step < 30; ++step) {
+    Sums a(n), b(n);
+    serial.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::liggghts, 1,
+                          {a.f.data(), a.torque.data()}, PairTable::kUnknownMotion);
+    threaded.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::liggghts, 8,
+                            {b.f.data(), b.torque.data()}, PairTable::kUnknownMotion);
+    for (int k = 0; k < 3 * n; ++k) {
+      ASSERT_EQ(a.f[k], b.f[k]) << "sphere " << k / 3 << " step " << step;
+      ASSERT_EQ(a.torque[k], b.torque[k]) << "sphere " << k / 3 << " step " << step;
+    }
+    advance(s);
+  }
+#ifdef _OPENMP
+  if (omp_get_thread_limit() > 1) {
+    EXPECT_GT(threaded.stolen_blocks(), 0) << "no block changed threads: nothing was checked";
+  }
+#endif
 }
 
 // SphereForces::clear (fix multisphere/pgs clearing the atoms' forces in its contact pass

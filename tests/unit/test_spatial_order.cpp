@@ -83,7 +83,8 @@ TEST(GroupByKey, OnThreadsAsOnOne) {
 
 // The radix sort takes the highest 33 bits in use and sorts keys equal in those by the whole
 // key: runs of such keys, short (insertion) and long (more than 32), exact duplicates among
-// them, and keys that use few bits (one pass, no runs), all against a stable sort.
+// them, and keys that use few bits (one pass, no runs), all against a stable sort; and on
+// threads.
 TEST(MortonOrder, SortKeysEqualsAStableSortOfTheWholeKey) {
   std::mt19937_64 rng(11);
   const auto check = [](const std::vector<std::uint64_t>& keys) {
@@ -93,6 +94,29 @@ TEST(MortonOrder, SortKeysEqualsAStableSortOfTheWholeKey) {
     MortonOrder m;
     return m.sort_keys(keys) == want;
   };
+  // on threads (parts sorted, then merged, ties to the earlier part) for enough keys: sorted
+  // keys, keys in reverse (every merge step takes the later part), runs of ties that cross the
+  // parts' bounds, and random keys; 2 to 5 threads (odd counts: a part merged with nothing)
+  const auto check_threads = [](const std::vector<std::uint64_t>& keys) {
+    std::vector<int> want(keys.size());
+    std::iota(want.begin(), want.end(), 0);
+    std::stable_sort(want.begin(), want.end(), [&](int a, int b) { return keys[a] < keys[b]; });
+    for (int threads = 2; threads <= 5; ++threads) {
+      MortonOrder m;
+      if (m.sort_keys(keys, threads) != want) return false;
+      if (m.sort_keys(keys, threads) != want) return false;  // again, scratch reused
+    }
+    return true;
+  };
+  std::vector<std::uint64_t> big(40000);
+  for (std::size_t i = 0; i < big.size(); ++i) big[i] = i;
+  EXPECT_TRUE(check_threads(big));
+  for (std::size_t i = 0; i < big.size(); ++i) big[i] = big.size() - i;
+  EXPECT_TRUE(check_threads(big));
+  for (std::size_t i = 0; i < big.size(); ++i) big[i] = (i / 7000) % 3 << 50 | (i % 11 == 0);
+  EXPECT_TRUE(check_threads(big));
+  for (std::uint64_t& k : big) k = rng() >> (rng() % 40);
+  EXPECT_TRUE(check_threads(big));
   std::vector<std::uint64_t> keys;
   for (int i = 0; i < 4000; ++i) {
     const std::uint64_t high = rng() % 50;  // few distinct high parts: runs of about 80

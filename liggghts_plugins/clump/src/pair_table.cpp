@@ -326,6 +326,14 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
   // covers the rounding of the distances).
   travel_ += std::isfinite(moved) ? 2.0 * moved * (1.0 + 1e-9) : kUnknownMotion;
   const double travel = travel_;
+  // the threads' ranges of pairs in blocks, the late thread's last blocks taken by the other
+  // (StealingRanges; a block taken from another thread's range keeps every end it adds to in a
+  // list of its own, joined in pair order below)
+  const bool blocks = threaded && direct_parts_ == threads;
+  if (blocks) {
+    steal_.reset(pair_bounds_.data(), threads, kStealBlock);
+    if (static_cast<int>(block_kept_.size()) < steal_.blocks()) block_kept_.resize(steal_.blocks());
+  }
 #pragma omp parallel num_threads(threads)
   {
     double local_max = 0.0;
@@ -349,6 +357,10 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
     const auto [begin, end] =
         split ? std::pair<int, int>{pair_bounds_[me], pair_bounds_[me + 1]} : thread_range(npairs);
     KeptLists* kept = threaded ? &kept_[me].to : nullptr;
+    // where the pairs being evaluated put what they add: this thread's own lists and direct
+    // ends, or (a block of another thread's range) that block's lists, every end kept
+    KeptLists* kept_to = kept;
+    const unsigned char* direct_to = direct;
     if (kept) {
       kept->resize(parts);
       for (std::vector<KeptForce>& list : *kept) list.clear();
@@ -383,8 +395,8 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
           c.torque_i[a] = batch.torque_i[a][l];
           c.torque_j[a] = batch.torque_j[a][l];
         }
-        if (kept)
-          keep(p, c, atom_bounds_.data(), *kept, out, direct);
+        if (kept_to)
+          keep(p, c, atom_bounds_.data(), *kept_to, out, direct_to);
         else
           deposit(p, c, out);
         if constexpr (kRest)
@@ -398,7 +410,8 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
 #pragma omp critical(movbed_nonfinite)
           if (nonfinite < 0 || p < nonfinite) nonfinite = p;
         }
-        if (batch.overlap[l] > local_max) {  // pairs run in increasing order within a thread
+        if (batch.overlap[l] > local_max ||  // the lowest pair of equal overlaps
+            (batch.overlap[l] == local_max && local_pair >= 0 && p < local_pair)) {
           local_max = batch.overlap[l];
           local_pair = p;
         }
@@ -467,69 +480,101 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
 #ifdef _OPENMP
     const double loop_start = split ? omp_get_wtime() : 0.0;
 #endif
-    if constexpr (kRest) {
-      // As below, with the visit flags: of the pairs visited, those with both ends at rest
-      // get their first test at rest (apart and waiting: kept apart without a test), the
-      // others are tested when due. Pairs not visited have both ends at rest, outcome kept.
-      for (int base = begin; base < end; base += 64) {
-        const int count = std::min(64, end - base);
-        if (count == 64) {  // 64 pairs not visited (most of a bed asleep): nothing to do
-          std::uint64_t any = 0;
-          for (int word = 0; word < 8; ++word) {
-            std::uint64_t flags;
-            std::memcpy(&flags, visit + base + 8 * word, sizeof flags);
-            any |= flags;
+    const auto run = [&](int from, int to) {
+      if constexpr (kRest) {
+        // As below, with the visit flags: of the pairs visited, those with both ends at rest
+        // get their first test at rest (apart and waiting: kept apart without a test), the
+        // others are tested when due. Pairs not visited have both ends at rest, outcome kept.
+        for (int base = from; base < to; base += 64) {
+          const int count = std::min(64, to - base);
+          if (count == 64) {  // 64 pairs not visited (most of a bed asleep): nothing to do
+            std::uint64_t any = 0;
+            for (int word = 0; word < 8; ++word) {
+              std::uint64_t flags;
+              std::memcpy(&flags, visit + base + 8 * word, sizeof flags);
+              any |= flags;
+            }
+            if (any == 0) continue;
           }
-          if (any == 0) continue;
+          std::uint64_t due = 0, first = 0;
+          for (int k = 0; k < count; ++k) {
+            const char flag = visit[base + k];
+            const bool waits = wake[base + k] > travel;
+            first |= static_cast<std::uint64_t>(flag == kVisitFirstAtRest) << k;
+            due |= static_cast<std::uint64_t>((flag != kVisitNot) & !waits) << k;
+          }
+          for (std::uint64_t todo = due | first; todo != 0; todo &= todo - 1) {
+            const int k = __builtin_ctzll(todo);
+            const int p = base + k;
+            const bool first_rest = first >> k & 1;
+            if (due >> k & 1)
+              test(p, first_rest);
+            else  // apart, and cannot have closed the gap yet: stays apart while at rest
+              at_rest[p] = kRestApart, visit[p] = kVisitNot;
+          }
         }
-        std::uint64_t due = 0, first = 0;
-        for (int k = 0; k < count; ++k) {
-          const char flag = visit[base + k];
-          const bool waits = wake[base + k] > travel;
-          first |= static_cast<std::uint64_t>(flag == kVisitFirstAtRest) << k;
-          due |= static_cast<std::uint64_t>((flag != kVisitNot) & !waits) << k;
+      } else {
+        // 64 pairs at a time: a mask of those whose wake has passed (compares without branches),
+        // then those in increasing order (no branch per pair that waits)
+        for (int base = from; base < to; base += 64) {
+          const int count = std::min(64, to - base);
+          std::uint64_t due = 0;
+          for (int k = 0; k < count; ++k)
+            due |= static_cast<std::uint64_t>(!(wake[base + k] > travel)) << k;
+          for (; due != 0; due &= due - 1) test(base + __builtin_ctzll(due), false);
         }
-        for (std::uint64_t todo = due | first; todo != 0; todo &= todo - 1) {
-          const int k = __builtin_ctzll(todo);
-          const int p = base + k;
-          const bool first_rest = first >> k & 1;
-          if (due >> k & 1)
-            test(p, first_rest);
-          else  // apart, and cannot have closed the gap yet: stays apart while at rest
-            at_rest[p] = kRestApart, visit[p] = kVisitNot;
+      }
+    };
+    int evaluated = end - begin;
+    long stolen = 0;
+    if (blocks && split) {
+      evaluated = 0;
+      StealingRanges::Block block;
+      while (steal_.next(me, block)) {
+        KeptLists* to = kept;
+        if (block.range != me) {
+          ++stolen;
+          to = &block_kept_[block.index].to;
+          to->resize(parts);
+          for (std::vector<KeptForce>& list : *to) list.clear();
         }
+        if (to != kept_to && batch.n > 0) flush();  // the batch's pairs into their own lists
+        kept_to = to;
+        direct_to = block.range == me ? direct : nullptr;
+        run(block.first, block.last);
+        evaluated += block.last - block.first;
       }
     } else {
-      // 64 pairs at a time: a mask of those whose wake has passed (compares without branches),
-      // then those in increasing order (no branch per pair that waits)
-      for (int base = begin; base < end; base += 64) {
-        const int count = std::min(64, end - base);
-        std::uint64_t due = 0;
-        for (int k = 0; k < count; ++k)
-          due |= static_cast<std::uint64_t>(!(wake[base + k] > travel)) << k;
-        for (; due != 0; due &= due - 1) test(base + __builtin_ctzll(due), false);
-      }
+      run(begin, end);
     }
     if (batch.n > 0) flush();
 #ifdef _OPENMP
     if (split) {  // this thread's loop time for the next split (split_pairs)
       loop_time_[me].seconds += omp_get_wtime() - loop_start;
-      loop_time_[me].pairs += end - begin;
+      loop_time_[me].pairs += evaluated;
     }
 #endif
     if (kept) {  // each thread adds what was kept for its range of atoms, in pair order
 #pragma omp barrier
-      for (int t = 0; t < parts; ++t)
-        for (const KeptForce& k : kept_[t].to[me]) {
+      const auto add = [&](const std::vector<KeptForce>& list) {
+        for (const KeptForce& k : list) {
           const std::size_t a = k.atom;
           for (int c = 0; c < 3; ++c) {
             out.f[3 * a + c] += k.f[c];
             out.torque[3 * a + c] += k.torque[c];
           }
         }
+      };
+      for (int t = 0; t < parts; ++t) {
+        add(kept_[t].to[me]);  // range t's pairs its own thread took, then the blocks others took
+        if (blocks && split)
+          for (int b = steal_.first_stolen(t); b < steal_.first_block(t + 1); ++b)
+            add(block_kept_[b].to[me]);
+      }
     }
 #pragma omp critical(movbed_overlap)
     {
+      stolen_blocks_ += stolen;
       touching += local_touching;
       tested += local_tested;
       if (local_max > max_overlap || (local_max == max_overlap && local_pair >= 0 &&

@@ -260,12 +260,14 @@ void restore_streaming(const BodySet& s, const StepConstants& c, const Saved* sa
   }
 }
 
-// Advances bodies [0, n) block by block, threaded over contiguous ranges of bodies.
+// Advances bodies [0, n) block by block, threaded over contiguous ranges of bodies (a late
+// thread's last blocks taken by another: StealingRanges).
 template <bool first_half>
 void advance_blocks(const BodySet& s, const StepConstants& c, int threads) {
+  StealingRanges share;
+  share.reset_equal(s.n, threads, kBlock);
 #pragma omp parallel num_threads(threads)
   {
-    const auto [begin, end] = thread_range(s.n);
     unsigned char free[kBlock];
     Saved saved[kBlock];
     const auto range = [&](int from, int to, const unsigned char* flags) {
@@ -274,8 +276,9 @@ void advance_blocks(const BodySet& s, const StepConstants& c, int threads) {
       else
         second_half_range(s, c, from, to, flags);
     };
-    for (int b = begin; b < end; b += kBlock) {
-      const int count = std::min(kBlock, end - b);
+    StealingRanges::Block block;
+    while (share.next(thread_index(), block)) {
+      const int b = block.first, count = block.last - block.first;
       if (s.rest &&
           std::all_of(s.rest + b, s.rest + b + count, [](unsigned char r) { return r != kAwake; }))
         continue;  // every body of the block asleep
@@ -299,6 +302,39 @@ void advance_blocks(const BodySet& s, const StepConstants& c, int threads) {
   }
 }
 
+// The spheres of body b (place_spheres).
+inline void place_body(const BodySet& s, const Members& members, bool positions, double* x,
+                       double* v, double* omega, int b) {
+  // a body asleep and placed at rest: only its ghost images (below)
+  const bool held = s.rest && s.rest[b] == kAsleepPlaced;
+  if (held && members.start[b + 1] > members.start[b] &&
+      members.atom[members.start[b + 1] - 1] < members.n_owned)
+    return;  // members in atom order: the last one owned, so all are
+  const double ex[3] = {s.ex[3 * b + 0], s.ex[3 * b + 1], s.ex[3 * b + 2]};
+  const double ey[3] = {s.ey[3 * b + 0], s.ey[3 * b + 1], s.ey[3 * b + 2]};
+  const double ez[3] = {s.ez[3 * b + 0], s.ez[3 * b + 1], s.ez[3 * b + 2]};
+  const double w[3] = {s.omega[3 * b + 0], s.omega[3 * b + 1], s.omega[3 * b + 2]};
+  const double vb[3] = {s.v[3 * b + 0], s.v[3 * b + 1], s.v[3 * b + 2]};
+  const double xb[3] = {s.x[3 * b + 0], s.x[3 * b + 1], s.x[3 * b + 2]};
+  const double period[3] = {members.period[0], members.period[1], members.period[2]};
+  for (int q = members.start[b]; q < members.start[b + 1]; ++q) {
+    const int i = members.atom[q];
+    if (held && i < members.n_owned) continue;
+    const double* d = members.displace + 3 * i;
+    double p[3];
+    for (int k = 0; k < 3; ++k) p[k] = ex[k] * d[0] + ey[k] * d[1] + ez[k] * d[2];
+    double* vi = v + 3 * i;
+    vi[0] = w[1] * p[2] - w[2] * p[1] + vb[0];
+    vi[1] = w[2] * p[0] - w[0] * p[2] + vb[1];
+    vi[2] = w[0] * p[1] - w[1] * p[0] + vb[2];
+    if (positions) {
+      const int* image = members.image + 3 * i;
+      for (int k = 0; k < 3; ++k) x[3 * i + k] = p[k] + (xb[k] - image[k] * period[k]);
+    }
+    for (int k = 0; k < 3; ++k) omega[3 * i + k] = w[k];
+  }
+}
+
 }  // namespace
 
 void first_half_step(const BodySet& s, const StepConstants& c, int threads) {
@@ -311,36 +347,15 @@ void second_half_step(const BodySet& s, const StepConstants& c, int threads) {
 
 void place_spheres(const BodySet& s, const Members& members, bool positions, double* x, double* v,
                    double* omega, int threads) {
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int b = 0; b < s.n; ++b) {
-    // a body asleep and placed at rest: only its ghost images (below)
-    const bool held = s.rest && s.rest[b] == kAsleepPlaced;
-    if (held && members.start[b + 1] > members.start[b] &&
-        members.atom[members.start[b + 1] - 1] < members.n_owned)
-      continue;  // members in atom order: the last one owned, so all are
-    const double ex[3] = {s.ex[3 * b + 0], s.ex[3 * b + 1], s.ex[3 * b + 2]};
-    const double ey[3] = {s.ey[3 * b + 0], s.ey[3 * b + 1], s.ey[3 * b + 2]};
-    const double ez[3] = {s.ez[3 * b + 0], s.ez[3 * b + 1], s.ez[3 * b + 2]};
-    const double w[3] = {s.omega[3 * b + 0], s.omega[3 * b + 1], s.omega[3 * b + 2]};
-    const double vb[3] = {s.v[3 * b + 0], s.v[3 * b + 1], s.v[3 * b + 2]};
-    const double xb[3] = {s.x[3 * b + 0], s.x[3 * b + 1], s.x[3 * b + 2]};
-    const double period[3] = {members.period[0], members.period[1], members.period[2]};
-    for (int q = members.start[b]; q < members.start[b + 1]; ++q) {
-      const int i = members.atom[q];
-      if (held && i < members.n_owned) continue;
-      const double* d = members.displace + 3 * i;
-      double p[3];
-      for (int k = 0; k < 3; ++k) p[k] = ex[k] * d[0] + ey[k] * d[1] + ez[k] * d[2];
-      double* vi = v + 3 * i;
-      vi[0] = w[1] * p[2] - w[2] * p[1] + vb[0];
-      vi[1] = w[2] * p[0] - w[0] * p[2] + vb[1];
-      vi[2] = w[0] * p[1] - w[1] * p[0] + vb[2];
-      if (positions) {
-        const int* image = members.image + 3 * i;
-        for (int k = 0; k < 3; ++k) x[3 * i + k] = p[k] + (xb[k] - image[k] * period[k]);
-      }
-      for (int k = 0; k < 3; ++k) omega[3 * i + k] = w[k];
-    }
+  constexpr int kPlaceBlock = 64;  // bodies
+  StealingRanges share;
+  share.reset_equal(s.n, threads, kPlaceBlock);
+#pragma omp parallel num_threads(threads)
+  {
+    StealingRanges::Block block;
+    while (share.next(thread_index(), block))
+      for (int b = block.first; b < block.last; ++b)
+        place_body(s, members, positions, x, v, omega, b);
   }
 }
 

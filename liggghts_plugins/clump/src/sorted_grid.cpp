@@ -301,9 +301,14 @@ void SortedGrid::find_pairs_of(const std::vector<char>& moving, const int* posit
 }
 
 // The searches in a fixed order of phases (each level on its own, then each level against the
-// coarser ones), each phase over its spheres in sorted order. With threads, each thread takes
-// a contiguous part of every phase's spheres into its own list, and the parts are joined phase
-// by phase in thread order: the same pairs in the same order as one thread finds them.
+// coarser ones), each phase over its spheres in sorted order. With threads, each phase's spheres
+// are cut into chunks of kChunk, which the threads take as they come free (a search costs more
+// in a dense bed than in a cloud above it, so equal shares of the order leave one thread
+// waiting), each into its own list; the chunks are joined in order: the same pairs in the same
+// order as one thread finds them.
+// NOTE: until 2026-12-24 each thread took a contiguous part of every phase. On 2 threads perf
+// (bench rain, 1000 steps, history liggghts) then counted 30 samples of 1124 of the master's loop
+// waiting at the end of this search for the other thread, about 75 ms of the 3.3 s loop.
 void SortedGrid::find_pairs(std::vector<int>& pairs, int threads) const {
   const int levels = level_count();
   if (levels == 0) return;            // no spheres
@@ -321,29 +326,36 @@ void SortedGrid::find_pairs(std::vector<int>& pairs, int threads) const {
     for (int k = 0; k < phases; ++k) search(k, phase_level(k).begin, phase_level(k).end, pairs);
     return;
   }
+  chunks_.clear();
+  for (int k = 0; k < phases; ++k) {
+    const Level& L = phase_level(k);
+    for (int b = L.begin; b < L.end; b += kChunk) {
+      Chunk c;
+      c.phase = k, c.begin = b, c.end = std::min(b + kChunk, L.end);
+      chunks_.push_back(c);
+    }
+  }
   if (static_cast<int>(thread_pairs_.size()) < threads) thread_pairs_.resize(threads);
-  std::vector<std::size_t> ends(static_cast<std::size_t>(threads) * phases, 0);
-  int team = 1;
+  const int nchunks = static_cast<int>(chunks_.size());
 #pragma omp parallel num_threads(threads)
   {
     const int me = thread_index();
-#pragma omp single
-    team = team_size();
     std::vector<int>& mine = thread_pairs_[me];
     mine.clear();
-    for (int k = 0; k < phases; ++k) {
-      const Level& L = phase_level(k);
-      const auto [lo, hi] = thread_range(L.end - L.begin);
-      search(k, L.begin + lo, L.begin + hi, mine);
-      ends[static_cast<std::size_t>(me) * phases + k] = mine.size();
+#pragma omp for schedule(dynamic, 1)
+    for (int c = 0; c < nchunks; ++c) {
+      Chunk& chunk = chunks_[c];
+      chunk.thread = me;
+      chunk.from = mine.size();
+      search(chunk.phase, chunk.begin, chunk.end, mine);
+      chunk.to = mine.size();
     }
   }
-  for (int k = 0; k < phases; ++k)
-    for (int t = 0; t < team; ++t) {
-      const std::size_t from = k == 0 ? 0 : ends[static_cast<std::size_t>(t) * phases + k - 1];
-      const std::size_t to = ends[static_cast<std::size_t>(t) * phases + k];
-      pairs.insert(pairs.end(), thread_pairs_[t].begin() + from, thread_pairs_[t].begin() + to);
-    }
+  for (const Chunk& c : chunks_) {
+    const std::vector<int>& list = thread_pairs_[c.thread];
+    pairs.insert(pairs.end(), list.begin() + static_cast<std::ptrdiff_t>(c.from),
+                 list.begin() + static_cast<std::ptrdiff_t>(c.to));
+  }
 }
 
 }  // namespace movbed::clump

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "movbed/clump/thread_range.h"
+
 namespace movbed::clump {
 namespace {
 
@@ -42,19 +44,28 @@ void SortedSpheres::reorder(const std::vector<int>& order, const double* radius,
   }
 }
 
+// Threads: contiguous ranges of the sorted spheres, a late thread's last blocks taken by
+// another (StealingRanges).
 double SortedSpheres::gather(const double* x, int threads) {
+  constexpr int kGatherBlock = 1024;  // spheres
   const int n = size();
+  StealingRanges share;
+  share.reset_equal(n, threads, kGatherBlock);
   double moved_sq = 0.0;
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(max : moved_sq)
-  for (int k = 0; k < n; ++k) {
-    const std::size_t a = 3 * static_cast<std::size_t>(atom_[k]);
-    double* p = position_base_ + kPosition * static_cast<std::size_t>(k);
-    double d2 = 0.0;
-    for (int d = 0; d < 3; ++d) {
-      d2 += (x[a + d] - p[d]) * (x[a + d] - p[d]);
-      p[d] = x[a + d];
-    }
-    moved_sq = std::max(moved_sq, d2);
+#pragma omp parallel num_threads(threads) reduction(max : moved_sq)
+  {
+    StealingRanges::Block block;
+    while (share.next(thread_index(), block))
+      for (int k = block.first; k < block.last; ++k) {
+        const std::size_t a = 3 * static_cast<std::size_t>(atom_[k]);
+        double* p = position_base_ + kPosition * static_cast<std::size_t>(k);
+        double d2 = 0.0;
+        for (int d = 0; d < 3; ++d) {
+          d2 += (x[a + d] - p[d]) * (x[a + d] - p[d]);
+          p[d] = x[a + d];
+        }
+        moved_sq = std::max(moved_sq, d2);
+      }
   }
   return std::sqrt(moved_sq);
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "movbed/clump/counting_sort.h"
+#include "movbed/clump/thread_range.h"
 
 namespace movbed::clump {
 namespace {
@@ -66,10 +67,72 @@ const std::vector<int>& MortonOrder::sort(const double* x, int n, int stride, co
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int i = 0; i < n; ++i)
     codes_[i] = code(x + static_cast<std::size_t>(i) * stride, lo, extent, shift);
-  return sort_keys(codes_);
+  return sort_keys(codes_, threads);
 }
 
-// NOTE: on one thread. A threaded counting sort (per-thread counts of each thread's part, the
+// Indices first .. first + count - 1 sorted by key into out (as sort_keys).
+void MortonOrder::sort_part(const std::uint64_t* keys, int first, int count, int* out, Scratch& s) {
+  constexpr int kDigitBits = 11, kPasses = 3, kShortRun = 32;
+  const int n = count;
+  if (n == 0) return;
+  std::uint64_t any = 0;
+  for (int k = 0; k < n; ++k) any |= keys[first + k];
+  const int used = any == 0 ? 0 : 64 - __builtin_clzll(any);  // bits up to the highest set one
+  const int low = std::max(0, used - kDigitBits * kPasses);
+  std::vector<int>& order = s.order;
+  order.resize(n);
+  for (int i = 0; i < n; ++i) order[i] = first + i;
+  s.digit.resize(n);
+  s.next.resize(n);
+  for (int shift = low; shift < used; shift += kDigitBits) {
+    for (int k = 0; k < n; ++k)
+      s.digit[k] = static_cast<int>(keys[order[k]] >> shift & ((1u << kDigitBits) - 1));
+    group_by_key(s.digit.data(), n, 1 << kDigitBits, s.digit_start, s.grouped);
+    for (int k = 0; k < n; ++k) s.next[k] = order[s.grouped[k]];
+    order.swap(s.next);
+  }
+  if (low > 0) {
+    const auto before = [&](int a, int b) { return keys[a] < keys[b]; };
+    for (int a = 0; a < n;) {  // the runs of equal high bits, in index order: by the whole key
+      const std::uint64_t high = keys[order[a]] >> low;
+      int b = a + 1;
+      while (b < n && keys[order[b]] >> low == high) ++b;
+      if (b - a > kShortRun) {
+        std::stable_sort(order.begin() + a, order.begin() + b, before);
+      } else {
+        for (int k = a + 1; k < b; ++k)  // insertion sort: equal keys keep their order
+          for (int m = k; m > a && before(order[m], order[m - 1]); --m)
+            std::swap(order[m], order[m - 1]);
+      }
+      a = b;
+    }
+  }
+  std::copy(order.begin(), order.end(), out);
+}
+
+namespace {
+
+// Of the stable merge of sorted runs a[0, na) and b[0, nb) (keys by index; a's first on
+// equal keys): how many of the first k outputs come from a.
+int merge_rank(const std::uint64_t* keys, const int* a, int na, const int* b, int nb, int k) {
+  int lo = std::max(0, k - nb), hi = std::min(k, na);
+  while (lo < hi) {  // the least i with b[k - i - 1] < a[i] (b's key strictly below a's)
+    const int i = lo + (hi - lo) / 2;
+    if (keys[b[k - i - 1]] < keys[a[i]])
+      hi = i;
+    else
+      lo = i + 1;
+  }
+  return lo;
+}
+
+}  // namespace
+
+// NOTE: until 2026-12-24 on one thread only: 0.05 s of the rain's 0.70 s of pair rebuilds on 2
+// threads (hand runs, bench rain, 1000 steps, history liggghts; 0.067 s on one thread). Earlier
+// threaded counting sorts were slower (below); here each thread's sort works on its own part and
+// scratch, and the merge reads both parts once, in sequence, writing its own range.
+// NOTE: a threaded counting sort (per-thread counts of each thread's part, the
 // offsets summed over the threads, each thread placing its part: the same order) made the
 // rain scene's Morton sorts slower on 2 threads, 0.285 against 0.131 s over its 155 rebuilds,
 // and the pair sort of fix multisphere/pgs 0.097 against 0.065 s (hand runs 2026-12-24, bench
@@ -87,39 +150,54 @@ const std::vector<int>& MortonOrder::sort(const double* x, int n, int stride, co
 // A single counting sort into about n / 4 buckets of the highest bits, each bucket then
 // sorted by the whole key, took 0.26 s on codes denser at low z, as in a bed: dense cells make
 // long buckets.
-const std::vector<int>& MortonOrder::sort_keys(const std::vector<std::uint64_t>& keys) {
+const std::vector<int>& MortonOrder::sort_keys(const std::vector<std::uint64_t>& keys,
+                                               int threads) {
+  constexpr int kThreadedKeys = 16384;
   const int n = static_cast<int>(keys.size());
-  constexpr int kDigitBits = 11, kPasses = 3, kShortRun = 32;
   order_.resize(n);
-  if (n == 0) return order_;
-  std::uint64_t any = 0;
-  for (const std::uint64_t k : keys) any |= k;
-  const int used = any == 0 ? 0 : 64 - __builtin_clzll(any);  // bits up to the highest set one
-  const int low = std::max(0, used - kDigitBits * kPasses);
-  for (int i = 0; i < n; ++i) order_[i] = i;
-  digit_.resize(n);
-  next_.resize(n);
-  for (int shift = low; shift < used; shift += kDigitBits) {
-    for (int k = 0; k < n; ++k)
-      digit_[k] = static_cast<int>(keys[order_[k]] >> shift & ((1u << kDigitBits) - 1));
-    group_by_key(digit_.data(), n, 1 << kDigitBits, digit_start_, grouped_);
-    for (int k = 0; k < n; ++k) next_[k] = order_[grouped_[k]];
-    order_.swap(next_);
+  if (threads <= 1 || n < kThreadedKeys) {
+    if (scratch_.empty()) scratch_.resize(1);
+    sort_part(keys.data(), 0, n, order_.data(), scratch_[0]);
+    return order_;
   }
-  if (low == 0) return order_;
-  const auto before = [&](int a, int b) { return keys[a] < keys[b]; };
-  for (int a = 0; a < n;) {  // the runs of equal high bits, in index order: by the whole key
-    const std::uint64_t high = keys[order_[a]] >> low;
-    int b = a + 1;
-    while (b < n && keys[order_[b]] >> low == high) ++b;
-    if (b - a > kShortRun) {
-      std::stable_sort(order_.begin() + a, order_.begin() + b, before);
-    } else {
-      for (int k = a + 1; k < b; ++k)  // insertion sort: equal keys keep their order
-        for (int m = k; m > a && before(order_[m], order_[m - 1]); --m)
-          std::swap(order_[m], order_[m - 1]);
+  if (static_cast<int>(scratch_.size()) < threads) scratch_.resize(threads);
+  merged_.resize(n);
+  int team = 1;
+#pragma omp parallel num_threads(threads)
+  {
+#pragma omp single
+    team = team_size();  // (a barrier)
+    const int me = thread_index();
+    const auto part = [&](int t) { return static_cast<int>(static_cast<long>(n) * t / team); };
+    sort_part(keys.data(), part(me), part(me + 1) - part(me), order_.data() + part(me),
+              scratch_[me]);
+    // rounds of merges of neighbouring runs (runs of `width` parts), each merge shared out over
+    // the whole team by output position
+    int* from = order_.data();
+    int* to = merged_.data();
+    for (int width = 1; width < team; width *= 2) {
+#pragma omp barrier
+      for (int first = 0; first < team; first += 2 * width) {
+        const int a0 = part(first), a1 = part(std::min(team, first + width));
+        const int b1 = part(std::min(team, first + 2 * width));
+        const int na = a1 - a0, nb = b1 - a1, total = na + nb;
+        const int k0 = static_cast<int>(static_cast<long>(total) * me / team);
+        const int k1 = static_cast<int>(static_cast<long>(total) * (me + 1) / team);
+        int i = merge_rank(keys.data(), from + a0, na, from + a1, nb, k0);
+        int j = k0 - i;
+        const int i_end = merge_rank(keys.data(), from + a0, na, from + a1, nb, k1);
+        const int j_end = k1 - i_end;
+        int* out = to + a0 + k0;
+        while (i < i_end && j < j_end)
+          *out++ = keys[from[a1 + j]] < keys[from[a0 + i]] ? from[a1 + j++] : from[a0 + i++];
+        while (i < i_end) *out++ = from[a0 + i++];
+        while (j < j_end) *out++ = from[a1 + j++];
+      }
+      std::swap(from, to);
     }
-    a = b;
+#pragma omp barrier
+#pragma omp single
+    if (from != order_.data()) order_.swap(merged_);
   }
   return order_;
 }

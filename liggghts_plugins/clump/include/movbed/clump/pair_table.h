@@ -16,6 +16,7 @@
 
 #include "movbed/clump/contact_history.h"
 #include "movbed/clump/contact_law.h"
+#include "movbed/clump/thread_range.h"
 
 namespace movbed::clump {
 
@@ -128,6 +129,9 @@ class PairTable {
   const double* shear(int p) const { return &shear_[3 * static_cast<std::size_t>(p)]; }
   bool touching(int p) const { return touching_[p] != 0; }
   double memory_bytes() const;  // capacity of all tables
+  // Several threads: the blocks of pairs one thread took from another's range since the table
+  // was made (StealingRanges; a diagnostic, results do not depend on it).
+  long stolen_blocks() const { return stolen_blocks_; }
 
  private:
   struct KeptForce {  // one owned end of a touching pair: what it adds to its sphere's sums,
@@ -209,6 +213,12 @@ class PairTable {
   };
   std::vector<LoopTime> loop_time_;
   void split_pairs(int parts);
+  // Several threads: the ranges of pair_bounds_ taken in blocks (StealingRanges), and per block
+  // the lists of a block taken from another thread's range (every end it adds to; grow-only).
+  static constexpr int kStealBlock = 512;
+  StealingRanges steal_;
+  std::vector<Kept> block_kept_;
+  long stolen_blocks_ = 0;
 };
 
 }  // namespace movbed::clump

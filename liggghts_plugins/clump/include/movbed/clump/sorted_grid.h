@@ -18,6 +18,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <utility>
@@ -125,7 +126,16 @@ class SortedGrid {
   NearListFn near_ = near_list();           // the distance test over the runs near a sphere
   std::vector<int> bodies_;                 // body ids, sorted
   std::vector<char> owned_;                 // 1 if owned, sorted
-  mutable std::vector<std::vector<int>> thread_pairs_;  // find_pairs' per-thread lists
+  // find_pairs with threads: per-thread lists, and the chunks of sorted spheres (kChunk of one
+  // phase each) with the thread that searched each and its pairs' range in that thread's list
+  struct Chunk {
+    int phase = 0, begin = 0, end = 0;
+    int thread = 0;
+    std::size_t from = 0, to = 0;
+  };
+  static constexpr int kChunk = 256;
+  mutable std::vector<std::vector<int>> thread_pairs_;
+  mutable std::vector<Chunk> chunks_;
 };
 
 }  // namespace movbed::clump

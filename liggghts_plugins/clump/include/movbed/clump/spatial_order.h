@@ -28,14 +28,20 @@ class MortonOrder {
                                const double extent[3], int threads = 1,
                                const std::array<int, 3>* shift = nullptr);
   // The indices 0 .. keys.size() - 1 in increasing key, ties in index order: a radix sort of
-  // the highest 33 bits in use (3 stable counting sorts of 11 bits, on one thread), then the
-  // keys equal in those bits by the whole key.
-  const std::vector<int>& sort_keys(const std::vector<std::uint64_t>& keys);
+  // the highest 33 bits in use (3 stable counting sorts of 11 bits), then the keys equal in
+  // those bits by the whole key. With threads (and enough keys) each thread sorts a contiguous
+  // part of the indices so, and the parts are merged, ties to the earlier part: the same order.
+  const std::vector<int>& sort_keys(const std::vector<std::uint64_t>& keys, int threads = 1);
   const std::vector<int>& order() const { return order_; }  // of the last sort
 
  private:
+  struct Scratch {  // one thread's radix sort
+    std::vector<int> order, digit, next, digit_start, grouped;
+  };
+  static void sort_part(const std::uint64_t* keys, int first, int count, int* out, Scratch& s);
   std::vector<std::uint64_t> codes_;
-  std::vector<int> order_, digit_, next_, digit_start_, grouped_;
+  std::vector<int> order_, merged_;
+  std::vector<Scratch> scratch_;
 };
 
 // The clumps and spheres of one rank in one locality order. `bodies` lists the local bodies

@@ -4,7 +4,10 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -67,5 +70,130 @@ void split_by_rate(const std::vector<double>& rate, Int total, std::vector<Int>&
   bounds[0] = 0;
   for (int t = 1; t <= parts; ++t) bounds[t] = std::min(total, std::max(bounds[t], bounds[t - 1]));
 }
+
+// A loop's items shared out as contiguous ranges, one per thread (thread_range's shares, or
+// given bounds), taken in blocks: each thread takes the blocks of its own range from the front,
+// and when none is left, the last block left of the range with the most left (from the back).
+// Where a core runs late (on a shared host the same share of a step takes 0.5-1.4 ms from one
+// step to the next) the other finishes its range, so neither waits long at the end; each
+// thread still works mostly on its own range, whose data it used in the stages before. A team
+// smaller than the ranges takes the absent threads' ranges from the back too.
+// NOTE: hand runs 2026-12-24, bench bed, 1000 steps, 2 threads, history liggghts: with fixed
+// ranges the two threads' pair loops differed by 137 us per step (median; the loops took about
+// 900 us each, 460-1430 us from step to step, the same work every step): the team waited for
+// the slower thread about 10 % of the contact stage.
+class StealingRanges {
+ public:
+  struct Block {
+    int first = 0, last = 0;  // items [first, last)
+    int range = 0;            // the range it belongs to
+    int index = 0;            // its number over all ranges: range t's blocks are
+                              // [first_block(t), first_block(t + 1)), in item order
+  };
+
+  StealingRanges() = default;
+  // Scratch of one loop at a time: a copy starts empty (the owner of a copy, e.g. a copied
+  // PairTable, resets it before its own loop).
+  StealingRanges(const StealingRanges&) {}
+  StealingRanges& operator=(const StealingRanges&) { return *this; }
+
+  // Before the parallel region: range t is items [bounds[t], bounds[t + 1]) (non-decreasing),
+  // in blocks of `block` items (a range's last block shorter). No allocation for up to
+  // kInline ranges.
+  void reset(const int* bounds, int parts, int block) {
+    block_ = std::max(1, block);
+    if (parts > kInline && heap_count_ < parts) {
+      heap_ = std::make_unique<Range[]>(static_cast<std::size_t>(parts));
+      heap_count_ = parts;
+    }
+    ranges_ = parts > kInline ? heap_.get() : inline_;
+    parts_ = parts;
+    int blocks = 0;
+    for (int t = 0; t < parts; ++t) {
+      Range& r = ranges_[t];
+      r.begin = bounds[t];
+      r.end = bounds[t + 1];
+      r.first_block = blocks;
+      r.count = (r.end - r.begin + block_ - 1) / block_;
+      blocks += r.count;
+      r.state.store(pack(0, r.count), std::memory_order_relaxed);
+    }
+    blocks_ = blocks;
+  }
+  // thread_range's shares of n items for `parts` threads.
+  void reset_equal(int n, int parts, int block) {
+    int bounds[kInline + 1];
+    std::vector<int> more;
+    int* b = bounds;
+    if (parts > kInline) {
+      more.resize(static_cast<std::size_t>(parts) + 1);
+      b = more.data();
+    }
+    for (int t = 0; t <= parts; ++t) b[t] = static_cast<int>(static_cast<long>(n) * t / parts);
+    reset(b, parts, block);
+  }
+
+  // In the region, thread `me`: the next block (false: none is left).
+  bool next(int me, Block& b) {
+    if (me < parts_ && take(me, true, b)) return true;
+    for (;;) {  // the range with the most blocks left
+      int victim = -1, most = 0;
+      for (int t = 0; t < parts_; ++t) {
+        const std::uint64_t s = ranges_[t].state.load(std::memory_order_relaxed);
+        const int left = back(s) - front(s);
+        if (left > most) most = left, victim = t;
+      }
+      if (victim < 0) return false;
+      if (take(victim, false, b)) return true;
+    }
+  }
+
+  // After the region: range t's blocks taken by another thread are its blocks from this one
+  // on (up to first_block(t + 1)).
+  int first_stolen(int t) const {
+    return ranges_[t].first_block + front(ranges_[t].state.load(std::memory_order_relaxed));
+  }
+  int first_block(int t) const { return t < parts_ ? ranges_[t].first_block : blocks_; }
+  int blocks() const { return blocks_; }
+  int parts() const { return parts_; }
+
+ private:
+  static constexpr int kInline = 16;
+  struct alignas(64) Range {  // one cache line each: the owner writes its own at every block
+    std::atomic<std::uint64_t> state{0};  // blocks taken: [0, front) by the owner, [back, count)
+                                          // by others (front in the low 32 bits)
+    int begin = 0, end = 0, first_block = 0, count = 0;
+  };
+  static std::uint64_t pack(int f, int b) {
+    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(b)) << 32 |
+           static_cast<std::uint32_t>(f);
+  }
+  static int front(std::uint64_t s) { return static_cast<int>(s & 0xffffffffu); }
+  static int back(std::uint64_t s) { return static_cast<int>(s >> 32); }
+  // One block of range t: from the front (its owner) or the back; false if none is left.
+  bool take(int t, bool from_front, Block& b) {
+    Range& r = ranges_[t];
+    std::uint64_t s = r.state.load(std::memory_order_relaxed);
+    for (;;) {
+      const int f = front(s), k = back(s);
+      if (f >= k) return false;
+      const int got = from_front ? f : k - 1;
+      const std::uint64_t want = from_front ? pack(f + 1, k) : pack(f, k - 1);
+      if (r.state.compare_exchange_weak(s, want, std::memory_order_relaxed)) {
+        b.first = r.begin + got * block_;
+        b.last = std::min(r.end, b.first + block_);
+        b.range = t;
+        b.index = r.first_block + got;
+        return true;
+      }
+    }
+  }
+
+  Range inline_[kInline];
+  std::unique_ptr<Range[]> heap_;
+  int heap_count_ = 0;
+  Range* ranges_ = inline_;
+  int parts_ = 0, blocks_ = 0, block_ = 1;
+};
 
 }  // namespace movbed::clump
