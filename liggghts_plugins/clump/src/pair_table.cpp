@@ -384,7 +384,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
     ContactBatch batch;
     int lane_pair[ContactBatch::kSize];
     bool lane_at_rest[ContactBatch::kSize];
-    const auto flush = [&]() {
+    const auto flush = [&]() __attribute__((always_inline)) {
       hertz_mindlin_batch(batch, dt, update_history);
       for (int l = 0; l < batch.n; ++l) {
         const int p = lane_pair[l];
@@ -480,7 +480,10 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
 #ifdef _OPENMP
     const double loop_start = split ? omp_get_wtime() : 0.0;
 #endif
-    const auto run = [&](int from, int to) {
+    // (inlined, as test and flush: called out of line, the loop read every local through the
+    // closure, reloaded after each byte-wide store; perf had the loop and flush at 32 + 8 % of
+    // the serial rain against 31.5 % inlined)
+    const auto run = [&](int from, int to) __attribute__((always_inline)) {
       if constexpr (kRest) {
         // As below, with the visit flags: of the pairs visited, those with both ends at rest
         // get their first test at rest (apart and waiting: kept apart without a test), the

@@ -307,8 +307,9 @@ void SortedGrid::find_pairs_of(const std::vector<char>& moving, const int* posit
 // waiting), each into its own list; the chunks are joined in order: the same pairs in the same
 // order as one thread finds them.
 // NOTE: until 2026-12-24 each thread took a contiguous part of every phase. On 2 threads perf
-// (bench rain, 1000 steps, history liggghts) then counted 30 samples of 1124 of the master's loop
-// waiting at the end of this search for the other thread, about 75 ms of the 3.3 s loop.
+// (bench rain, 1000 steps, history liggghts, 400 samples per second with call graphs) then found
+// the master waiting at the end of this search for the other thread in 30 of its samples, about
+// 75 ms of the 3.3 s loop.
 void SortedGrid::find_pairs(std::vector<int>& pairs, int threads) const {
   const int levels = level_count();
   if (levels == 0) return;            // no spheres

@@ -131,7 +131,10 @@ int merge_rank(const std::uint64_t* keys, const int* a, int na, const int* b, in
 // NOTE: until 2026-12-24 on one thread only: 0.05 s of the rain's 0.70 s of pair rebuilds on 2
 // threads (hand runs, bench rain, 1000 steps, history liggghts; 0.067 s on one thread). Earlier
 // threaded counting sorts were slower (below); here each thread's sort works on its own part and
-// scratch, and the merge reads both parts once, in sequence, writing its own range.
+// scratch, and the merge reads both parts once, in sequence, writing its own range. A
+// stand-alone timing on the rain's 48,982 spheres after 600 steps (best of 60 calls, runs
+// alternating, a busy host): sort_keys 0.32 ms on 2 threads against 0.58 ms on one; sort with
+// the codes 0.74-0.88 ms against 1.37-1.40 ms (the same order).
 // NOTE: a threaded counting sort (per-thread counts of each thread's part, the
 // offsets summed over the threads, each thread placing its part: the same order) made the
 // rain scene's Morton sorts slower on 2 threads, 0.285 against 0.131 s over its 155 rebuilds,

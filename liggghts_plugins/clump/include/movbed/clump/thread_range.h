@@ -78,10 +78,15 @@ void split_by_rate(const std::vector<double>& rate, Int total, std::vector<Int>&
 // step to the next) the other finishes its range, so neither waits long at the end; each
 // thread still works mostly on its own range, whose data it used in the stages before. A team
 // smaller than the ranges takes the absent threads' ranges from the back too.
-// NOTE: hand runs 2026-12-24, bench bed, 1000 steps, 2 threads, history liggghts: with fixed
-// ranges the two threads' pair loops differed by 137 us per step (median; the loops took about
-// 900 us each, 460-1430 us from step to step, the same work every step): the team waited for
-// the slower thread about 10 % of the contact stage.
+// NOTE: hand runs 2026-12-24 (bench scenes, 1000 steps, 2 threads, history liggghts, a busy
+// host). With fixed ranges the bed's two pair loops differed by 137 us per step (median; the
+// loops took about 900 us each, 460-1430 us from step to step, the same work every step): the
+// team waited for the slower thread about 10 % of the contact stage. The pair loop's wait
+// summed over the 1000 steps (half the difference of the two threads' loop times, per step),
+// in blocks of 512 pairs against one block per range (a probe build, 3 runs each,
+// alternating): bed 0.005-0.011 s against 0.078-0.189 s, rain 0.009-0.010 s against
+// 0.091-0.115 s; 3,600-9,200 blocks changed threads. The contact stage's own times spread too
+// much on that host to compare (bed 1.13-1.38 s against 1.20-1.46 s).
 class StealingRanges {
  public:
   struct Block {
