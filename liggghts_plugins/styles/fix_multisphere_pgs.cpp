@@ -953,34 +953,36 @@ void FixMultispherePgs::calc_force(bool) {
   // (the clumps' ranges as the placement's, a late thread's last blocks taken by another)
   clump::StealingRanges share;
   share.reset_equal(nbody, threads_, 64);
-  const auto sum_body = [&](int b) {
-    double F[3] = {fcm[b][0], fcm[b][1], fcm[b][2]};
-    double T[3] = {torquecm[b][0], torquecm[b][1], torquecm[b][2]};
-    const double centre[3] = {xcm[b][0], xcm[b][1], xcm[b][2]};
-    for (int k = body_start_[b]; k < body_start_[b + 1]; ++k) {
-      const int i = body_members_[k];
-      const double *xi = x + 3 * i, *fi = f + 3 * i, *ti = torque + 3 * i;
-      double unwrap[3] = {xi[0], xi[1], xi[2]};
-      if (periodic) domain->unmap(atom->x[i], image[i], unwrap);
-      double dx = unwrap[0] - centre[0], dy = unwrap[1] - centre[1], dz = unwrap[2] - centre[2];
-      if (periodic && i >= nlocal) domain->minimum_image(dx, dy, dz);
-      for (int a = 0; a < 3; ++a) F[a] += fi[a];
-      T[0] += dy * fi[2] - dz * fi[1] + ti[0];
-      T[1] += dz * fi[0] - dx * fi[2] + ti[1];
-      T[2] += dx * fi[1] - dy * fi[0] + ti[2];
-    }
-    // stock adds gravity, then the drag, in loops of their own: the same sums in the same order
-    if (gravity)
-      for (int a = 0; a < 3; ++a) F[a] += masstotal[b] * grav[a];
-    if (drag)
-      for (int a = 0; a < 3; ++a) F[a] += dragforce_cm[b][a], T[a] += hdtorque_cm[b][a];
-    for (int a = 0; a < 3; ++a) fcm[b][a] = F[a], torquecm[b][a] = T[a];
-  };
-#pragma omp parallel num_threads(threads_)
+  const int* start = body_start_.data();
+  const int* members = body_members_.data();
+#pragma omp parallel num_threads(threads_) firstprivate(grav)
   {
     clump::StealingRanges::Block block;
     while (share.next(clump::thread_index(), block))
-      for (int b = block.first; b < block.last; ++b) sum_body(b);
+      for (int b = block.first; b < block.last; ++b) {
+        double F[3] = {fcm[b][0], fcm[b][1], fcm[b][2]};
+        double T[3] = {torquecm[b][0], torquecm[b][1], torquecm[b][2]};
+        const double centre[3] = {xcm[b][0], xcm[b][1], xcm[b][2]};
+        for (int k = start[b]; k < start[b + 1]; ++k) {
+          const int i = members[k];
+          const double *xi = x + 3 * i, *fi = f + 3 * i, *ti = torque + 3 * i;
+          double unwrap[3] = {xi[0], xi[1], xi[2]};
+          if (periodic) domain->unmap(atom->x[i], image[i], unwrap);
+          double dx = unwrap[0] - centre[0], dy = unwrap[1] - centre[1], dz = unwrap[2] - centre[2];
+          if (periodic && i >= nlocal) domain->minimum_image(dx, dy, dz);
+          for (int a = 0; a < 3; ++a) F[a] += fi[a];
+          T[0] += dy * fi[2] - dz * fi[1] + ti[0];
+          T[1] += dz * fi[0] - dx * fi[2] + ti[1];
+          T[2] += dx * fi[1] - dy * fi[0] + ti[2];
+        }
+        // stock adds gravity, then the drag, in loops of their own: the same sums in the same
+        // order
+        if (gravity)
+          for (int a = 0; a < 3; ++a) F[a] += masstotal[b] * grav[a];
+        if (drag)
+          for (int a = 0; a < 3; ++a) F[a] += dragforce_cm[b][a], T[a] += hdtorque_cm[b][a];
+        for (int a = 0; a < 3; ++a) fcm[b][a] = F[a], torquecm[b][a] = T[a];
+      }
   }
 }
 
