@@ -321,27 +321,30 @@ TEST(PairTable, ForcesEqualDirectKernelLoop) {
 
 // Threads: each sphere's contributions go to the thread whose atom range holds it, or that
 // thread adds them itself where all the sphere's pairs are its own (candidates in the order of
-// their first end give both kinds of sphere); on 2 and 3 threads in turn, so that the flags (and
-// the threads' ranges of pairs, from their measured times) for each team are made again. The
-// history stored on 3 threads holds the serial records.
-TEST(PairTable, ThreadedBitIdenticalToSerial) {
-  Spheres s = make_spheres(600, 5);
+// their first end give both kinds of sphere); the thread counts `teams` in turn, step by step, so
+// that the flags (and the threads' ranges of pairs, from their measured times) for each team are
+// made again. Halfway, the history stored on the last team's threads holds the serial records.
+// `stolen`: the blocks of pairs that changed threads (StealingRanges).
+void threaded_against_serial(int nspheres, unsigned seed, int steps, const std::vector<int>& teams,
+                             long& stolen) {
+  Spheres s = make_spheres(nspheres, seed);
   const std::vector<int> cand = candidates(s, kSkin);
   const int n = static_cast<int>(s.radius.size());
+  const int last = teams.back();
   ContactHistory history;
   history.resize(n);
   PairTable serial, threaded;
   serial.rebuild(cand, s.view(), history, HistoryMode::liggghts);
-  threaded.rebuild(cand, s.view(), history, HistoryMode::liggghts, 3);
+  threaded.rebuild(cand, s.view(), history, HistoryMode::liggghts, last);
   std::mt19937 rng(99);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int step = 0; step < 20; ++step) {
-    if (step == 10) {  // a rebuild from the stored shear (the threaded one on 3 threads)
+  for (int step = 0; step < steps; ++step) {
+    if (step == steps / 2) {  // a rebuild from the stored shear (the threaded one threaded)
       ContactHistory hs, ht;
       hs.resize(n);
       ht.resize(n);
       serial.store_history(s.view(), HistoryMode::liggghts, hs);
-      threaded.store_history(s.view(), HistoryMode::liggghts, ht, 3);
+      threaded.store_history(s.view(), HistoryMode::liggghts, ht, last);
       for (int i = 0; i < n; ++i) {  // the same records, in the same order
         ASSERT_EQ(hs.count(i), ht.count(i)) << "sphere " << i;
         std::vector<double> ps(hs.packed_size(i)), pt(ht.packed_size(i));
@@ -351,7 +354,7 @@ TEST(PairTable, ThreadedBitIdenticalToSerial) {
       }
       const std::vector<int> now = candidates(s, kSkin);
       serial.rebuild(now, s.view(), hs, HistoryMode::liggghts);
-      threaded.rebuild(now, s.view(), ht, HistoryMode::liggghts, 3);
+      threaded.rebuild(now, s.view(), ht, HistoryMode::liggghts, last);
       ASSERT_EQ(serial.size(), threaded.size());
       int restored = 0;
       for (int p = 0; p < serial.size(); ++p) {
@@ -370,7 +373,7 @@ TEST(PairTable, ThreadedBitIdenticalToSerial) {
     serial.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::liggghts, 1,
                           {a.f.data(), a.torque.data()}, PairTable::kUnknownMotion);
     threaded.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::liggghts,
-                            step % 3 == 2 ? 3 : 2, {b.f.data(), b.torque.data()},
+                            teams[step % teams.size()], {b.f.data(), b.torque.data()},
                             PairTable::kUnknownMotion);
     for (int k = 0; k < 3 * n; ++k) {
       ASSERT_EQ(a.f[k], b.f[k]) << "sphere " << k / 3 << " step " << step;
@@ -378,35 +381,23 @@ TEST(PairTable, ThreadedBitIdenticalToSerial) {
     }
     advance(s);  // pairs come into and out of contact
   }
+  stolen = threaded.stolen_blocks();
+}
+
+TEST(PairTable, ThreadedBitIdenticalToSerial) {
+  long stolen = 0;
+  threaded_against_serial(600, 5, 20, {2, 2, 3}, stolen);
 }
 
 // The pair loop on more threads than cores (8 on the CI machine's 2): threads start late and
 // lose blocks of their ranges of pairs to the others (StealingRanges), whose ends then go
 // through lists of their own; the sphere forces keep the serial run's bits.
 TEST(PairTable, StolenBlocksKeepTheSerialBits) {
-  Spheres s = make_spheres(4000, 17);
-  const std::vector<int> cand = candidates(s, kSkin);
-  const int n = static_cast<int>(s.radius.size());
-  ContactHistory history;
-  history.resize(n);
-  PairTable serial, threaded;
-  serial.rebuild(cand, s.view(), history, HistoryMode::liggghts);
-  threaded.rebuild(cand, s.view(), history, HistoryMode::liggghts, 8);
-  for (int step = 0; step < 30; ++step) {
-    Sums a(n), b(n);
-    serial.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::liggghts, 1,
-                          {a.f.data(), a.torque.data()}, PairTable::kUnknownMotion);
-    threaded.compute_forces(s.view(), coefficients(), kDt, true, HistoryMode::liggghts, 8,
-                            {b.f.data(), b.torque.data()}, PairTable::kUnknownMotion);
-    for (int k = 0; k < 3 * n; ++k) {
-      ASSERT_EQ(a.f[k], b.f[k]) << "sphere " << k / 3 << " step " << step;
-      ASSERT_EQ(a.torque[k], b.torque[k]) << "sphere " << k / 3 << " step " << step;
-    }
-    advance(s);
-  }
+  long stolen = 0;
+  threaded_against_serial(4000, 17, 30, {8}, stolen);
 #ifdef _OPENMP
-  if (omp_get_thread_limit() > 1) {
-    EXPECT_GT(threaded.stolen_blocks(), 0) << "no block changed threads: nothing was checked";
+  if (!HasFatalFailure() && omp_get_thread_limit() > 1) {
+    EXPECT_GT(stolen, 0) << "no block changed threads: nothing was checked";
   }
 #endif
 }
