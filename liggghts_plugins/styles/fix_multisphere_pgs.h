@@ -193,6 +193,10 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   int warned_cores_ = -1;                 // the core count last warned about (threads)
   bool from_restart_ = false;             // bodies read from a restart file, not yet run
   std::vector<std::pair<long, int>> recent_losses_;  // (step, clumps lost) within the window
+  // pre_neighbor: each local clump's tag, centre and speed before stock's pass (for the message
+  // on clumps lost in it; reused)
+  std::vector<int> before_tags_;
+  std::vector<double> before_xcm_, before_speed_;
 
   clump::CoefficientTable coefficients_;
   clump::SortedGrid grid_;

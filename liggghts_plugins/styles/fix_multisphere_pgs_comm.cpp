@@ -540,19 +540,21 @@ int FixMultispherePgs::maxsize_restart() {
 // position (lost error), or deletes it and counts it (lost delete; f_ID[1]).
 void FixMultispherePgs::pre_neighbor() {
   const int before = multisphere_.n_body_all();
-  std::vector<int> tags;
-  std::vector<double> xcm, speed;
-  for (int b = 0; b < multisphere_.n_body(); ++b) {
-    double x[3], v[3];
-    multisphere_.xcm(x, b);
+  const int nbody = multisphere_.n_body();
+  before_tags_.resize(nbody);
+  before_xcm_.resize(3 * static_cast<std::size_t>(nbody));
+  before_speed_.resize(nbody);
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (int b = 0; b < nbody; ++b) {
+    double v[3];
+    multisphere_.xcm(&before_xcm_[3 * static_cast<std::size_t>(b)], b);
     multisphere_.vcm(v, b);
-    tags.push_back(multisphere_.tag(b));
-    xcm.insert(xcm.end(), x, x + 3);
-    speed.push_back(std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+    before_tags_[b] = multisphere_.tag(b);
+    before_speed_[b] = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   }
   FixMultisphere::pre_neighbor();
   if (multisphere_.n_body_all() < before && fix_remove_.empty())
-    check_lost_bodies(before, tags, xcm, speed);
+    check_lost_bodies(before, before_tags_, before_xcm_, before_speed_);
   if (!update->setupflag) from_restart_ = false;
   if (integrator_ == Integrator::movbed) plan_clump_exchanges();  // the ghosts are new
   build_wall_lists();  // the walls and gravity taken for the run (fix_multisphere_pgs_walls.cpp)
