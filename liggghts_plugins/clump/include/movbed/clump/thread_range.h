@@ -104,38 +104,14 @@ class StealingRanges {
 
   // Before the parallel region: range t is items [bounds[t], bounds[t + 1]) (non-decreasing),
   // in blocks of `block` items (a range's last block shorter). No allocation for up to
-  // kInline ranges.
+  // kInline ranges (more: once, at the first reset with that many).
   void reset(const int* bounds, int parts, int block) {
-    block_ = std::max(1, block);
-    if (parts > kInline && heap_count_ < parts) {
-      heap_ = std::make_unique<Range[]>(static_cast<std::size_t>(parts));
-      heap_count_ = parts;
-    }
-    ranges_ = parts > kInline ? heap_.get() : inline_;
-    parts_ = parts;
-    int blocks = 0;
-    for (int t = 0; t < parts; ++t) {
-      Range& r = ranges_[t];
-      r.begin = bounds[t];
-      r.end = bounds[t + 1];
-      r.first_block = blocks;
-      r.count = (r.end - r.begin + block_ - 1) / block_;
-      blocks += r.count;
-      r.state.store(pack(0, r.count), std::memory_order_relaxed);
-    }
-    blocks_ = blocks;
+    reset_with(parts, block, [bounds](int t) { return bounds[t]; });
   }
   // thread_range's shares of n items for `parts` threads.
   void reset_equal(int n, int parts, int block) {
-    int bounds[kInline + 1];
-    std::vector<int> more;
-    int* b = bounds;
-    if (parts > kInline) {
-      more.resize(static_cast<std::size_t>(parts) + 1);
-      b = more.data();
-    }
-    for (int t = 0; t <= parts; ++t) b[t] = static_cast<int>(static_cast<long>(n) * t / parts);
-    reset(b, parts, block);
+    reset_with(parts, block,
+               [n, parts](int t) { return static_cast<int>(static_cast<long>(n) * t / parts); });
   }
 
   // In the region, thread `me`: the next block (false: none is left).
@@ -172,6 +148,27 @@ class StealingRanges {
   static std::uint64_t pack(int f, int b) {
     return static_cast<std::uint64_t>(static_cast<std::uint32_t>(b)) << 32 |
            static_cast<std::uint32_t>(f);
+  }
+  template <class Bound>
+  void reset_with(int parts, int block, Bound bound) {
+    block_ = std::max(1, block);
+    if (parts > kInline && heap_count_ < parts) {
+      heap_ = std::make_unique<Range[]>(static_cast<std::size_t>(parts));
+      heap_count_ = parts;
+    }
+    ranges_ = parts > kInline ? heap_.get() : inline_;
+    parts_ = parts;
+    int blocks = 0;
+    for (int t = 0; t < parts; ++t) {
+      Range& r = ranges_[t];
+      r.begin = bound(t);
+      r.end = bound(t + 1);
+      r.first_block = blocks;
+      r.count = (r.end - r.begin + block_ - 1) / block_;
+      blocks += r.count;
+      r.state.store(pack(0, r.count), std::memory_order_relaxed);
+    }
+    blocks_ = blocks;
   }
   static int front(std::uint64_t s) { return static_cast<int>(s & 0xffffffffu); }
   static int back(std::uint64_t s) { return static_cast<int>(s >> 32); }
