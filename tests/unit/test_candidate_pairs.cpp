@@ -64,18 +64,22 @@ std::vector<int> identity(int n) {
 }
 
 // One rebuild that must not be a full search: the brute-force set, each pair once, and the same
-// pairs in the same order with 3 threads (a copy of the state, searched with them). Returns the
-// number of pairs.
+// pairs in the same order with 3 and 8 threads (copies of the state, searched with them; 8 on the
+// 2 cores hand the chunks to the threads out of order). Returns the number of pairs.
 std::size_t expect_search_of_moving(CandidatePairs& c, const SphereSet& s, double skin,
                                     const int* previous, SortedGrid& grid, std::vector<int>& pairs,
                                     const std::string& what) {
-  CandidatePairs twin = c;
-  std::vector<int> threaded;
-  SortedGrid grid2;
-  twin.find(s, skin, previous, grid2, threaded, 3);
+  std::vector<std::vector<int>> threaded;
+  for (const int threads : {3, 8}) {
+    CandidatePairs twin = c;
+    SortedGrid grid2;
+    threaded.emplace_back();
+    twin.find(s, skin, previous, grid2, threaded.back(), threads);
+  }
   c.find(s, skin, previous, grid, pairs);
   EXPECT_FALSE(c.last_full()) << what;
-  EXPECT_EQ(threaded, pairs) << what << ": 3 threads, other pairs or order";
+  EXPECT_EQ(threaded[0], pairs) << what << ": 3 threads, other pairs or order";
+  EXPECT_EQ(threaded[1], pairs) << what << ": 8 threads, other pairs or order";
   const auto got = as_set(pairs), want = brute_force(s, skin);
   EXPECT_EQ(got.size(), want.size()) << what << ": duplicates or misses";
   EXPECT_TRUE(got == want) << what;

@@ -81,46 +81,57 @@ void CandidatePairs::find(const SphereSet& s, double skin, const int* previous, 
     grid.moving_positions(moving_, moving_positions_);
   }
   // The kept pairs of two still spheres (all of them after a full search) within reach now, at
-  // least one owned now, then (not after a full search) the pairs of the moving spheres: with
-  // threads each a contiguous part of each, the parts joined in order.
+  // least one owned now, then (not after a full search) the pairs of the moving spheres: in
+  // chunks of each (kStillChunk kept pairs, kMovingChunk moving spheres), which threads take as
+  // they come free, each into its own list, the chunks joined in order.
   const int nkept = static_cast<int>(kept_.size() / 2);
-  if (static_cast<int>(parts_.size()) < 2 * threads) parts_.resize(2 * threads);
-  int team = 1;
+  const int nmoving = full ? 0 : static_cast<int>(moving_positions_.size());
+  const int still_chunks = (nkept + kStillChunk - 1) / kStillChunk;
+  const int chunks = still_chunks + (nmoving + kMovingChunk - 1) / kMovingChunk;
+  chunks_.resize(chunks);
+  if (static_cast<int>(lists_.size()) < threads) lists_.resize(threads);
 #pragma omp parallel num_threads(threads)
   {
     const int me = thread_index();
-#pragma omp single
-    team = team_size();
-    std::vector<int>& still = parts_[2 * me];
-    still.clear();
-    const auto [first, last] = thread_range(nkept);
-    for (int k = first; k < last; ++k) {
-      const int i = now_[kept_[2 * static_cast<std::size_t>(k)]];
-      const int j = now_[kept_[2 * static_cast<std::size_t>(k) + 1]];
-      if (i < 0 || j < 0 || moving_[i] || moving_[j]) continue;
-      if (i >= s.n_owned && j >= s.n_owned) continue;  // both ghosts now
-      double d2 = 0.0;
-      for (int a = 0; a < 3; ++a) {
-        const double d = s.x[3 * i + a] - s.x[3 * j + a];
-        d2 += d * d;
+    std::vector<int>& out = lists_[me];
+    out.clear();
+#pragma omp for schedule(dynamic, 1)
+    for (int c = 0; c < chunks; ++c) {
+      Chunk& chunk = chunks_[c];
+      chunk.thread = me;
+      chunk.from = out.size();
+      if (c < still_chunks) {
+        const int last = std::min(nkept, (c + 1) * kStillChunk);
+        for (int k = c * kStillChunk; k < last; ++k) {
+          const int i = now_[kept_[2 * static_cast<std::size_t>(k)]];
+          const int j = now_[kept_[2 * static_cast<std::size_t>(k) + 1]];
+          if (i < 0 || j < 0 || moving_[i] || moving_[j]) continue;
+          if (i >= s.n_owned && j >= s.n_owned) continue;  // both ghosts now
+          double d2 = 0.0;
+          for (int a = 0; a < 3; ++a) {
+            const double d = s.x[3 * i + a] - s.x[3 * j + a];
+            d2 += d * d;
+          }
+          const double reach = s.radius[i] + s.radius[j] + skin;
+          if (d2 < reach * reach) {
+            out.push_back(i);
+            out.push_back(j);
+          }
+        }
+      } else {  // (in a raining cloud the moving spheres are together in one part of the
+                // sorted order)
+        const int first = (c - still_chunks) * kMovingChunk;
+        const int count = std::min(kMovingChunk, nmoving - first);
+        grid.find_pairs_of(moving_, moving_positions_.data() + first, count, out);
       }
-      const double reach = s.radius[i] + s.radius[j] + skin;
-      if (d2 < reach * reach) {
-        still.push_back(i);
-        still.push_back(j);
-      }
-    }
-    std::vector<int>& moved = parts_[2 * me + 1];
-    moved.clear();
-    if (!full) {  // the moving spheres shared out by count (in a raining cloud they are
-                  // together in one part of space, so in one part of the sorted order)
-      const auto [begin, end] = thread_range(static_cast<int>(moving_positions_.size()));
-      grid.find_pairs_of(moving_, moving_positions_.data() + begin, end - begin, moved);
+      chunk.to = out.size();
     }
   }
-  for (int part = 0; part < 2; ++part)
-    for (int t = 0; t < team; ++t)
-      pairs.insert(pairs.end(), parts_[2 * t + part].begin(), parts_[2 * t + part].end());
+  for (const Chunk& c : chunks_) {
+    const std::vector<int>& list = lists_[c.thread];
+    pairs.insert(pairs.end(), list.begin() + static_cast<std::ptrdiff_t>(c.from),
+                 list.begin() + static_cast<std::ptrdiff_t>(c.to));
+  }
 }
 
 void spheres_within_reach(const SphereSet& s, const double lo[3], const double hi[3], double skin,

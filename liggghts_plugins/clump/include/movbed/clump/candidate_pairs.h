@@ -20,6 +20,7 @@
 // run.sh, 2026-12-23); now it happens at the set-up of a run only.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include "movbed/clump/sorted_grid.h"
@@ -49,9 +50,17 @@ class CandidatePairs {
   int kept_owned_ = 0;          // spheres [0, kept_owned_) of that search were owned
   std::vector<int> now_;        // per sphere of that search: its index now (-1: none)
   std::vector<char> moving_;    // per sphere now: not still (moved kMargin x skin or more, new)
-  std::vector<int> moving_positions_;    // their sorted positions on the grid, increasing
-  double kept_skin_ = -1;                // the skin the kept list was searched for (its wide skin)
-  std::vector<std::vector<int>> parts_;  // per thread
+  std::vector<int> moving_positions_;  // their sorted positions on the grid, increasing
+  double kept_skin_ = -1;              // the skin the kept list was searched for (its wide skin)
+  // threads: per thread a list, and the chunks (kept pairs tested, moving spheres searched)
+  // with the thread that took each and its pairs' range in that thread's list
+  static constexpr int kStillChunk = 4096, kMovingChunk = 256;
+  struct Chunk {
+    int thread = 0;
+    std::size_t from = 0, to = 0;
+  };
+  std::vector<std::vector<int>> lists_;
+  std::vector<Chunk> chunks_;
   bool last_full_ = true;
   long full_searches_ = 0;
 };
