@@ -88,50 +88,33 @@ void CandidatePairs::find(const SphereSet& s, double skin, const int* previous, 
   const int nmoving = full ? 0 : static_cast<int>(moving_positions_.size());
   const int still_chunks = (nkept + kStillChunk - 1) / kStillChunk;
   const int chunks = still_chunks + (nmoving + kMovingChunk - 1) / kMovingChunk;
-  chunks_.resize(chunks);
-  if (static_cast<int>(lists_.size()) < threads) lists_.resize(threads);
-#pragma omp parallel num_threads(threads)
-  {
-    const int me = thread_index();
-    std::vector<int>& out = lists_[me];
-    out.clear();
-#pragma omp for schedule(dynamic, 1)
-    for (int c = 0; c < chunks; ++c) {
-      Chunk& chunk = chunks_[c];
-      chunk.thread = me;
-      chunk.from = out.size();
-      if (c < still_chunks) {
-        const int last = std::min(nkept, (c + 1) * kStillChunk);
-        for (int k = c * kStillChunk; k < last; ++k) {
-          const int i = now_[kept_[2 * static_cast<std::size_t>(k)]];
-          const int j = now_[kept_[2 * static_cast<std::size_t>(k) + 1]];
-          if (i < 0 || j < 0 || moving_[i] || moving_[j]) continue;
-          if (i >= s.n_owned && j >= s.n_owned) continue;  // both ghosts now
-          double d2 = 0.0;
-          for (int a = 0; a < 3; ++a) {
-            const double d = s.x[3 * i + a] - s.x[3 * j + a];
-            d2 += d * d;
-          }
-          const double reach = s.radius[i] + s.radius[j] + skin;
-          if (d2 < reach * reach) {
-            out.push_back(i);
-            out.push_back(j);
-          }
+  const auto work = [&](int c, std::vector<int>& out) {
+    if (c < still_chunks) {
+      const int last = std::min(nkept, (c + 1) * kStillChunk);
+      for (int k = c * kStillChunk; k < last; ++k) {
+        const int i = now_[kept_[2 * static_cast<std::size_t>(k)]];
+        const int j = now_[kept_[2 * static_cast<std::size_t>(k) + 1]];
+        if (i < 0 || j < 0 || moving_[i] || moving_[j]) continue;
+        if (i >= s.n_owned && j >= s.n_owned) continue;  // both ghosts now
+        double d2 = 0.0;
+        for (int a = 0; a < 3; ++a) {
+          const double d = s.x[3 * i + a] - s.x[3 * j + a];
+          d2 += d * d;
         }
-      } else {  // (in a raining cloud the moving spheres are together in one part of the
-                // sorted order)
-        const int first = (c - still_chunks) * kMovingChunk;
-        const int count = std::min(kMovingChunk, nmoving - first);
-        grid.find_pairs_of(moving_, moving_positions_.data() + first, count, out);
+        const double reach = s.radius[i] + s.radius[j] + skin;
+        if (d2 < reach * reach) {
+          out.push_back(i);
+          out.push_back(j);
+        }
       }
-      chunk.to = out.size();
+    } else {  // (in a raining cloud the moving spheres are together in one part of the sorted
+              // order)
+      const int first = (c - still_chunks) * kMovingChunk;
+      const int count = std::min(kMovingChunk, nmoving - first);
+      grid.find_pairs_of(moving_, moving_positions_.data() + first, count, out);
     }
-  }
-  for (const Chunk& c : chunks_) {
-    const std::vector<int>& list = lists_[c.thread];
-    pairs.insert(pairs.end(), list.begin() + static_cast<std::ptrdiff_t>(c.from),
-                 list.begin() + static_cast<std::ptrdiff_t>(c.to));
-  }
+  };
+  chunked_.run(chunks, threads, work, pairs);
 }
 
 void spheres_within_reach(const SphereSet& s, const double lo[3], const double hi[3], double skin,

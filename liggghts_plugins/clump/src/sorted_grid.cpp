@@ -336,27 +336,12 @@ void SortedGrid::find_pairs(std::vector<int>& pairs, int threads) const {
       chunks_.push_back(c);
     }
   }
-  if (static_cast<int>(thread_pairs_.size()) < threads) thread_pairs_.resize(threads);
-  const int nchunks = static_cast<int>(chunks_.size());
-#pragma omp parallel num_threads(threads)
-  {
-    const int me = thread_index();
-    std::vector<int>& mine = thread_pairs_[me];
-    mine.clear();
-#pragma omp for schedule(dynamic, 1)
-    for (int c = 0; c < nchunks; ++c) {
-      Chunk& chunk = chunks_[c];
-      chunk.thread = me;
-      chunk.from = mine.size();
-      search(chunk.phase, chunk.begin, chunk.end, mine);
-      chunk.to = mine.size();
-    }
-  }
-  for (const Chunk& c : chunks_) {
-    const std::vector<int>& list = thread_pairs_[c.thread];
-    pairs.insert(pairs.end(), list.begin() + static_cast<std::ptrdiff_t>(c.from),
-                 list.begin() + static_cast<std::ptrdiff_t>(c.to));
-  }
+  chunked_.run(
+      static_cast<int>(chunks_.size()), threads,
+      [&](int c, std::vector<int>& out) {
+        search(chunks_[c].phase, chunks_[c].begin, chunks_[c].end, out);
+      },
+      pairs);
 }
 
 }  // namespace movbed::clump

@@ -20,10 +20,10 @@
 // run.sh, 2026-12-23); now it happens at the set-up of a run only.
 #pragma once
 
-#include <cstddef>
 #include <vector>
 
 #include "movbed/clump/sorted_grid.h"
+#include "movbed/clump/thread_range.h"
 
 namespace movbed::clump {
 
@@ -52,15 +52,10 @@ class CandidatePairs {
   std::vector<char> moving_;    // per sphere now: not still (moved kMargin x skin or more, new)
   std::vector<int> moving_positions_;  // their sorted positions on the grid, increasing
   double kept_skin_ = -1;              // the skin the kept list was searched for (its wide skin)
-  // threads: per thread a list, and the chunks (kept pairs tested, moving spheres searched)
-  // with the thread that took each and its pairs' range in that thread's list
+  // threads: the chunks (kept pairs tested, moving spheres searched), run as threads come free
+  // and joined in order
   static constexpr int kStillChunk = 4096, kMovingChunk = 256;
-  struct Chunk {
-    int thread = 0;
-    std::size_t from = 0, to = 0;
-  };
-  std::vector<std::vector<int>> lists_;
-  std::vector<Chunk> chunks_;
+  OrderedChunks chunked_;
   bool last_full_ = true;
   long full_searches_ = 0;
 };

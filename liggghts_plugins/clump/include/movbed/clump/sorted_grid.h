@@ -18,7 +18,6 @@
 #pragma once
 
 #include <array>
-#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <utility>
@@ -26,6 +25,7 @@
 
 #include "movbed/clump/near_mask.h"
 #include "movbed/clump/spatial_order.h"
+#include "movbed/clump/thread_range.h"
 
 namespace movbed::clump {
 
@@ -126,16 +126,14 @@ class SortedGrid {
   NearListFn near_ = near_list();           // the distance test over the runs near a sphere
   std::vector<int> bodies_;                 // body ids, sorted
   std::vector<char> owned_;                 // 1 if owned, sorted
-  // find_pairs with threads: per-thread lists, and the chunks of sorted spheres (kChunk of one
-  // phase each) with the thread that searched each and its pairs' range in that thread's list
+  // find_pairs with threads: the chunks of sorted spheres (kChunk of one phase each), run as
+  // threads come free and joined in order
   struct Chunk {
     int phase = 0, begin = 0, end = 0;
-    int thread = 0;
-    std::size_t from = 0, to = 0;
   };
   static constexpr int kChunk = 256;
-  mutable std::vector<std::vector<int>> thread_pairs_;
   mutable std::vector<Chunk> chunks_;
+  mutable OrderedChunks chunked_;
 };
 
 }  // namespace movbed::clump

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -196,6 +197,47 @@ class StealingRanges {
   int heap_count_ = 0;
   Range* ranges_ = inline_;
   int parts_ = 0, blocks_ = 0, block_ = 1;
+};
+
+// A loop of n chunks whose outputs must come out in chunk order: run(n, threads, work, joined)
+// calls work(c, out) for every chunk c on `threads` OpenMP threads as they come free (dynamic
+// scheduling), each chunk appending to its thread's list `out`, and then appends the chunks'
+// outputs to `joined` in chunk order: what one thread running the chunks in order gives. Keeps
+// its lists between calls (no allocation once they have grown).
+class OrderedChunks {
+ public:
+  template <class Work>
+  void run(int n, int threads, Work work, std::vector<int>& joined) {
+    spans_.resize(static_cast<std::size_t>(std::max(n, 0)));
+    if (static_cast<int>(lists_.size()) < threads) lists_.resize(threads);
+#pragma omp parallel num_threads(threads)
+    {
+      const int me = thread_index();
+      std::vector<int>& out = lists_[me];
+      out.clear();
+#pragma omp for schedule(dynamic, 1)
+      for (int c = 0; c < n; ++c) {
+        Span& span = spans_[c];
+        span.thread = me;
+        span.from = out.size();
+        work(c, out);
+        span.to = out.size();
+      }
+    }
+    for (const Span& span : spans_) {
+      const std::vector<int>& list = lists_[span.thread];
+      joined.insert(joined.end(), list.begin() + static_cast<std::ptrdiff_t>(span.from),
+                    list.begin() + static_cast<std::ptrdiff_t>(span.to));
+    }
+  }
+
+ private:
+  struct Span {  // a chunk's output: its thread's list, [from, to)
+    int thread = 0;
+    std::size_t from = 0, to = 0;
+  };
+  std::vector<std::vector<int>> lists_;
+  std::vector<Span> spans_;
 };
 
 }  // namespace movbed::clump
