@@ -42,8 +42,8 @@ class SortedGrid {
  public:
   static constexpr int kMaxLevels = 10;  // size ratios up to 2^9 get their own level
 
-  // Sorts `spheres` into levels and cells (the per-sphere passes on `threads` OpenMP threads,
-  // the counting sorts on one; the same grid at any thread count). Throws
+  // Sorts `spheres` into levels and cells (on `threads` OpenMP threads but the sparse levels'
+  // sorts by cell; the same grid and locality order at any thread count). Throws
   // std::invalid_argument for a radius <= 0 or a non-finite position (naming the first such
   // sphere index).
   void build(const SphereSet& spheres, double skin, int threads = 1);
