@@ -20,14 +20,6 @@
 #include "update.h"
 
 namespace movbed::styles {
-namespace {
-using V3 = LAMMPS_NS::VectorContainer<double, 3>;
-using V4 = LAMMPS_NS::VectorContainer<double, 4>;
-using B3 = LAMMPS_NS::VectorContainer<bool, 3>;
-using S = LAMMPS_NS::ScalarContainer<double>;
-using I = LAMMPS_NS::ScalarContainer<int>;
-}  // namespace
-
 void FixMultispherePgs::find_body_columns() {
   LAMMPS_NS::CustomValueTracker& p = multisphere_.prop();
   const auto find = [&](auto*& column, const char* name) {

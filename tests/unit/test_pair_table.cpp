@@ -185,8 +185,12 @@ TEST(ThreadRange, StealingRangesLateThreadLosesItsLastBlocks) {
     }
   }
   EXPECT_EQ(std::count(taken_by.begin(), taken_by.end(), -1), 0);
-  if (team < 2) GTEST_SKIP() << "a team of one thread";
   const int stolen = share.first_stolen(0);
+  if (team < 2) {  // (an OpenMP thread limit of 1) thread 0 alone: every block its own, none lost
+    EXPECT_EQ(std::count(block_thread.begin(), block_thread.end(), 0), share.blocks());
+    EXPECT_EQ(stolen, share.first_block(1));
+    return;
+  }
   EXPECT_LT(stolen, share.first_block(1)) << "thread 0, held back, lost no block";
   for (int k = share.first_block(0); k < share.first_block(1); ++k)
     EXPECT_EQ(block_thread[k] != 0, k >= stolen) << "block " << k;

@@ -137,7 +137,6 @@ class StealingRanges {
   }
   int first_block(int t) const { return t < parts_ ? ranges_[t].first_block : blocks_; }
   int blocks() const { return blocks_; }
-  int parts() const { return parts_; }
 
  private:
   static constexpr int kInline = 16;
