@@ -127,6 +127,28 @@ def ghosts_kept(path):
     return tuple(int(v) for v in m[-1]) if m else None
 
 
+def stage_scaling(workdir, scene, runs):
+    """Per threaded stage, and for the rest of the loop (LIGGGHTS' step outside the fix's
+    stages): the 1-thread time over the 2-thread time of the same repeat, and the stage's share
+    of the 1-thread loop; [] where a log lacks the stage line."""
+    ratios = {k: [] for k in THREADED + ("rest of the loop",)}
+    shares = {k: [] for k in ratios}
+    for rep, (t1, t2) in enumerate(zip(runs["pgs"]["times"], runs["pgs_threads2"]["times"]), 1):
+        one = stage_seconds(os.path.join(workdir, "log.%s_pgs_%d" % (scene, rep)))
+        two = stage_seconds(os.path.join(workdir, "log.%s_pgs_threads2_%d" % (scene, rep)))
+        if one is None or two is None or not all(k in one and k in two for k in THREADED):
+            return []
+        pairs = {k: (one[k][1], two[k][1]) for k in THREADED}
+        pairs["rest of the loop"] = (t1 - sum(one[k][1] for k in THREADED),
+                                     t2 - sum(two[k][1] for k in THREADED))
+        for k, (a, b) in pairs.items():
+            if a > 0 and b > 0:
+                ratios[k].append(a / b)
+                shares[k].append(a / t1)
+    return ["%s %s (%.0f %%)" % (k, spread(ratios[k]), 100 * float(np.median(shares[k])))
+            for k in ratios if len(ratios[k]) == len(runs["pgs"]["times"])]
+
+
 def bounds(workdir, scene, runs):
     """What bounds the parallel runs, per repeat: the share of the serial loop outside the
     fix's threaded stages (LIGGGHTS' step, gravity, output: one thread) and the 2-thread
@@ -144,6 +166,12 @@ def bounds(workdir, scene, runs):
     lines.append("multisphere/pgs at 1 rank, 1 thread: %s %% of the loop is outside the fix's "
                  "threaded stages (LIGGGHTS' step, gravity, output: one thread), so 2 threads can "
                  "gain at most %s (Amdahl)" % (spread(serial), spread(bound)))
+    if "pgs_threads2" in runs:
+        stages = stage_scaling(workdir, scene, runs)
+        if stages:
+            lines.append("multisphere/pgs, 2 threads / 1 thread stage by stage (the fix's stage "
+                         "times of the same repeat; median over repeats, range in brackets, and "
+                         "the stage's share of the serial loop): " + ", ".join(stages))
     if "pgs_np2" in runs:
         exch, comm, loop, kept = [], [], [], None
         for rep, t in enumerate(runs["pgs_np2"]["times"], 1):

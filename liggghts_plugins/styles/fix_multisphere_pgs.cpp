@@ -186,6 +186,7 @@ void FixMultispherePgs::setup_pre_force(int vflag) {
 void FixMultispherePgs::init() {
   FixMultisphere::init();
   find_body_columns();
+  stream_ = modify->n_fixes_style("insert/stream") > 0;
   if (integrator_ == Integrator::movbed && atom->quaternion)
     error->all(FLERR,
                "fix multisphere/pgs: 'integrator movbed' does not set per-atom quaternions (an "

@@ -77,7 +77,7 @@ clump::StepConstants FixMultispherePgs::step_constants() const {
   c.dtv = dtv, c.dtf = dtf, c.dtq = dtq;
   c.added_mass = CAdd_ * fluidDensity_;
   c.step = static_cast<int>(update->ntimestep);
-  c.stream = modify->n_fixes_style("insert/stream") > 0;
+  c.stream = stream_;
   return c;
 }
 
