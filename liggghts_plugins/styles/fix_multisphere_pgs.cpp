@@ -211,13 +211,13 @@ void FixMultispherePgs::init() {
   warned_sort_ = true;
 }
 
-// More threads than the cores a rank may run on: warned once per core count (thread_cores.h).
+// More threads than the cores a rank or a node's ranks may run on: warned once per state
+// (thread_cores.h).
 void FixMultispherePgs::check_thread_cores() {
   if (threads_ < 2) return;
-  const int cores = fewest_cores(threads_, world);
-  const std::string msg = thread_core_warning("fix multisphere/pgs", threads_, cores);
-  if (msg.empty() || warned_cores_ == cores) return;
-  warned_cores_ = cores;
+  const std::string msg = styles::check_thread_cores("fix multisphere/pgs", threads_, world);
+  if (msg.empty() || msg == thread_warning_) return;
+  thread_warning_ = msg;
   if (comm->me == 0) error->warning(FLERR, msg.c_str());
 }
 

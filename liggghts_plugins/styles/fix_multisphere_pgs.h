@@ -191,7 +191,7 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   double rayleigh_time_ = 0;              // s, smallest of the spheres and templates (0: none)
   double r_min_ = 0;                      // m, smallest sphere radius (spheres and templates)
   double warned_dt_ = -1;                 // the time step last warned about
-  int warned_cores_ = -1;                 // the core count last warned about (threads)
+  std::string thread_warning_;            // the last warning of check_thread_cores (threads)
   bool from_restart_ = false;             // bodies read from a restart file, not yet run
   std::vector<std::pair<long, int>> recent_losses_;  // (step, clumps lost) within the window
   // pre_neighbor: each local clump's tag, centre and speed before stock's pass (for the message

@@ -1,6 +1,7 @@
-// The check of every movbed `threads` keyword against the cores a rank may run on: more OpenMP
-// threads than the cores of a rank's CPU affinity (mpirun binds every rank to one core unless
-// told otherwise) make the threads take turns, slower than fewer threads would be.
+// The check of every movbed `threads` keyword against the cores the threads may run on: more
+// OpenMP threads than the cores of a rank's CPU affinity (mpirun binds every rank to one core
+// unless told otherwise), or more threads in all on a node than the cores its ranks may use
+// together, make the threads take turns, slower than fewer threads would be.
 #pragma once
 
 #include <mpi.h>
@@ -9,11 +10,10 @@
 
 namespace movbed::styles {
 
-// The fewest cores any rank of `world` may run on (its CPU affinity; `threads` where the
-// affinity cannot be read).
-int fewest_cores(int threads, MPI_Comm world);
-
-// The warning for `who` (e.g. "fix multisphere/pgs") when `threads` exceeds `cores`; empty if not.
-std::string thread_core_warning(const std::string& who, int threads, int cores);
+// The warning for `who` (e.g. "fix multisphere/pgs") with `threads` on every rank of `world`,
+// the same on every rank: a rank whose affinity allows fewer cores than threads, or else a node
+// whose ranks start more threads in all than the cores they may run on together (the union of
+// their affinities); empty if neither. Collective.
+std::string check_thread_cores(const std::string& who, int threads, MPI_Comm world);
 
 }  // namespace movbed::styles

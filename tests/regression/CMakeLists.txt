@@ -405,6 +405,16 @@ movbed_add_test(NAME styles.multisphere_pgs.threads_cores NP 1 LABELS quick
 movbed_add_test(NAME styles.multisphere_pgs.threads_cores_enough NP 1 LABELS quick
   DRIVER ${_check} --input "${_threads_in}" --reject "run on only"
     -- taskset -c 0,1 $<TARGET_FILE:movbed> -in in.threads -log none)
+# Two ranks free to use both cores (Open MPI's --bind-to none), each with threads 2: each rank
+# has the cores for its threads, but the node has 4 threads on 2 cores, which is named.
+if(MPIEXEC_EXECUTABLE MATCHES "mpiexec|mpirun")
+  movbed_add_test(NAME styles.multisphere_pgs.threads_node NP 2 LABELS quick
+    DRIVER ${_check} --input "${_threads_in}"
+      --expect "WARNING: fix multisphere/pgs: threads 2 on each of the 2 ranks of a node make 4 threads, but those ranks may run on only 2 core\\(s\\) together.*Lower threads to 1"
+      --reject "a rank may run on only"
+      -- taskset -c 0,1 ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --bind-to none
+         $<TARGET_FILE:movbed> -in in.threads -log none)
+endif()
 
 # The fluid (fix movbed/fluid) through input scripts: verification cases, decomposition, restart
 # (fluid_cases.py says what each checks), and its input errors.

@@ -74,13 +74,12 @@ void FixMovbedFluid::init() {
     create_solver();
   }
   if (coupled()) init_coupling();
-  // more threads than the cores a rank may run on: warned once per core count
+  // more threads than the cores a rank or a node's ranks may run on: warned once per state
   const int threads = settings_.params.threads;
   if (threads > 1) {
-    const int cores = fewest_cores(threads, world);
-    const std::string msg = thread_core_warning("fix movbed/fluid", threads, cores);
-    if (!msg.empty() && warned_cores_ != cores && comm->me == 0) error->warning(FLERR, msg.c_str());
-    warned_cores_ = cores;
+    const std::string msg = check_thread_cores("fix movbed/fluid", threads, world);
+    if (!msg.empty() && msg != thread_warning_ && comm->me == 0) error->warning(FLERR, msg.c_str());
+    thread_warning_ = msg;
   }
 }
 

@@ -145,7 +145,7 @@ class FixMovbedFluid : public LAMMPS_NS::Fix {
   int rows_ = 0;                      // rows of fluid_force_ allocated (and zeroed)
   bool forces_from_restart_ = false;  // the pending forces came with a LIGGGHTS restart
   bool warned_fast_ = false;
-  int warned_cores_ = -1;                // the core count last checked against threads
+  std::string thread_warning_;           // the last warning of check_thread_cores (threads)
   bool warned_substeps_ = false;         // warn_substeps() said it once
   double coupling_wall_[3] = {0, 0, 0};  // s: mapping, faces, forces (cost summary)
   std::int64_t intervals_ = 0;
