@@ -292,6 +292,21 @@ movbed_clump_test(impact LABELS quick ARGS
   --agree "pgs_template=stock:1e-8" --restitution "pgs:0.5:0.02"
   --restitution "pgs_e09:0.9:0.02" --restitution "elastic:1:1e-6:energy")
 
+# Clumps fed by fix insert/stream (in.stream): streaming at the insertion velocity until each
+# crosses the face, then falling onto the floor and onto the batches before. The movbed
+# integrator's streaming bodies against stock's, at 1 and 2 ranks (insertion differs by rank:
+# each rank count against stock's) and 2 threads. Up to step 4500 (the third batch inserted at
+# step 4001, the second landing on the first): from there the order of the pair forces' sums
+# (stock's neighbour lists, the fix's pair table) grows from round-off by about 10 times every
+# 250 steps of contact.
+set(_pgs_template "clumpfix=multisphere/pgs,options=history liggghts mass_properties template")
+movbed_clump_test(stream LABELS quick ARGS
+  --case "stock:1:${_stock}" --case "pgs:1:${_pgs_template}"
+  --case "pgs_threads2:1:${_pgs_template} threads 2"
+  --case "stock_np2:2:${_stock}" --case "pgs_np2:2:${_pgs_template}"
+  --agree "pgs=stock:1e-10:4500" --agree "pgs_threads2=pgs:0"
+  --agree "pgs_np2=stock_np2:1e-10:4500")
+
 # ---- fix multisphere/pgs: clear errors, no silent loss ----
 set(_inputs ${CMAKE_CURRENT_SOURCE_DIR}/inputs)
 movbed_add_test(NAME styles.multisphere_pgs.lost_error NP 1 LABELS quick

@@ -99,7 +99,9 @@ def check_agree(spec, data, columns, workdir):
     last = int(parts[1]) if len(parts) > 1 else None
     A, B = data[a], data[b]
     worst = {n: 0.0 for n in columns if n not in ("id", "type", "nspheres")}
-    steps = [s for s in sorted(A) if s in B and (last is None or s <= last)]
+    # snapshots before the first clump is inserted hold none in either case: nothing to compare
+    steps = [s for s in sorted(A)
+             if s in B and (last is None or s <= last) and (A[s] or B[s])]
     if len(steps) < 2:
         return False, "%s: fewer than 2 common snapshots" % spec
     for s in steps:
