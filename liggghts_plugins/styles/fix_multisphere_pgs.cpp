@@ -713,7 +713,10 @@ void FixMultispherePgs::reset_body_forces() {
 }
 
 void FixMultispherePgs::pre_force(int) {
-  reset_body_forces();
+  {
+    StageTimer stage(stage_seconds_[kClumpSums]);
+    reset_body_forces();
+  }
   if (neighbor->ago == 0 || !table_valid_) {
     StageTimer stage(stage_seconds_[kRebuild]);
     // a rebuild without new ghosts (after a restart file was written) searches every ghost:

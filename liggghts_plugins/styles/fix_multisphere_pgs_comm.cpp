@@ -413,6 +413,7 @@ void FixMultispherePgs::sort_clumps() {
 
 void FixMultispherePgs::store_history() {
   if (!table_valid_) return;  // the records are already current (e.g. just read from restart)
+  StageTimer stage(stage_seconds_[kRebuild]);
   pairs_.store_history(sorted_.view(), history_mode_, history_, threads_);
   table_valid_ = false;  // atom indices change in the exchange that follows
   int most = 0;
