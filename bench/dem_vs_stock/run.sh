@@ -19,7 +19,8 @@
 # Usage: bench/dem_vs_stock/run.sh [work-folder]   (default build/bench/dem_vs_stock)
 # Environment: NSTEPS (default 2000), REPEATS (default 2), SCENES (default "bed rain"),
 # SETTLE_TIME (default 1.0 s), MOVBED, PROFILE=1 (adds a perf profile of the serial
-# multisphere/pgs run on each scene to the report).
+# multisphere/pgs run on each scene to the report), WAIT_STEADY=M (before timing, wait up to M
+# minutes for a steady host: common.sh, steady_host).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 source "$here/common.sh"
@@ -45,6 +46,8 @@ if [[ ! -f rain.restart || "$(cat rain.stamp 2>/dev/null)" != "$rain_stamp" ]]; 
   "$movbed" -in in.rain -log log.rain > /dev/null
   echo "$rain_stamp" > rain.stamp
 fi
+
+steady_host
 
 # What moving cache lines between the two cores costs at the time (cross_core.cpp): the host
 # places the virtual cores differently over time, and threads that share arrays depend on it.
