@@ -183,9 +183,9 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   int sort_every_ = 1000;           // keyword sort: steps between clump sorts (0: none)
   long next_sort_ = 0;              // the first step at which the next sort is due
   bool warned_sort_ = false;        // about LIGGGHTS' own atom sort
-  bool stream_ = false;  // a fix insert/stream exists (found at init: fixes change between runs)
-  bool search_moved_ = true;  // keyword search moved|full (clump::CandidatePairs; the
-                              // default: moved, full with history liggghts)
+  bool stream_ = false;             // a fix insert/stream exists (found at each init)
+  bool search_moved_ = true;        // keyword search moved|full (clump::CandidatePairs; the
+                                    // default: moved, full with history liggghts)
 
   std::vector<double> youngs_, poisson_;  // per atom type (index type - 1)
   double rayleigh_time_ = 0;              // s, smallest of the spheres and templates (0: none)
