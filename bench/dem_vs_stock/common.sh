@@ -7,6 +7,7 @@
 # steady_host: whether the host is steady enough to time on (below).
 root=$(cd "$here/../.." && pwd)
 work=${1:-$root/build/bench/dem_vs_stock}
+[[ "$work" != /* ]] && work=$PWD/$work  # the scripts cd into it and read it from there
 movbed=${MOVBED:-$root/build/bin/movbed}
 [[ "$movbed" == */* && "$movbed" != /* ]] && movbed=$PWD/$movbed
 script=$(basename "$0")
@@ -19,36 +20,64 @@ need_bed() {
 }
 
 # steady_host: times the serial multisphere/pgs run of the bed three times (400 steps, in the
-# work folder, which must hold in.time and bed.restart). Where the slowest is more than
-# report.py's BUSY_SPREAD above the fastest, the host is busy now and the report would mark the
-# scenes not reliable: says so, and with WAIT_STEADY=M tries again every minute for up to M
-# minutes (default 0: goes on at once). The bench goes on either way.
+# work folder, which must hold in.time and bed.restart). The host is busy now where the slowest
+# is more than report.py's BUSY_SPREAD above the fastest (the report would mark the scenes not
+# reliable), or where even the fastest is more than BUSY_SPREAD above the fastest this
+# executable has taken on this bed (kept in steady_best.txt; a host can be steadily slow while
+# another guest loads it, and then spoils the runs after the check). Says which, and with
+# WAIT_STEADY=M tries again every minute for up to M minutes (default 0: goes on at once). The
+# bench goes on either way.
 steady_host() {
-  local limit=${WAIT_STEADY:-0} waited=0 busy spread times
-  busy=$(cd "$here" && /usr/bin/python3 -c "import report; print(round(100 * report.BUSY_SPREAD))")
+  local limit=${WAIT_STEADY:-0} start=$SECONDS busy times verdict fastest key best=""
+  busy=$(cd "$here" && /usr/bin/python3 -c "import report; print(report.BUSY_SPREAD)")
+  key="$(sha1sum < "$movbed" | cut -c1-12) $(cat "$work/bed.stamp" 2>/dev/null)"
+  [[ -f "$work/steady_best.txt" ]] && best=$(awk -v k="$key" '$1 " " $2 == k {print $3}' \
+    "$work/steady_best.txt")
   while true; do
     times=()
     for _ in 1 2 3; do
-      (cd "$work" && "$movbed" -in in.time -var restart bed.restart -var clumpfix multisphere/pgs \
-        -var pairstyle none -var options "history liggghts" -var nsteps 400 -var tag steady \
-        -log log.steady > /dev/null)
+      if ! (cd "$work" && "$movbed" -in in.time -var restart bed.restart \
+        -var clumpfix multisphere/pgs -var pairstyle none -var options "history liggghts" \
+        -var nsteps 400 -var tag steady -log log.steady > /dev/null); then
+        echo "$script: the steadiness check's run failed ($work/log.steady); timing anyway"
+        return 0
+      fi
       times+=("$(awk '/^Loop time/ {print $4}' "$work/log.steady")")
     done
-    spread=$(printf '%s\n' "${times[@]}" |
-      awk 'NR == 1 {lo = hi = $1} {if ($1 < lo) lo = $1; if ($1 > hi) hi = $1}
-           END {printf "%.0f", 100 * (hi / lo - 1)}')
-    if ((spread <= busy)); then
-      echo "$script: the host is steady: the same 400 serial steps took ${times[*]} s (+$spread %)"
-      return 0
+    # slowest over fastest, and fastest over the best before, against BUSY_SPREAD (unrounded,
+    # as report.py takes it); prints the verdict, then the fastest
+    verdict=$(printf '%s\n' "${times[@]}" | awk -v busy="$busy" -v best="${best:-0}" '
+      NR == 1 {lo = hi = $1} {if ($1 < lo) lo = $1; if ($1 > hi) hi = $1}
+      END {
+        pct = 100 * busy
+        if (hi / lo - 1 > busy)
+          printf "busy: they spread by %.0f %%, more than the %.0f %% at which the report marks " \
+                 "a scene not reliable", 100 * (hi / lo - 1), pct
+        else if (best > 0 && lo / best - 1 > busy)
+          printf "busy: steady (+%.0f %%), but the fastest is %.0f %% slower than the %s s this " \
+                 "executable has taken here (steady_best.txt)", 100 * (hi / lo - 1),
+                 100 * (lo / best - 1), best
+        else
+          printf "steady: +%.0f %%", 100 * (hi / lo - 1)
+        printf "\n%s\n", lo
+      }')
+    fastest=${verdict##*$'\n'}
+    verdict=${verdict%$'\n'*}
+    if [[ -z "$best" ]] || awk -v a="$fastest" -v b="$best" 'BEGIN {exit !(a < b)}'; then
+      best=$fastest
+      { [[ -f "$work/steady_best.txt" ]] && awk -v k="$key" '$1 " " $2 != k' "$work/steady_best.txt"
+        echo "$key $best"; } > "$work/steady_best.txt.new"
+      mv "$work/steady_best.txt.new" "$work/steady_best.txt"
     fi
-    echo "$script: the host is busy: the same 400 serial steps took ${times[*]} s (+$spread %," \
-      "more than the $busy % at which the report marks a scene not reliable)"
-    if ((waited >= limit)); then
-      ((limit > 0)) && echo "$script: still busy after $waited min (WAIT_STEADY=$limit); timing anyway"
-      ((limit == 0)) && echo "$script: timing anyway (WAIT_STEADY=M waits up to M minutes for a steady host)"
+    echo "$script: the host is $verdict (the same 400 serial steps took ${times[*]} s)"
+    [[ $verdict == steady* ]] && return 0
+    if ((SECONDS - start + 60 > 60 * limit)); then
+      ((limit > 0)) && echo "$script: still busy after $(((SECONDS - start) / 60)) min" \
+        "(WAIT_STEADY=$limit); timing anyway"
+      ((limit == 0)) && echo "$script: timing anyway (WAIT_STEADY=M waits up to M minutes for a" \
+        "steady host)"
       return 0
     fi
     sleep 60
-    waited=$((waited + 1))
   done
 }

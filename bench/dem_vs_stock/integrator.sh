@@ -6,7 +6,8 @@
 # drift falls on both. Prints the table (loop times, the ratio of each pair, median and spread)
 # and writes docs/benchmarks/dem_integrator.md.
 # Usage: bench/dem_vs_stock/integrator.sh [work-folder]   (default build/bench/dem_vs_stock)
-# Environment: NSTEPS (default 2000), REPEATS (default 3), MOVBED.
+# Environment: NSTEPS (default 2000), REPEATS (default 3), MOVBED, WAIT_STEADY=M (before timing,
+# wait up to M minutes for a steady host: common.sh, steady_host).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 source "$here/common.sh"
@@ -14,6 +15,7 @@ nsteps=${NSTEPS:-2000}
 repeats=${REPEATS:-3}
 need_bed
 cd "$work"
+steady_host
 rows=()
 for ((rep = 1; rep <= repeats; rep++)); do
   for threads in 1 2; do

@@ -128,8 +128,9 @@ def ghosts_kept(path):
 
 
 def stage_scaling(workdir, scene, runs):
-    """Per threaded stage, and for the rest of the loop (LIGGGHTS' step outside the fix's
-    stages): the 1-thread time over the 2-thread time of the same repeat, and the stage's share
+    """Per threaded stage, and for the rest of the loop (outside the threaded stages:
+    LIGGGHTS' step and the fix's own serial stages, body exchange and clump sort): the
+    1-thread time over the 2-thread time of the same repeat, and the stage's share
     of the 1-thread loop; [] where a log lacks the stage line."""
     ratios = {k: [] for k in THREADED + ("rest of the loop",)}
     shares = {k: [] for k in ratios}

@@ -16,7 +16,8 @@
 # bench/dem_vs_stock/run.sh first: it packs bed.restart)
 # Environment: NSTEPS (2000), WARMUP (2000), REPEATS (2), SETTLE_TIME (1.0), T (3), NP (2),
 # SCENES (default "settle bed rain channel"), MOVBED, OPTIONS (the sleep keywords, default
-# "sleep yes").
+# "sleep yes"), WAIT_STEADY=M (before timing, wait up to M minutes for a steady host: common.sh,
+# steady_host).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 source "$here/common.sh"
@@ -32,6 +33,7 @@ need_bed
 cp "$here"/in.pack "$here"/in.rain_cloud "$here"/in.no_insert "$here"/in.templates "$here"/in.time \
   "$here"/in.pair_* "$work/"
 cd "$work"
+steady_host
 mkdir -p sleep
 variant_options() { [[ "$1" == yes ]] && echo "$sleep_options" || echo ""; }
 for ((rep = 1; rep <= repeats; rep++)); do

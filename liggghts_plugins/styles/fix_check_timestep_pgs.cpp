@@ -36,7 +36,8 @@ FixCheckTimestepPgs::FixCheckTimestepPgs(LAMMPS_NS::LAMMPS* instance, int narg, 
   try {
     if (narg < 6)
       throw std::invalid_argument(
-          "expects nevery fraction_r fraction_h [warn yes|no] [error yes|no] [vmax v]");
+          "expects nevery fraction_r fraction_h [warn yes|no] [error yes|no] [vmax v] "
+          "(nevery an integer 1..1000000000, fraction_r and fraction_h numbers > 0, v >= 0)");
     nevery = r.integer("nevery", 1, 1000000000);
     limit_rayleigh_ = r.number_above("fraction_r", 0.0, true);
     limit_hertz_ = r.number_above("fraction_h", 0.0, true);

@@ -43,8 +43,12 @@
 #include "update.h"
 
 namespace movbed::styles {
+// Stock's constructor gets the ID, group and style only: it would read its own keywords
+// (allow_group_and_set, allow_heatsource) where they lead the line, and LIGGGHTS 3.8.0 there
+// rejects 'allow_heatsource no' (an inverted compare). parse_arguments reads them wherever they
+// stand, with the same keyword reader as the others.
 FixMultispherePgs::FixMultispherePgs(LAMMPS_NS::LAMMPS* instance, int narg, char** arg)
-    : FixMultisphere(instance, narg, arg), threads_(styles::default_threads()) {
+    : FixMultisphere(instance, std::min(narg, 3), arg), threads_(styles::default_threads()) {
   // Checked here, not in init(): LIGGGHTS' own mass check would otherwise fail first.
   if (!atom->sphere_flag)
     error->all(FLERR, "fix multisphere/pgs needs 'atom_style sphere' (radius, rmass, omega)");
@@ -214,11 +218,9 @@ void FixMultispherePgs::init() {
 // More threads than the cores a rank or a node's ranks may run on: warned once per state
 // (thread_cores.h).
 void FixMultispherePgs::check_thread_cores() {
-  if (threads_ < 2) return;
   const std::string msg = styles::check_thread_cores("fix multisphere/pgs", threads_, world);
-  if (msg.empty() || msg == thread_warning_) return;
+  if (!msg.empty() && msg != thread_warning_ && comm->me == 0) error->warning(FLERR, msg.c_str());
   thread_warning_ = msg;
-  if (comm->me == 0) error->warning(FLERR, msg.c_str());
 }
 
 // Whether this fix may clear the atoms' forces and torques in its contact pass instead of

@@ -1,7 +1,8 @@
 // The one keyword reader of every movbed input command: reads `keyword value ...` arguments in
 // order and throws std::invalid_argument with a message that names the keyword, the allowed
-// values or range, and what was given ("keyword 'cfl' expects a number, got 'x'"). Each
-// command turns the message into its LIGGGHTS error ("Illegal fix ... command: <message>").
+// values or range, and what was given ("keyword 'cfl' expects a number, got 'x'"; a keyword
+// that ends the line: "keyword 'cfl' needs a value: a number"). Each command turns the message
+// into its LIGGGHTS error ("Illegal fix ... command: <message>").
 #pragma once
 
 #include <cmath>
@@ -21,61 +22,69 @@ class KeywordReader {
   bool done() const { return i_ >= narg_; }
   std::string word() { return arg_[i_++]; }
   bool peek(const char* w) const { return i_ < narg_ && std::strcmp(arg_[i_], w) == 0; }
-  std::string value(const std::string& key) {
-    if (i_ >= narg_) throw std::invalid_argument("keyword '" + key + "' needs a value");
+  // The next word, the value of key; expects (when given) says what it should be, for the
+  // message where the line ends first.
+  std::string value(const std::string& key, const std::string& expects = "") {
+    if (i_ >= narg_)
+      throw std::invalid_argument("keyword '" + key + "' needs a value" +
+                                  (expects.empty() ? "" : ": " + expects));
     return arg_[i_++];
   }
   double number(const std::string& key) {
-    const std::string v = value(key);
+    const std::string expects = "a number";
+    const std::string v = value(key, expects);
     char* end = nullptr;
     const double x = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0' || !std::isfinite(x))
-      throw std::invalid_argument("keyword '" + key + "' expects a number, got '" + v + "'");
+    if (v.empty() || *end != '\0' || !std::isfinite(x)) throw bad(key, expects, v);
     return x;
   }
   // A number in (lo, hi] (lo_open) or [lo, hi]; the message names the range.
   double number_in(const std::string& key, double lo, double hi, bool lo_open) {
-    const std::string v = value(key);
+    const std::string expects =
+        std::string("a number in ") + (lo_open ? "(" : "[") + format(lo) + ", " + format(hi) + "]";
+    const std::string v = value(key, expects);
     char* end = nullptr;
     const double x = std::strtod(v.c_str(), &end);
     if (v.empty() || *end != '\0' || !(lo_open ? x > lo : x >= lo) || !(x <= hi))
-      throw std::invalid_argument("keyword '" + key + "' expects a number in " +
-                                  (lo_open ? "(" : "[") + format(lo) + ", " + format(hi) +
-                                  "], got '" + v + "'");
+      throw bad(key, expects, v);
     return x;
   }
   // A number > lo (strictly) or >= lo.
   double number_above(const std::string& key, double lo, bool strictly) {
-    const std::string v = value(key);
+    const std::string expects = std::string("a number ") + (strictly ? "> " : ">= ") + format(lo);
+    const std::string v = value(key, expects);
     char* end = nullptr;
     const double x = std::strtod(v.c_str(), &end);
     if (v.empty() || *end != '\0' || !std::isfinite(x) || !(strictly ? x > lo : x >= lo))
-      throw std::invalid_argument("keyword '" + key + "' expects a number " +
-                                  (strictly ? "> " : ">= ") + format(lo) + ", got '" + v + "'");
+      throw bad(key, expects, v);
     return x;
   }
   int integer(const std::string& key, int lo, int hi) {
-    const std::string v = value(key);
+    const std::string expects = "an integer " + std::to_string(lo) + ".." + std::to_string(hi);
+    const std::string v = value(key, expects);
     char* end = nullptr;
     const long x = std::strtol(v.c_str(), &end, 10);
-    if (v.empty() || *end != '\0' || x < lo || x > hi)
-      throw std::invalid_argument("keyword '" + key + "' expects an integer " + std::to_string(lo) +
-                                  ".." + std::to_string(hi) + ", got '" + v + "'");
+    if (v.empty() || *end != '\0' || x < lo || x > hi) throw bad(key, expects, v);
     return static_cast<int>(x);
   }
   template <class E>
   E choice(const std::string& key, std::initializer_list<std::pair<const char*, E>> options) {
-    const std::string v = value(key);
     std::string allowed;
-    for (const auto& [name, e] : options) {
+    for (const auto& option : options)
+      allowed += (allowed.empty() ? "" : "|") + std::string(option.first);
+    const std::string v = value(key, allowed);
+    for (const auto& [name, e] : options)
       if (v == name) return e;
-      allowed += (allowed.empty() ? "" : "|") + std::string(name);
-    }
-    throw std::invalid_argument("keyword '" + key + "' expects " + allowed + ", got '" + v + "'");
+    throw bad(key, allowed, v);
   }
   bool yes_no(const std::string& key) { return choice<bool>(key, {{"yes", true}, {"no", false}}); }
 
  private:
+  static std::invalid_argument bad(const std::string& key, const std::string& expects,
+                                   const std::string& got) {
+    return std::invalid_argument("keyword '" + key + "' expects " + expects + ", got '" + got +
+                                 "'");
+  }
   static std::string format(double x) {
     char text[32];
     std::snprintf(text, sizeof text, "%g", x);

@@ -115,6 +115,9 @@ std::string thread_core_warning(const std::string& who, int threads, int cores,
 }  // namespace
 
 std::string check_thread_cores(const std::string& who, int threads, MPI_Comm world) {
+  int most = threads;  // every rank takes the same branch, whatever its own threads
+  MPI_Allreduce(&threads, &most, 1, MPI_INT, MPI_MAX, world);
+  if (most < 2) return "";
   const int cores = fewest_cores(threads, world);
   return thread_core_warning(who, threads, cores, busiest_node(threads, world));
 }

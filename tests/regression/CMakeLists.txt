@@ -346,6 +346,11 @@ movbed_pgs_error(material "units si\\natom_style sphere\\natom_modify map array\
 movbed_pgs_error(restitution "${_ms}\\nfix m3 all property/global coefficientRestitution peratomtypepair 1 1.5\\npair_style none\\nfix c all multisphere/pgs\\nrun 0"
   "0.05 < coefficientRestitution <= 1 required, got 1.5")
 
+# Stock's keywords are accepted leading the line, where stock's own reader used to take them
+# (LIGGGHTS 3.8.0 rejects 'allow_heatsource no' there), and after movbed's.
+movbed_add_test(NAME styles.multisphere_pgs.stock_keywords NP 1 LABELS quick
+  DRIVER ${_check} --input "in.stock_keywords=${_ms}\\nneighbor 0.003 bin\\npair_style none\\nfix c all multisphere/pgs allow_heatsource no allow_group_and_set yes history reset allow_heatsource no\\nrun 0"
+  --expect "Loop time of" -- $<TARGET_FILE:movbed> -in in.stock_keywords -log none)
 # keyword values: tests/regression/bad_inputs.txt; what 'sleep yes' needs besides:
 movbed_pgs_error(sleep_stock "${_ms}\npair_style none\nfix c all multisphere/pgs sleep yes integrator stock\nrun 0"
   "keyword 'sleep yes' needs 'integrator movbed'")

@@ -75,12 +75,9 @@ void FixMovbedFluid::init() {
   }
   if (coupled()) init_coupling();
   // more threads than the cores a rank or a node's ranks may run on: warned once per state
-  const int threads = settings_.params.threads;
-  if (threads > 1) {
-    const std::string msg = check_thread_cores("fix movbed/fluid", threads, world);
-    if (!msg.empty() && msg != thread_warning_ && comm->me == 0) error->warning(FLERR, msg.c_str());
-    thread_warning_ = msg;
-  }
+  const std::string msg = check_thread_cores("fix movbed/fluid", settings_.params.threads, world);
+  if (!msg.empty() && msg != thread_warning_ && comm->me == 0) error->warning(FLERR, msg.c_str());
+  thread_warning_ = msg;
 }
 
 // The folders of the output and restart files must exist and be writable before the run, not

@@ -25,13 +25,14 @@ int face_of(const std::string& name) {
 }
 
 void parse_boundary(Reader& r, FluidFixSettings& s) {
-  const int face = face_of(r.value("boundary"));
+  const int face = face_of(r.value("boundary", "a face xlo|xhi|ylo|yhi|zlo|zhi"));
   const std::string key = std::string("boundary ") + fluid::face_name(face);
   if (s.boundary_set[face])
     throw std::invalid_argument("keyword '" + key + "' given twice (one kind per face)");
   fluid::BoundaryFace& b = s.params.boundary[face];
   b = fluid::BoundaryFace{};
-  const std::string kind = r.value(key);
+  const std::string kind =
+      r.value(key, "wall|lid ux uy uz|slip|periodic|inflow ...|outflow|atmosphere");
   if (kind == "wall")
     b.kind = BoundaryKind::wall;
   else if (kind == "slip")
@@ -52,7 +53,7 @@ void parse_boundary(Reader& r, FluidFixSettings& s) {
                                   std::to_string(b.wall_velocity[face / 2]));
   } else if (kind == "inflow") {
     b.kind = BoundaryKind::inflow;
-    const std::string how = r.value(key + " inflow");
+    const std::string how = r.value(key + " inflow", "velocity U or discharge Q");
     if (how == "velocity") {
       b.inflow_velocity = r.number(key + " inflow velocity");
       if (!(b.inflow_velocity > 0))
@@ -107,7 +108,7 @@ bool parse_grid_and_physics(const std::string& key, Reader& r, FluidFixSettings&
       throw std::invalid_argument("keyword 'zrange' needs z_lo < z_hi, got " +
                                   std::to_string(s.z_lo) + " and " + std::to_string(s.z_hi));
   } else if (key == "water")
-    s.water_region = r.value(key);
+    s.water_region = r.value(key, "a region ID");
   else if (key == "initial_flow") {
     r.choice<int>(key, {{"log", 0}});
     s.flow_ustar = r.number_above(key + " log ustar", 0.0, true);
@@ -174,14 +175,14 @@ bool parse_numerics_and_output(const std::string& key, Reader& r, FluidFixSettin
         key, {{"pfmg", fluid::Preconditioner::pfmg}, {"smg", fluid::Preconditioner::smg}});
   else if (key == "output") {
     s.output_every = r.integer(key, 0, 1000000000);
-    s.output_prefix = r.value(key);
+    s.output_prefix = r.value(key, "a file prefix after N");
   } else if (key == "restart") {
     s.restart_every = r.integer(key, 0, 1000000000);
-    s.restart_prefix = r.value(key);
+    s.restart_prefix = r.value(key, "a file prefix after N");
   } else if (key == "read_restart")
-    s.read_restart = r.value(key);
+    s.read_restart = r.value(key, "a restart file");
   else if (key == "couple")
-    s.couple = r.value(key);
+    s.couple = r.value(key, "the ID of a fix multisphere, multisphere/pgs or nve/sphere");
   else if (key == "progress")
     s.progress_every = r.integer(key, 0, 1000000000);
   else
