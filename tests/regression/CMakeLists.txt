@@ -428,11 +428,12 @@ movbed_add_test(NAME styles.multisphere_pgs.threads_cores_enough NP 1 LABELS qui
 # Two ranks free to use both cores (Open MPI's --bind-to none), each with threads 2: each rank
 # has the cores for its threads, but the node has 4 threads on 2 cores, which is named.
 if(MPIEXEC_EXECUTABLE MATCHES "mpiexec|mpirun")
+  movbed_mpiexec_command(_np2 2)
   movbed_add_test(NAME styles.multisphere_pgs.threads_node NP 2 LABELS quick
     DRIVER ${_check} --input "${_threads_in}"
       --expect "WARNING: fix multisphere/pgs: threads 2 on each of the 2 ranks of a node make 4 threads, but those ranks may run on only 2 core\\(s\\) together.*Lower threads to 1"
       --reject "a rank may run on only"
-      -- taskset -c 0,1 ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --bind-to none
+      -- taskset -c 0,1 ${_np2} --bind-to none
          $<TARGET_FILE:movbed> -in in.threads -log none)
 endif()
 
