@@ -10,11 +10,11 @@
 
 namespace movbed::styles {
 
-// The warning for `who` (e.g. "fix multisphere/pgs") with `threads` on every rank of `world`,
-// the same on every rank: a rank whose affinity allows fewer cores than threads, or else a node
-// whose ranks start more threads in all than the cores they may run on together (the union of
-// their affinities); empty if neither, and where no rank runs more than one thread. Collective:
-// every rank of `world` calls it.
+// The warning for `who` (e.g. "fix multisphere/pgs") with `threads` on this rank of `world`
+// (the same on every rank where every rank runs the same threads): a rank whose affinity allows
+// fewer cores than threads, or else a node whose ranks start more threads in all than the cores
+// they may run on together (the union of their affinities); empty if neither, and where no rank
+// runs more than one thread. Collective: every rank of `world` calls it.
 std::string check_thread_cores(const std::string& who, int threads, MPI_Comm world);
 
 }  // namespace movbed::styles
