@@ -68,6 +68,15 @@ movbed_add_test(NAME launcher.refuses_stock_name NP 1 2 LABELS quick
          --reject "Created orthogonal box"
          -- ${MPIEXEC_EXECUTABLE} -np @NP@ $<TARGET_FILE:movbed_with_conflict> -in in.any)
 
+# LIGGGHTS' clear builds a new Modify and Comm: the launcher registers its styles (and puts its
+# paired Comm) again, so a script that runs a fix multisphere/pgs scene, clears and runs it
+# again prints the same last thermo line twice (inputs/in.clear).
+movbed_add_test(NAME launcher.clear NP 1 2 LABELS quick
+  DRIVER ${_check} --copy ${CMAKE_CURRENT_SOURCE_DIR}/inputs --reject "ERROR"
+         --expect "(?s)\\n( +6000 +360 +[0-9][-+0-9.e]*) *\\n.*movbed: after clear, registered 4 styles again .*\\n\\1 *\\n"
+         --expect "-comm paired: the paired Comm again"
+         -- ${MPIEXEC_EXECUTABLE} -np @NP@ $<TARGET_FILE:movbed> -in in.clear -log none)
+
 movbed_add_test(NAME styles.compute_clump_local.bad_keyword NP 1 LABELS quick
   DRIVER ${_check} --rc nonzero
          --input "in.bad=${_box}\\ncompute c all clump/local xcm bogus"
