@@ -48,7 +48,7 @@ namespace movbed::styles {
 // rejects 'allow_heatsource no' (an inverted compare). parse_arguments reads them wherever they
 // stand, with the same keyword reader as the others.
 FixMultispherePgs::FixMultispherePgs(LAMMPS_NS::LAMMPS* instance, int narg, char** arg)
-    : FixMultisphere(instance, std::min(narg, 3), arg), threads_(styles::default_threads()) {
+    : FixMultisphere(instance, std::min(narg, 3), arg) {
   // Checked here, not in init(): LIGGGHTS' own mass check would otherwise fail first.
   if (!atom->sphere_flag)
     error->all(FLERR, "fix multisphere/pgs needs 'atom_style sphere' (radius, rmass, omega)");
@@ -70,6 +70,7 @@ FixMultispherePgs::~FixMultispherePgs() = default;
 void FixMultispherePgs::parse_arguments(int narg, char** arg) {
   KeywordReader r(narg, arg, 3);
   int search = -1;  // keyword search: moved 1, full 0, not given -1
+  threads_ = 0;     // not given
   try {
     while (!r.done()) {
       const std::string key = r.word();
@@ -87,7 +88,7 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
       else if (key == "mass_properties")
         exact_mass_properties_ = r.choice<bool>(key, {{"exact", true}, {"template", false}});
       else if (key == "threads")
-        threads_ = r.integer(key, 1, 1024);
+        threads_ = r.integer(key, 1, kMaxThreads);
       else if (key == "integrator")
         integrator_ = r.choice<Integrator>(
             key, {{"movbed", Integrator::movbed}, {"stock", Integrator::stock}});
@@ -116,6 +117,7 @@ void FixMultispherePgs::parse_arguments(int narg, char** arg) {
                                     "sleep_speed, sleep_time, wake_force, sort, search, "
                                     "ghost_update, allow_group_and_set, allow_heatsource)");
     }
+    if (threads_ == 0) threads_ = default_threads();
   } catch (const std::invalid_argument& e) {
     error->all(FLERR, (std::string("Illegal fix multisphere/pgs command: ") + e.what()).c_str());
   }

@@ -96,11 +96,21 @@ class KeywordReader {
   int i_;
 };
 
-// The default of every movbed `threads` keyword: OMP_NUM_THREADS, else 1.
+// The range of every movbed `threads` keyword.
+constexpr int kMaxThreads = 1024;
+
+// The default of every movbed `threads` keyword, where the keyword is not given:
+// OMP_NUM_THREADS (its first number: "4,2" gives 4), else 1 (also where it is not a number
+// >= 1, which OpenMP ignores). Above kMaxThreads it throws the message of the keyword's range.
 inline int default_threads() {
   const char* env = std::getenv("OMP_NUM_THREADS");
-  const int n = env ? std::atoi(env) : 1;
-  return n >= 1 ? n : 1;
+  const long n = env ? std::strtol(env, nullptr, 10) : 1;
+  if (n > kMaxThreads)
+    throw std::invalid_argument(
+        "keyword 'threads' is not given, and its default, OMP_NUM_THREADS=" + std::string(env) +
+        ", is above its range 1.." + std::to_string(kMaxThreads) +
+        ": give threads, or a lower OMP_NUM_THREADS");
+  return n >= 1 ? static_cast<int>(n) : 1;
 }
 
 }  // namespace movbed::styles

@@ -167,7 +167,7 @@ bool parse_numerics_and_output(const std::string& key, Reader& r, FluidFixSettin
   else if (key == "projections")
     p.projections = r.integer(key, 1, 3);
   else if (key == "threads")
-    p.threads = r.integer(key, 1, 1024);
+    p.threads = r.integer(key, 1, kMaxThreads);
   else if (key == "max_iterations")
     p.max_iterations = r.integer(key, 1, 100000);
   else if (key == "preconditioner")
@@ -194,7 +194,6 @@ bool parse_numerics_and_output(const std::string& key, Reader& r, FluidFixSettin
 
 FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
   FluidFixSettings s;
-  s.params.threads = default_threads();
   Reader r(narg, arg);
   every = 1;
   std::set<std::string> seen;
@@ -232,6 +231,7 @@ FluidFixSettings parse_fluid_fix_arguments(int narg, char** arg, int& every) {
           "default there)");
     s.params.projections = 3;
   }
+  if (!seen.count("threads")) s.params.threads = default_threads();
   if (seen.count("cells") && seen.count("dx"))
     throw std::invalid_argument("give the grid by 'cells nx ny nz' or by 'dx h', not both");
   if (s.dx <= 0 && (s.cells[0] < 1 || s.cells[1] < 1 || s.cells[2] < 1))
