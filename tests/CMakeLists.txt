@@ -76,6 +76,7 @@ target_compile_options(test_clump.contact_law PRIVATE -Wno-non-virtual-dtor -Wno
 movbed_add_gtest(coupler.style_registry SOURCES unit/test_style_registry.cpp)
 movbed_add_gtest(styles.compute_clump_local SOURCES unit/test_compute_clump_local.cpp)
 movbed_add_gtest(styles.multisphere_pgs_passes SOURCES unit/test_multisphere_pgs_passes.cpp)
+movbed_add_gtest(styles.thread_cores SOURCES unit/test_thread_cores.cpp NP 1)
 
 add_executable(movbed_with_conflict support/movbed_with_conflict.cpp)
 target_link_libraries(movbed_with_conflict PRIVATE movbed_test_support)

@@ -4,9 +4,126 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <vector>
 
 namespace movbed::styles {
+
+int count_cpu_list(const std::string& list) {
+  std::istringstream in(list);
+  std::string part;
+  int count = 0;
+  bool any = false;
+  while (std::getline(in, part, ',')) {
+    while (!part.empty() && std::isspace(static_cast<unsigned char>(part.back()))) part.pop_back();
+    if (part.empty()) continue;
+    int first = -1, last = -1;
+    char extra = 0;
+    const int read = std::sscanf(part.c_str(), "%d-%d%c", &first, &last, &extra);
+    if (read == 1) last = first;
+    if ((read != 1 && read != 2) || first < 0 || last < first) return -1;
+    count += last - first + 1;
+    any = true;
+  }
+  return any ? count : -1;
+}
+
+int quota_cores(long quota, long period) {
+  if (quota <= 0 || period <= 0) return 0;
+  return static_cast<int>(std::ceil(static_cast<double>(quota) / static_cast<double>(period)));
+}
+
+namespace {
+
+// The first line of a file; empty where it cannot be read.
+std::string first_line(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+bool readable(const std::string& path) {
+  return std::ifstream(path).good();
+}
+
+// The fewer of `limit` and `cores` (> 0: a limit; 0: none).
+int tighter(int limit, int cores) {
+  if (cores <= 0) return limit;
+  return limit <= 0 ? cores : std::min(limit, cores);
+}
+
+// The CPU quota of the cgroup `dir` under `mount` and of each of its ancestors, the tightest
+// (v2: cpu.max "quota period" or "max period"; v1: cpu.cfs_quota_us, -1 for none, over
+// cpu.cfs_period_us); 0 where none is set.
+int quota_up_from(const std::string& mount, std::string dir, bool v2) {
+  int limit = 0;
+  for (;;) {
+    const std::string at = mount + (dir == "/" ? "" : dir);
+    if (v2) {
+      std::istringstream max(first_line(at + "/cpu.max"));
+      std::string quota;
+      long period = 0;
+      if (max >> quota >> period && quota != "max")
+        limit = tighter(limit, quota_cores(std::atol(quota.c_str()), period));
+    } else {
+      const std::string quota = first_line(at + "/cpu.cfs_quota_us");
+      const std::string period = first_line(at + "/cpu.cfs_period_us");
+      if (!quota.empty() && !period.empty())
+        limit = tighter(limit, quota_cores(std::atol(quota.c_str()), std::atol(period.c_str())));
+    }
+    if (dir.empty() || dir == "/") break;
+    const std::size_t cut = dir.find_last_of('/');
+    dir = cut == 0 || cut == std::string::npos ? "/" : dir.substr(0, cut);
+  }
+  return limit;
+}
+
+}  // namespace
+
+int cgroup_cores(const std::string& root, const std::string& self) {
+  std::ifstream in(self);
+  std::string line;
+  int limit = 0;
+  while (std::getline(in, line)) {
+    // "hierarchy:controllers:path": v2 "0::/path", v1 "3:cpuset:/path", "1:cpu,cpuacct:/path"
+    const std::size_t a = line.find(':'), b = line.find(':', a + 1);
+    if (a == std::string::npos || b == std::string::npos) continue;
+    const std::string controllers = "," + line.substr(a + 1, b - a - 1) + ",";
+    const std::string path = line.substr(b + 1);
+    if (controllers == ",,") {  // v2: at the root, or under unified/ where v1 holds the rest
+      for (const std::string& mount : {root, root + "/unified"}) {
+        if (!readable(mount + "/cgroup.controllers")) continue;
+        const std::string at = mount + (path == "/" ? "" : path);
+        limit = tighter(limit, count_cpu_list(first_line(at + "/cpuset.cpus.effective")));
+        limit = tighter(limit, quota_up_from(mount, path, true));
+        break;
+      }
+      continue;
+    }
+    const std::string name = line.substr(a + 1, b - a - 1);
+    if (controllers.find(",cpuset,") != std::string::npos) {
+      const std::string at = root + "/cpuset" + (path == "/" ? "" : path);
+      int cpus = count_cpu_list(first_line(at + "/cpuset.effective_cpus"));
+      if (cpus <= 0) cpus = count_cpu_list(first_line(at + "/cpuset.cpus"));
+      limit = tighter(limit, cpus);
+    }
+    if (controllers.find(",cpu,") != std::string::npos) {
+      for (const std::string& mount : {root + "/" + name, root + "/cpu"}) {
+        if (!readable(mount + "/cpu.cfs_period_us")) continue;
+        limit = tighter(limit, quota_up_from(mount, path, false));
+        break;
+      }
+    }
+  }
+  return limit;
+}
 
 namespace {
 
@@ -27,17 +144,18 @@ bool affinity(cpu_set_t& allowed) {
 
 // The fewest cores any rank of `world` may run on (its CPU affinity; `threads` where the
 // affinity cannot be read).
-int fewest_cores(int threads, MPI_Comm world) {
+int fewest_cores(int threads, MPI_Comm world, int cgroup_limit) {
   int cores = threads;
   cpu_set_t allowed;
   if (affinity(allowed)) cores = CPU_COUNT(&allowed);
+  cores = tighter(cgroup_limit, cores);
   int fewest = cores;
   MPI_Allreduce(&cores, &fewest, 1, MPI_INT, MPI_MIN, world);
   return fewest;
 }
 
 // The node of `world` with the most threads beyond its cores, every rank starting `threads`.
-NodeThreads busiest_node(int threads, MPI_Comm world) {
+NodeThreads busiest_node(int threads, MPI_Comm world, int cgroup_limit) {
   MPI_Comm node_comm;
   MPI_Comm_split_type(world, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node_comm);
   cpu_set_t allowed;
@@ -45,7 +163,8 @@ NodeThreads busiest_node(int threads, MPI_Comm world) {
   MPI_Allreduce(&readable, &all_readable, 1, MPI_INT, MPI_MIN, node_comm);
   NodeThreads node;
   MPI_Comm_size(node_comm, &node.ranks);
-  const int online = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
+  // the cores of the node that its ranks' cgroups allow (a container's cpuset and CPU quota)
+  const int online = tighter(cgroup_limit, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
   MPI_Allreduce(&online, &node.online, 1, MPI_INT, MPI_MAX, node_comm);
   MPI_Allreduce(&threads, &node.threads, 1, MPI_INT, MPI_SUM, node_comm);
   node.cores = node.threads;  // unknown: taken as enough
@@ -55,6 +174,7 @@ NodeThreads busiest_node(int threads, MPI_Comm world) {
                   node_comm);
     node.cores = CPU_COUNT(&together);
   }
+  node.cores = std::min(node.cores, node.online);
   MPI_Comm_free(&node_comm);
   // the node with the most threads beyond its cores, told by its lowest world rank
   int me = 0;
@@ -77,15 +197,17 @@ std::string thread_core_warning(const std::string& who, int threads, int cores,
   if (threads > cores) {
     if (fit >= threads)
       std::snprintf(msg, sizeof msg,
-                    "%s: threads %d, but a rank may run on only %d core(s) (its CPU affinity; "
-                    "mpirun binds every rank to one core unless told otherwise): the threads "
+                    "%s: threads %d, but a rank may run on only %d core(s) (its CPU affinity "
+                    "and its cgroup's cpuset and CPU quota; mpirun binds every rank to one core "
+                    "unless told otherwise): the threads "
                     "share the cores and run slower than fewer would. Give every rank %d cores "
                     "(mpirun --bind-to none, or --map-by slot:PE=%d) or lower threads",
                     who.c_str(), threads, cores, threads, threads);
     else
       std::snprintf(msg, sizeof msg,
-                    "%s: threads %d, but a rank may run on only %d core(s) (its CPU affinity; "
-                    "mpirun binds every rank to one core unless told otherwise): the threads "
+                    "%s: threads %d, but a rank may run on only %d core(s) (its CPU affinity "
+                    "and its cgroup's cpuset and CPU quota; mpirun binds every rank to one core "
+                    "unless told otherwise): the threads "
                     "share the cores and run slower than fewer would. The node has %d core(s) "
                     "for its %d rank(s): lower threads to %d, or run fewer ranks per node",
                     who.c_str(), threads, cores, std::max(node.online, node.cores), node.ranks,
@@ -118,8 +240,9 @@ std::string check_thread_cores(const std::string& who, int threads, MPI_Comm wor
   int most = threads;  // every rank takes the same branch, whatever its own threads
   MPI_Allreduce(&threads, &most, 1, MPI_INT, MPI_MAX, world);
   if (most < 2) return "";
-  const int cores = fewest_cores(threads, world);
-  return thread_core_warning(who, threads, cores, busiest_node(threads, world));
+  const int limit = cgroup_cores();
+  const int cores = fewest_cores(threads, world, limit);
+  return thread_core_warning(who, threads, cores, busiest_node(threads, world, limit));
 }
 
 }  // namespace movbed::styles
