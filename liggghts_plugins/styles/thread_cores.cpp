@@ -87,6 +87,10 @@ int quota_up_from(const std::string& mount, std::string dir, bool v2) {
 
 }  // namespace
 
+// NOTE: hand run on the 2-core bench machine (cgroup v1 beside an empty v2), 2026-12-25: a
+// process put into a new cpu cgroup with cpu.cfs_quota_us 100000 (one core) and threads 2 got
+// "threads 2, but a rank may run on only 1 core(s) ... lower threads to 1"; the binary before
+// this check printed nothing (its affinity held both cores).
 int cgroup_cores(const std::string& root, const std::string& self) {
   std::ifstream in(self);
   std::string line;
