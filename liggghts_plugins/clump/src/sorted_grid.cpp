@@ -302,14 +302,21 @@ void SortedGrid::find_pairs_of(const std::vector<char>& moving, const int* posit
 
 // The searches in a fixed order of phases (each level on its own, then each level against the
 // coarser ones), each phase over its spheres in sorted order. With threads, each phase's spheres
-// are cut into chunks of kChunk, which the threads take as they come free (a search costs more
-// in a dense bed than in a cloud above it, so equal shares of the order leave one thread
-// waiting), each into its own list; the chunks are joined in order: the same pairs in the same
-// order as one thread finds them.
+// are cut into chunks of kChunk, each into its own list, and the chunks are joined in order: the
+// same pairs in the same order as one thread finds them. A chunk goes first to the thread that
+// copied its spheres into sorted order (gather_sorted: static shares of the sorted positions),
+// which then reads lines in its own cache; a thread done with its own chunks takes the others'
+// from the back (OrderedChunks::run_owned), since a search costs more in a dense bed than in a
+// cloud above it and equal shares would leave one thread waiting.
 // NOTE: until 2026-12-24 each thread took a contiguous part of every phase. On 2 threads perf
 // (bench rain, 1000 steps, history liggghts, 400 samples per second with call graphs) then found
 // the master waiting at the end of this search for the other thread in 30 of its samples, about
-// 75 ms of the 3.3 s loop.
+// 75 ms of the 3.3 s loop. From then until 2026-12-25 the threads took the chunks as they came
+// free (dynamic): perf on the bench rain (busy host) counted 1.2-1.4 times the CPU time of one
+// thread in the search's own functions on two. Hand runs 2026-12-25 (busy host): a build and a
+// search of the rain's 48,982 spheres repeated in one process, the two ways alternating, 40
+// times each: the search took 1.02-1.08 times longer with dynamic chunks than with owned ones
+// (median ratio in each of 4 runs; 9-13 ms on 2 threads, 14-19 ms on 1).
 void SortedGrid::find_pairs(std::vector<int>& pairs, int threads) const {
   const int levels = level_count();
   if (levels == 0) return;            // no spheres
@@ -328,16 +335,19 @@ void SortedGrid::find_pairs(std::vector<int>& pairs, int threads) const {
     return;
   }
   chunks_.clear();
+  chunk_owner_.clear();
+  const int n = static_cast<int>(order_.size());
   for (int k = 0; k < phases; ++k) {
     const Level& L = phase_level(k);
     for (int b = L.begin; b < L.end; b += kChunk) {
       Chunk c;
       c.phase = k, c.begin = b, c.end = std::min(b + kChunk, L.end);
       chunks_.push_back(c);
+      chunk_owner_.push_back(thread_of(b, n, threads));  // the thread that gathered it
     }
   }
-  chunked_.run(
-      static_cast<int>(chunks_.size()), threads,
+  chunked_.run_owned(
+      chunk_owner_, threads,
       [&](int c, std::vector<int>& out) {
         search(chunks_[c].phase, chunks_[c].begin, chunks_[c].end, out);
       },

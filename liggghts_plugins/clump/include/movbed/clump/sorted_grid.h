@@ -133,6 +133,7 @@ class SortedGrid {
   };
   static constexpr int kChunk = 256;
   mutable std::vector<Chunk> chunks_;
+  mutable std::vector<int> chunk_owner_;  // the thread of each chunk's gather (gather_sorted)
   mutable OrderedChunks chunked_;
 };
 

@@ -201,33 +201,50 @@ class StealingRanges {
 // A loop of n chunks whose outputs must come out in chunk order: run(n, threads, work, joined)
 // calls work(c, out) for every chunk c on `threads` OpenMP threads as they come free (dynamic
 // scheduling), each chunk appending to its thread's list `out`, and then appends the chunks'
-// outputs to `joined` in chunk order: what one thread running the chunks in order gives. Keeps
-// its lists between calls (no allocation once they have grown).
+// outputs to `joined` in chunk order: what one thread running the chunks in order gives.
+// run_owned does the same with a thread of choice for each chunk: each thread runs its own
+// chunks first, in chunk order, then takes from the back those another has left
+// (StealingRanges), so that it mostly reads what it wrote in the stage before, and neither
+// waits long at the end. Keeps its lists between calls (no allocation once they have grown).
 class OrderedChunks {
  public:
   template <class Work>
   void run(int n, int threads, Work work, std::vector<int>& joined) {
-    spans_.resize(static_cast<std::size_t>(std::max(n, 0)));
-    if (static_cast<int>(lists_.size()) < threads) lists_.resize(threads);
+    start(n, threads);
 #pragma omp parallel num_threads(threads)
     {
       const int me = thread_index();
       std::vector<int>& out = lists_[me];
       out.clear();
 #pragma omp for schedule(dynamic, 1)
-      for (int c = 0; c < n; ++c) {
-        Span& span = spans_[c];
-        span.thread = me;
-        span.from = out.size();
-        work(c, out);
-        span.to = out.size();
-      }
+      for (int c = 0; c < n; ++c) run_chunk(c, me, out, work);
     }
-    for (const Span& span : spans_) {
-      const std::vector<int>& list = lists_[span.thread];
-      joined.insert(joined.end(), list.begin() + static_cast<std::ptrdiff_t>(span.from),
-                    list.begin() + static_cast<std::ptrdiff_t>(span.to));
+    join(joined);
+  }
+
+  // owner[c] in [0, threads): the thread that chunk c goes to first.
+  template <class Work>
+  void run_owned(const std::vector<int>& owner, int threads, Work work, std::vector<int>& joined) {
+    const int n = static_cast<int>(owner.size());
+    start(n, threads);
+    // the chunks grouped by owner, in chunk order within each: items [bounds[t], bounds[t+1])
+    bounds_.assign(static_cast<std::size_t>(threads) + 1, 0);
+    for (int c = 0; c < n; ++c) ++bounds_[owner[c] + 1];
+    for (int t = 0; t < threads; ++t) bounds_[t + 1] += bounds_[t];
+    fill_.assign(bounds_.begin(), bounds_.end() - 1);
+    items_.resize(static_cast<std::size_t>(n));
+    for (int c = 0; c < n; ++c) items_[fill_[owner[c]]++] = c;
+    share_.reset(bounds_.data(), threads, 1);
+#pragma omp parallel num_threads(threads)
+    {
+      const int me = thread_index();
+      std::vector<int>& out = lists_[me];
+      out.clear();
+      StealingRanges::Block block;
+      while (share_.next(me, block))
+        for (int k = block.first; k < block.last; ++k) run_chunk(items_[k], me, out, work);
     }
+    join(joined);
   }
 
  private:
@@ -235,8 +252,29 @@ class OrderedChunks {
     int thread = 0;
     std::size_t from = 0, to = 0;
   };
+  void start(int n, int threads) {
+    spans_.resize(static_cast<std::size_t>(std::max(n, 0)));
+    if (static_cast<int>(lists_.size()) < threads) lists_.resize(threads);
+  }
+  template <class Work>
+  void run_chunk(int c, int me, std::vector<int>& out, Work& work) {
+    Span& span = spans_[c];
+    span.thread = me;
+    span.from = out.size();
+    work(c, out);
+    span.to = out.size();
+  }
+  void join(std::vector<int>& joined) const {
+    for (const Span& span : spans_) {
+      const std::vector<int>& list = lists_[span.thread];
+      joined.insert(joined.end(), list.begin() + static_cast<std::ptrdiff_t>(span.from),
+                    list.begin() + static_cast<std::ptrdiff_t>(span.to));
+    }
+  }
   std::vector<std::vector<int>> lists_;
   std::vector<Span> spans_;
+  std::vector<int> bounds_, fill_, items_;  // run_owned: the chunks grouped by owner
+  StealingRanges share_;
 };
 
 }  // namespace movbed::clump
