@@ -9,9 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <limits>
 #include <sstream>
-#include <vector>
+#include <string>
 
 namespace movbed::styles {
 
@@ -132,7 +131,8 @@ int cgroup_cores(const std::string& root, const std::string& self) {
 namespace {
 
 // One node as its ranks see it: their count, the threads they start in all, the cores they may
-// run on together (the union of their affinities) and the node's cores (online).
+// run on together (the union of their affinities) and the node's cores (online; both no more
+// than their cgroup allows).
 struct NodeThreads {
   int ranks = 1;
   int threads = 1;
@@ -146,8 +146,8 @@ bool affinity(cpu_set_t& allowed) {
   return sched_getaffinity(0, sizeof allowed, &allowed) == 0;
 }
 
-// The fewest cores any rank of `world` may run on (its CPU affinity; `threads` where the
-// affinity cannot be read).
+// The fewest cores any rank of `world` may run on (its CPU affinity, or fewer where its cgroup
+// allows fewer: cgroup_limit > 0; `threads` where neither can be read).
 int fewest_cores(int threads, MPI_Comm world, int cgroup_limit) {
   int cores = threads;
   cpu_set_t allowed;
