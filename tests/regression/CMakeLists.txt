@@ -338,22 +338,6 @@ function(movbed_pgs_error name lines regex)
 endfunction()
 movbed_pgs_error(keyword "${_ms}\\npair_style none\\nfix c all multisphere/pgs histroy reset"
   "unknown keyword 'histroy' \\(allowed: history, lost, lost_limit, max_overlap, mass_properties, threads")
-# The default of every `threads` keyword, OMP_NUM_THREADS, within the keyword's range; a given
-# `threads` overrides it.
-movbed_add_test(NAME styles.threads_default_range NP 1 LABELS quick
-  DRIVER ${_check} --rc nonzero
-    --input "in.pgs=${_ms}\\npair_style none\\nfix c all multisphere/pgs"
-    --expect "fix multisphere/pgs command: keyword 'threads' is not given, and its default, OMP_NUM_THREADS=2000, is above its range 1..1024"
-    -- env OMP_NUM_THREADS=2000 $<TARGET_FILE:movbed> -in in.pgs -log none)
-movbed_add_test(NAME styles.threads_default_range.fluid NP 1 LABELS quick
-  DRIVER ${_check} --rc nonzero
-    --input "in.fluid=${_ms}\\nfix f all movbed/fluid cells 4 4 4"
-    --expect "fix movbed/fluid command: keyword 'threads' is not given, and its default, OMP_NUM_THREADS=2000, is above its range 1..1024"
-    -- env OMP_NUM_THREADS=2000 $<TARGET_FILE:movbed> -in in.fluid -log none)
-movbed_add_test(NAME styles.threads_default_range.given NP 1 LABELS quick
-  DRIVER ${_check} --reject "ERROR"
-    --input "in.pgs=${_ms}\\npair_style none\\nfix c all multisphere/pgs threads 1\\nfix f all movbed/fluid cells 4 4 4 threads 1"
-    -- env OMP_NUM_THREADS=2000 $<TARGET_FILE:movbed> -in in.pgs -log none)
 movbed_pgs_error(value "${_ms}\\npair_style none\\nfix c all multisphere/pgs history sticky"
   "keyword 'history' expects reset.liggghts, got 'sticky'")
 movbed_pgs_error(threads "${_ms}\\npair_style none\\nfix c all multisphere/pgs threads 0"
@@ -399,6 +383,22 @@ movbed_pgs_error(check_timestep_keyword "${_ms}\npair_style none\nfix ts all che
   "unknown keyword 'warm' \\(allowed: warn, error, vmax\\)")
 movbed_pgs_error(check_timestep_error "${_ms}\ncreate_atoms 1 single 0.5 0.5 0.5 units box\nset atom * diameter 0.01 density 2500\nneighbor 0.003 bin\npair_style none\nfix ts all check/timestep/pgs 1 0.1 0.1 error yes\ntimestep 1e-4\nrun 1"
   "fix check/timestep/pgs at step 1: time step is [0-9.]+ % of the Rayleigh time \\(limit 10 %\\)")
+# The default of every `threads` keyword, OMP_NUM_THREADS, within the keyword's range; a given
+# `threads` overrides it.
+movbed_add_test(NAME styles.threads_default_range NP 1 LABELS quick
+  DRIVER ${_check} --rc nonzero
+    --input "in.pgs=${_ms}\\npair_style none\\nfix c all multisphere/pgs"
+    --expect "fix multisphere/pgs command: keyword 'threads' is not given, and its default, OMP_NUM_THREADS=2000, is above its range 1..1024"
+    -- env OMP_NUM_THREADS=2000 $<TARGET_FILE:movbed> -in in.pgs -log none)
+movbed_add_test(NAME styles.threads_default_range.fluid NP 1 LABELS quick
+  DRIVER ${_check} --rc nonzero
+    --input "in.fluid=${_ms}\\nfix f all movbed/fluid cells 4 4 4"
+    --expect "fix movbed/fluid command: keyword 'threads' is not given, and its default, OMP_NUM_THREADS=2000, is above its range 1..1024"
+    -- env OMP_NUM_THREADS=2000 $<TARGET_FILE:movbed> -in in.fluid -log none)
+movbed_add_test(NAME styles.threads_default_range.given NP 1 LABELS quick
+  DRIVER ${_check} --reject "ERROR"
+    --input "in.pgs=${_ms}\\npair_style none\\nfix c all multisphere/pgs threads 1\\nfix f all movbed/fluid cells 4 4 4 threads 1"
+    -- env OMP_NUM_THREADS=2000 $<TARGET_FILE:movbed> -in in.pgs -log none)
 
 # A run gone wrong (issue 11, item 5), on the scene of in.lost: a time step beyond the Rayleigh
 # time stops at set-up, one above 20 % of it warns; clumps placed on each other stop with the
