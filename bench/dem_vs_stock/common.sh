@@ -26,7 +26,8 @@ need_bed() {
 # executable has taken on this bed (kept in steady_best.txt; a host can be steadily slow while
 # another guest loads it, and then spoils the runs after the check). Says which, and with
 # WAIT_STEADY=M tries again every minute for up to M minutes (default 0: goes on at once). The
-# bench goes on either way.
+# bench then goes on either way, or with IF_STEADY=1 stops (exit status 3) where the host is still
+# busy: a caller that retries later gets only runs timed on a steady host.
 steady_host() {
   local limit=${WAIT_STEADY:-0} start=$SECONDS busy times verdict fastest key best=""
   busy=$(cd "$here" && /usr/bin/python3 -c "import report; print(report.BUSY_SPREAD)")
@@ -72,6 +73,11 @@ steady_host() {
     echo "$script: the host is $verdict (the same 400 serial steps took ${times[*]} s)"
     [[ $verdict == steady* ]] && return 0
     if ((SECONDS - start + 60 > 60 * limit)); then
+      if [[ ${IF_STEADY:-0} == 1 ]]; then
+        echo "$script: still busy after $(((SECONDS - start) / 60)) min (WAIT_STEADY=$limit);" \
+          "not timing (IF_STEADY=1): exit status 3"
+        exit 3
+      fi
       ((limit > 0)) && echo "$script: still busy after $(((SECONDS - start) / 60)) min" \
         "(WAIT_STEADY=$limit); timing anyway"
       ((limit == 0)) && echo "$script: timing anyway (WAIT_STEADY=M waits up to M minutes for a" \

@@ -7,7 +7,8 @@
 # and writes docs/benchmarks/dem_integrator.md.
 # Usage: bench/dem_vs_stock/integrator.sh [work-folder]   (default build/bench/dem_vs_stock)
 # Environment: NSTEPS (default 2000), REPEATS (default 3), MOVBED, WAIT_STEADY=M (before timing,
-# wait up to M minutes for a steady host: common.sh, steady_host).
+# wait up to M minutes for a steady host: common.sh, steady_host); with IF_STEADY=1 it stops, exit
+# status 3, where the host is still busy.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 source "$here/common.sh"

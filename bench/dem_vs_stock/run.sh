@@ -17,10 +17,10 @@
 #      what bounds 2 threads and 2 ranks, the cost of moving data between the cores before and
 #      after, and before each repeat of a scene: cross_core.cpp) and write docs/benchmarks/dem.md.
 # Usage: bench/dem_vs_stock/run.sh [work-folder]   (default build/bench/dem_vs_stock)
-# Environment: NSTEPS (default 2000), REPEATS (default 2), SCENES (default "bed rain"),
-# SETTLE_TIME (default 1.0 s), MOVBED, PROFILE=1 (adds a perf profile of the serial
-# multisphere/pgs run on each scene to the report), WAIT_STEADY=M (before timing, wait up to M
-# minutes for a steady host: common.sh, steady_host).
+# Environment: NSTEPS (default 2000), REPEATS (default 2), SCENES (default "bed rain"), SETTLE_TIME
+# (default 1.0 s), MOVBED, PROFILE=1 (adds a perf profile of the serial multisphere/pgs run on each
+# scene to the report), WAIT_STEADY=M (before timing, wait up to M minutes for a steady host:
+# common.sh, steady_host); with IF_STEADY=1 it stops, exit status 3, where the host is still busy.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 source "$here/common.sh"

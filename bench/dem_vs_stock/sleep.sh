@@ -14,10 +14,10 @@
 # per-size transport) and writes docs/benchmarks/dem_sleep.md.
 # Usage: bench/dem_vs_stock/sleep.sh [work-folder]   (default build/bench/dem_vs_stock; run
 # bench/dem_vs_stock/run.sh first: it packs bed.restart)
-# Environment: NSTEPS (2000), WARMUP (2000), REPEATS (2), SETTLE_TIME (1.0), T (3), NP (2),
-# SCENES (default "settle bed rain channel"), MOVBED, OPTIONS (the sleep keywords, default
-# "sleep yes"), WAIT_STEADY=M (before timing, wait up to M minutes for a steady host: common.sh,
-# steady_host).
+# Environment: NSTEPS (2000), WARMUP (2000), REPEATS (2), SETTLE_TIME (1.0), T (3), NP (2), SCENES
+# (default "settle bed rain channel"), MOVBED, OPTIONS (the sleep keywords, default "sleep yes"),
+# WAIT_STEADY=M (before timing, wait up to M minutes for a steady host: common.sh, steady_host);
+# with IF_STEADY=1 it stops, exit status 3, where the host is still busy.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 source "$here/common.sh"
