@@ -346,8 +346,11 @@ void SortedGrid::find_pairs(std::vector<int>& pairs, int threads) const {
       chunk_owner_.push_back(thread_of(b, n, threads));  // the thread that gathered it
     }
   }
+  // the chunks grouped by their thread, in chunk order within each
+  group_by_key(chunk_owner_.data(), static_cast<int>(chunk_owner_.size()), threads, owner_start_,
+               owner_chunks_, 1);
   chunked_.run_owned(
-      chunk_owner_, threads,
+      owner_chunks_, owner_start_, threads,
       [&](int c, std::vector<int>& out) {
         search(chunks_[c].phase, chunks_[c].begin, chunks_[c].end, out);
       },

@@ -134,6 +134,7 @@ class SortedGrid {
   static constexpr int kChunk = 256;
   mutable std::vector<Chunk> chunks_;
   mutable std::vector<int> chunk_owner_;  // the thread of each chunk's gather (gather_sorted)
+  mutable std::vector<int> owner_start_, owner_chunks_;  // the chunks grouped by that thread
   mutable OrderedChunks chunked_;
 };
 

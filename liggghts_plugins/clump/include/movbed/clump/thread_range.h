@@ -222,19 +222,13 @@ class OrderedChunks {
     join(joined);
   }
 
-  // owner[c] in [0, threads): the thread that chunk c goes to first.
+  // chunks[bounds[t] .. bounds[t + 1]) are the chunks that thread t takes first, in that order
+  // (bounds: threads + 1 entries from 0 to n, the n chunks each once).
   template <class Work>
-  void run_owned(const std::vector<int>& owner, int threads, Work work, std::vector<int>& joined) {
-    const int n = static_cast<int>(owner.size());
-    start(n, threads);
-    // the chunks grouped by owner, in chunk order within each: items [bounds[t], bounds[t+1])
-    bounds_.assign(static_cast<std::size_t>(threads) + 1, 0);
-    for (int c = 0; c < n; ++c) ++bounds_[owner[c] + 1];
-    for (int t = 0; t < threads; ++t) bounds_[t + 1] += bounds_[t];
-    fill_.assign(bounds_.begin(), bounds_.end() - 1);
-    items_.resize(static_cast<std::size_t>(n));
-    for (int c = 0; c < n; ++c) items_[fill_[owner[c]]++] = c;
-    share_.reset(bounds_.data(), threads, 1);
+  void run_owned(const std::vector<int>& chunks, const std::vector<int>& bounds, int threads,
+                 Work work, std::vector<int>& joined) {
+    start(static_cast<int>(chunks.size()), threads);
+    share_.reset(bounds.data(), threads, 1);
 #pragma omp parallel num_threads(threads)
     {
       const int me = thread_index();
@@ -242,7 +236,7 @@ class OrderedChunks {
       out.clear();
       StealingRanges::Block block;
       while (share_.next(me, block))
-        for (int k = block.first; k < block.last; ++k) run_chunk(items_[k], me, out, work);
+        for (int k = block.first; k < block.last; ++k) run_chunk(chunks[k], me, out, work);
     }
     join(joined);
   }
@@ -273,8 +267,7 @@ class OrderedChunks {
   }
   std::vector<std::vector<int>> lists_;
   std::vector<Span> spans_;
-  std::vector<int> bounds_, fill_, items_;  // run_owned: the chunks grouped by owner
-  StealingRanges share_;
+  StealingRanges share_;  // run_owned
 };
 
 }  // namespace movbed::clump
