@@ -60,15 +60,17 @@ cross_core() {
 rm -f cross_core_*.txt
 cross_core start
 
-# name ranks clumpfix pairstyle options [core] (stock and movbed alternate). The last two
+# name ranks clumpfix pairstyle options [core] (stock and movbed alternate; the serial
+# multisphere/pgs run is followed at once by its 2-thread and 2-rank runs, the peers of the
+# target ratios, so that the host changes little between them). The last two
 # pin the serial multisphere/pgs run to one core each (taskset): on a shared virtual machine
 # the cores are not always equally fast, and a run split evenly over two waits for the slower.
 runs=(
   "stock          1 multisphere     gran -"
   "pgs            1 multisphere/pgs none history_liggghts"
-  "stock_np2      2 multisphere     gran -"
-  "pgs_np2        2 multisphere/pgs none history_liggghts"
   "pgs_threads2   1 multisphere/pgs none history_liggghts_threads_2"
+  "pgs_np2        2 multisphere/pgs none history_liggghts"
+  "stock_np2      2 multisphere     gran -"
   "pgs_reset      1 multisphere/pgs none -"
   "pgs_stockint   1 multisphere/pgs none history_liggghts_integrator_stock"
   "pgs_nosort     1 multisphere/pgs none history_liggghts_sort_0"
