@@ -119,6 +119,8 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   int find_wall_neighbours(const std::vector<char>& which);
   void check_wall_lists();
   void wall_contacts(std::size_t first, std::size_t last);
+  void choose_wall_kernels(std::size_t first, std::size_t last);
+  bool wall_kernel_agrees(std::size_t wall);
   void reset_body_forces();
   void store_history();
   void sort_clumps();
@@ -246,6 +248,13 @@ class FixMultispherePgs : public LAMMPS_NS::FixMultisphere {
   // a checked list held an atom (from then on this fix builds them)
   std::vector<char> wall_marked_;
   bool wall_lists_checked_ = false;
+  // per taken wall, what computes its contacts: kWallKernel (clump::hertz_mindlin_wall_force,
+  // once it gave the wall's own model's bits on probe contacts: wall_kernel_agrees), kWallModel
+  // (the wall's IGranularWall::compute_force), or kWallUnchecked (the model, until a probe)
+  enum : signed char { kWallUnchecked = 0, kWallKernel = 1, kWallModel = -1 };
+  std::vector<signed char> wall_kernel_;
+  std::vector<std::vector<clump::ContactCoefficients>> wall_coefficients_;  // [wall][atom type]
+  std::string wall_kernels_reported_;  // the walls named in the kernel log line, last time
   // ... and fix gravity where it is in that run of post_force fixes (may_take_gravity): its
   // pass over the atoms of its group that are in no clump (free_atoms, in index order, as of
   // the last reneighbouring), before the walls from walls_[before_wall] on.

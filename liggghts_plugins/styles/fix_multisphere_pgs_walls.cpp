@@ -32,6 +32,7 @@
 #include "granular_wall.h"
 #include "liggghts_access.h"
 #include "modify.h"
+#include "movbed/clump/contact_law.h"
 #include "movbed/clump/thread_range.h"
 #include "neighbor.h"
 #include "primitive_wall.h"
@@ -88,6 +89,8 @@ void FixMultispherePgs::take_walls(bool take) {
   }
   walls_.clear();
   wall_views_.clear();
+  wall_kernel_.clear();
+  wall_coefficients_.clear();
   gravities_.clear();
   wall_marked_.clear();
   wall_lists_checked_ = false;
@@ -130,6 +133,14 @@ void FixMultispherePgs::take_walls(bool take) {
       }
       walls_.push_back(static_cast<LAMMPS_NS::FixWallGran*>(fix));
       wall_views_.push_back(wall_gran_view(*walls_.back()));
+      LAMMPS_NS::FixWallGran& wall = *walls_.back();
+      const bool hertz_history = wall.contact_match("normal", "hertz") &&
+                                 wall.contact_match("tangential", "history") && wall.dnum() == 3;
+      wall_kernel_.push_back(hertz_history ? kWallUnchecked : kWallModel);
+      wall_coefficients_.emplace_back();
+      for (int t = 0; t <= atom->ntypes; ++t)  // (type 0: none)
+        wall_coefficients_.back().push_back(
+            coefficients_.at(std::max(t, 1), wall.atom_type_wall()));
     } else if (list[k] != mine) {
       order.push_back(list[k]);
     }
@@ -297,12 +308,45 @@ void FixMultispherePgs::post_force(int) {
 
 namespace {
 
+// The wall contact of atom i through movbed's kernel: what Granular::compute_force computes
+// and adds for a Hertz model with tangential history at its default settings (the wall's
+// kernel choice checks that on probe contacts), with the coefficients of the atom's type and
+// the wall's. delta and deltan as PrimitiveWall::resolveContact gives them.
+inline void kernel_wall_contact(const LAMMPS_NS::Atom& atom, int i, const double delta[3],
+                                double deltan, const clump::ContactCoefficients* wall_types,
+                                double dt, bool update_history, double* shear) {
+  clump::WallContact c;
+  for (int a = 0; a < 3; ++a) c.delta[a] = -delta[a];
+  c.overlap = -deltan;
+  c.r_i = atom.radius[i];
+  c.m_i = atom.rmass[i];
+  c.v_i = atom.v[i];
+  c.w_i = atom.omega[i];
+  clump::WallForce out;
+  clump::hertz_mindlin_wall_force(c, wall_types[atom.type[i]], dt, update_history, shear, out);
+  for (int a = 0; a < 3; ++a) {
+    atom.f[i][a] += out.F[a];
+    atom.torque[i][a] += out.torque[a];
+  }
+}
+
 // FixWallGran::post_force_primitive's loop over one wall's neighbour list, for the atoms in
 // [first, last) only (the list holds owned atoms in index order; the others are another
-// thread's).
+// thread's). wall_types: the coefficients of each atom type with the wall's (indexed by atom
+// type) where movbed's kernel computes the touching contacts, else null (the wall's model).
+// The rows an entry reads are prefetched a few entries ahead: the list is sparse in the atoms,
+// and the loop waits mostly on memory, not on the contact arithmetic.
+// NOTE: hand runs, bench bed, 1000 steps, 1 thread, 2026-12-25, host busy (alternating): the
+// walls stage took 0.154-0.171 of the loop with the wall's model for every contact (perf: the
+// model's call about 15 % of the stage, the rest the loads of each entry's rows), 0.147-0.162
+// with the kernel, 0.136-0.141 with the kernel and the vector rows prefetched, 0.098-0.118
+// with the radius, mask, mass and type prefetched too; the dumps of the bed (1000 steps) and of
+// the rain (600 steps, 1 and 2 threads) the same files as with the model.
 void primitive_wall_contacts(LAMMPS_NS::FixWallGran& wall, const WallGranView& view,
-                             LAMMPS_NS::Atom& atom, double distance_multiplier, int first,
-                             int last) {
+                             LAMMPS_NS::Atom& atom, double distance_multiplier, int first, int last,
+                             const clump::ContactCoefficients* wall_types, double dt) {
+  const bool update_history = view.computeflag && view.shearupdate;
+  constexpr int kAhead = 8;
   LIGGGHTS::ContactModels::SurfacesIntersectData sidata;
   sidata.is_wall = true;
   double delta[3] = {};
@@ -316,13 +360,29 @@ void primitive_wall_contacts(LAMMPS_NS::FixWallGran& wall, const WallGranView& v
   int* neighbours = nullptr;
   const int count = wall.primitiveWall()->getNeighbors(neighbours);
   const int* begin = std::lower_bound(neighbours, neighbours + count, first);
-  for (const int* it = begin; it != neighbours + count && *it < last; ++it) {
+  const int* const end = neighbours + count;
+  for (const int* it = begin; it != end && *it < last; ++it) {
     const int i = *it;
+    if (it + kAhead < end) {  // the per-atom rows an entry reads, kAhead entries ahead
+      const int ahead = it[kAhead];
+      __builtin_prefetch(x[ahead]);
+      __builtin_prefetch(atom.f[ahead], 1);
+      __builtin_prefetch(atom.torque[ahead], 1);
+      __builtin_prefetch(atom.v[ahead]);
+      __builtin_prefetch(atom.omega[ahead]);
+      if (history) __builtin_prefetch(history[ahead], 1);
+      __builtin_prefetch(radius + ahead);
+      __builtin_prefetch(mask + ahead);
+      __builtin_prefetch(atom.rmass + ahead);
+      __builtin_prefetch(atom.type + ahead);
+    }
     if (!(mask[i] & wall.groupbit)) continue;
     sidata.radi = radius[i];
     const double deltan = wall.primitiveWall()->resolveContact(x[i], sidata.radi, delta);
     if (deltan > cut) continue;
-    if (deltan <= 0 || deltan < distance_multiplier * radius[i]) {
+    if (deltan <= 0 && wall_types != nullptr) {
+      kernel_wall_contact(atom, i, delta, deltan, wall_types, dt, update_history, history[i]);
+    } else if (deltan <= 0 || deltan < distance_multiplier * radius[i]) {
       const bool intersect = deltan <= 0;
       sidata.i = i;
       sidata.contact_history = history ? history[i] : nullptr;
@@ -359,6 +419,118 @@ int wall_split(const std::vector<std::pair<const int*, int>>& lists, long entrie
 
 }  // namespace
 
+// Which of the walls [first, last) not yet checked movbed's kernel may take (wall_kernel_agrees),
+// once this rank holds an atom to probe with; says so in the log the first time.
+void FixMultispherePgs::choose_wall_kernels(std::size_t first, std::size_t last) {
+  if (atom->nlocal == 0) return;
+  bool chose = false;
+  for (std::size_t w = first; w < last; ++w)
+    if (wall_kernel_[w] == kWallUnchecked) {
+      wall_kernel_[w] = wall_kernel_agrees(w) ? kWallKernel : kWallModel;
+      chose = true;
+    }
+  if (!chose) return;
+  std::string kernel, model, names;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    if (wall_kernel_[w] == kWallUnchecked) continue;
+    std::string& to = wall_kernel_[w] == kWallKernel ? kernel : model;
+    to += std::string(to.empty() ? "" : " ") + walls_[w]->id;
+    names += std::string(walls_[w]->id) + (wall_kernel_[w] == kWallKernel ? "+ " : "- ");
+  }
+  if (names == wall_kernels_reported_ || comm->me != 0) return;
+  wall_kernels_reported_ = names;
+  std::string line;
+  if (!kernel.empty())
+    line += "fix multisphere/pgs: fix wall/gran " + kernel +
+            ": touching contacts by movbed's Hertz wall kernel (the wall's own model's results "
+            "to the bit on probe contacts)\n";
+  if (!model.empty())
+    line += "fix multisphere/pgs: fix wall/gran " + model +
+            ": contacts by the wall's own model (not Hertz with tangential history at its "
+            "default settings, or a probe contact gave other bits than movbed's kernel)\n";
+  if (screen) std::fputs(line.c_str(), screen);
+  if (logfile) std::fputs(line.c_str(), logfile);
+}
+
+// Whether movbed's wall kernel (clump::hertz_mindlin_wall_force with the coefficients this fix
+// read) gives the results of the wall's own model, to the bit, on probe contacts with every atom
+// type: approaching and sticking (the tangential damping), separating fast from a small overlap
+// (a negative normal force, which the model's limitForce would clamp), sliding (the Coulomb
+// cap), and with the history not updated (LIGGGHTS' setup). The model's settings are out of
+// reach of this fix; the probes catch those that change a force. The probes run the model's
+// compute_force on owned atom 0 (its force, torque, velocities, type and wall history set for
+// the probe and put back after).
+bool FixMultispherePgs::wall_kernel_agrees(std::size_t w) {
+  LAMMPS_NS::FixWallGran& wall = *walls_[w];
+  WallGranView& view = wall_views_[w];
+  const int i = 0;
+  double** history = view.history->array_atom;
+  double* const rows[5] = {atom->f[i], atom->torque[i], atom->v[i], atom->omega[i], history[i]};
+  double saved[5][3];
+  for (int r = 0; r < 5; ++r) std::copy(rows[r], rows[r] + 3, saved[r]);
+  const int saved_type = atom->type[i];
+  const int saved_compute = view.computeflag, saved_shear = view.shearupdate;
+  const double radius = atom->radius[i], mass = atom->rmass[i];
+  // the wall normal n, a tangent t and t x n (unit vectors, in sevenths)
+  const double n[3] = {2.0 / 7, 3.0 / 7, 6.0 / 7}, t[3] = {3.0 / 7, -6.0 / 7, 2.0 / 7};
+  const double axis[3] = {-6.0 / 7, -2.0 / 7, 3.0 / 7};
+  struct Probe {
+    double overlap, v_normal, v_tangent, spin, shear;  // overlap and shear / radius
+    bool update;
+  };
+  const Probe probes[] = {{1e-2, -0.5, 0.05, 3.0, 0.0, true},
+                          {1e-6, 5.0, 0.0, 0.0, 0.0, true},
+                          {3e-2, -0.1, 0.5, 20.0, 5e-2, true},
+                          {1e-2, -0.5, 0.05, 3.0, 1e-3, false}};
+  bool agree = true;
+  for (int type = 1; type <= atom->ntypes && agree; ++type)
+    for (const Probe& p : probes) {
+      atom->type[i] = type;
+      double v[3], spin[3], shear[3];
+      for (int a = 0; a < 3; ++a) {
+        v[a] = p.v_normal * n[a] + p.v_tangent * t[a];
+        spin[a] = p.spin * axis[a];
+        shear[a] = p.shear * radius * t[a];
+        atom->f[i][a] = atom->torque[i][a] = 0.0;
+        atom->v[i][a] = v[a];
+        atom->omega[i][a] = spin[a];
+        history[i][a] = shear[a];
+      }
+      view.computeflag = 1;
+      view.shearupdate = p.update ? 1 : 0;
+      // as primitive_wall_contacts calls the model: delta and the overlap from resolveContact
+      double delta[3];
+      const double deltan = -p.overlap * radius;
+      for (int a = 0; a < 3; ++a) delta[a] = -(radius + deltan) * n[a];
+      LIGGGHTS::ContactModels::SurfacesIntersectData sidata;
+      sidata.is_wall = true;
+      sidata.radi = radius;
+      sidata.i = i;
+      sidata.contact_history = history[i];
+      sidata.deltan = -deltan;
+      for (int a = 0; a < 3; ++a) sidata.delta[a] = -delta[a];
+      double v_wall[3] = {0., 0., 0.};
+      view.model->compute_force(&wall, sidata, true, v_wall);
+      clump::WallContact c;
+      for (int a = 0; a < 3; ++a) c.delta[a] = -delta[a];
+      c.overlap = -deltan, c.r_i = radius, c.m_i = mass, c.v_i = v, c.w_i = spin;
+      clump::WallForce out;
+      clump::hertz_mindlin_wall_force(c, wall_coefficients_[w][type], update->dt, p.update, shear,
+                                      out);
+      for (int a = 0; a < 3; ++a) {
+        const double want_f = 0.0 + out.F[a], want_torque = 0.0 + out.torque[a];
+        agree = agree && std::memcmp(&want_f, &atom->f[i][a], sizeof(double)) == 0 &&
+                std::memcmp(&want_torque, &atom->torque[i][a], sizeof(double)) == 0 &&
+                std::memcmp(&shear[a], &history[i][a], sizeof(double)) == 0;
+      }
+    }
+  for (int r = 0; r < 5; ++r) std::copy(saved[r], saved[r] + 3, rows[r]);
+  atom->type[i] = saved_type;
+  view.computeflag = saved_compute;
+  view.shearupdate = saved_shear;
+  return agree;
+}
+
 // What each wall's post_force and post_force_wall set before the loop (the same values), then
 // the loops: each thread takes a range of atoms through every wall in order. Where the ranges
 // fall changes no result (each atom's walls stay in order on one thread), only the time: the
@@ -387,6 +559,8 @@ void FixMultispherePgs::wall_contacts(std::size_t first_wall, std::size_t last_w
     view.rmass = atom->rmass;
     view.cutneighmax = neighbor->cutneighmax;
   }
+  choose_wall_kernels(first_wall, last_wall);
+  const double dt = update->dt;
   const int nlocal = atom->nlocal;
   wall_lists_.clear();
   long total = 0;
@@ -428,7 +602,9 @@ void FixMultispherePgs::wall_contacts(std::size_t first_wall, std::size_t last_w
     while (wall_share_.next(me, block)) {
       const int first = atom_at(block.first), last = atom_at(block.last);
       for (std::size_t w = first_wall; w < last_wall; ++w)
-        primitive_wall_contacts(*walls_[w], wall_views_[w], *atom, multiplier, first, last);
+        primitive_wall_contacts(
+            *walls_[w], wall_views_[w], *atom, multiplier, first, last,
+            wall_kernel_[w] == kWallKernel ? wall_coefficients_[w].data() : nullptr, dt);
       entries += block.last - block.first;
     }
     if (team == parts) {

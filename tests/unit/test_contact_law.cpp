@@ -4,6 +4,7 @@
 // model lists style_*_model.h that Debian does not install are generated in the build tree by
 // tests/CMakeLists.txt), with its coefficients from LIGGGHTS' property registry
 // (createYeff, createGeff, createBetaEff, coefficientFriction of two atom types).
+// The same model made for a wall (is_wall) is the oracle of the wall kernel, bit for bit.
 // Sweep: overlaps 1e-7..0.3 of the smaller radius, size ratios to 10, mass ratios, approach and
 // tangential velocities, spins, initial shear from zero to far beyond the Coulomb limit, with
 // and without history update. Required: force, both torques and the updated shear equal to
@@ -59,24 +60,34 @@ class ContactLaw : public ::testing::Test {
                    "0.3 0.9"});
     LAMMPS_NS::LAMMPS* lmp = &li_->lmp();
     oracle_ = new Oracle(lmp, &history_, false, Oracle::STYLE_HASHCODE);
-    Settings settings(lmp);
-    oracle_->registerSettings(settings);
-    oracle_->postSettings(&history_);
+    wall_oracle_ = new Oracle(lmp, &wall_history_, true, Oracle::STYLE_HASHCODE);
+    const auto set_up = [&](Oracle* model, CountingHistory* history) {
+      Settings settings(lmp);  // the defaults, as `model hertz tangential history` alone
+      model->registerSettings(settings);
+      model->postSettings(history);
+    };
+    set_up(oracle_, &history_);
+    set_up(wall_oracle_, &wall_history_);
     lmp->force->registry.init();  // as LIGGGHTS' pair/wall init: registry first, then connect
     oracle_->connectToProperties(lmp->force->registry);
+    wall_oracle_->connectToProperties(lmp->force->registry);
   }
   static void TearDownTestSuite() {
+    delete wall_oracle_;
     delete oracle_;
     delete li_;
   }
   static LiggghtsInstance* li_;
   static Oracle* oracle_;
-  static CountingHistory history_;
+  static Oracle* wall_oracle_;  // as fix wall/gran's model (is_wall)
+  static CountingHistory history_, wall_history_;
 };
 
 LiggghtsInstance* ContactLaw::li_ = nullptr;
 Oracle* ContactLaw::oracle_ = nullptr;
+Oracle* ContactLaw::wall_oracle_ = nullptr;
 CountingHistory ContactLaw::history_;
+CountingHistory ContactLaw::wall_history_;
 
 clump::ContactCoefficients movbed_coefficients(int ti, int tj) {
   clump::ContactCoefficients c;
@@ -259,6 +270,84 @@ TEST_F(ContactLaw, BatchKernelBitIdenticalToScalar) {
   EXPECT_EQ(lanes, clump::ContactBatch::kSize * (clump::ContactBatch::kSize + 1));
   EXPECT_GT(sliding, 200);  // sheared lanes: the Coulomb cap's branches both run
   EXPECT_GT(sticking, 200);
+}
+
+// The wall kernel (hertz_mindlin_wall_force) against the same model made for a wall, set up as
+// Granular::compute_force sets it up for a primitive wall (fix_wall_gran_base.h: r = r_i less
+// the overlap, R* = r_i, m* = m_i, the wall at rest, i_forces zeroed), bit for bit (memcmp):
+// force, torque and the updated wall history, over the sweep of the pair test (the wall's atom
+// type either type), with and without history update.
+TEST_F(ContactLaw, WallKernelBitIdenticalToLiggghts) {
+  ASSERT_EQ(wall_history_.n, 3);
+  std::mt19937 rng(161803);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
+  int sliding = 0, sticking = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int ti = 1 + trial % 2, tw = 1 + (trial / 2) % 2;
+    const double r_i = 0.002 + 0.05 * pos(rng);
+    const double overlap = std::min(0.3, std::pow(10.0, -7.0 + 6.5 * pos(rng))) * r_i;
+    double n[3] = {u(rng), u(rng), u(rng)};
+    const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    double v_i[3], w_i[3], v_wall[3] = {0.0, 0.0, 0.0};
+    clump::WallContact c;
+    for (int k = 0; k < 3; ++k) {
+      c.delta[k] = (r_i - overlap) * n[k] / nn;
+      v_i[k] = 2 * u(rng);
+      w_i[k] = 50 * u(rng);
+    }
+    c.overlap = overlap, c.r_i = r_i, c.m_i = 0.01 + 5 * pos(rng), c.v_i = v_i, c.w_i = w_i;
+    const double shear_size = std::pow(10.0, -9.0 + 7.0 * pos(rng)) * (trial % 7 == 0 ? 0 : 1);
+    const double shear0[3] = {shear_size * u(rng), shear_size * u(rng), shear_size * u(rng)};
+    const bool update = trial % 5 != 0;
+
+    SurfacesIntersectData sd;
+    double hist[3] = {shear0[0], shear0[1], shear0[2]};
+    sd.is_wall = true;
+    sd.i = 0;
+    sd.j = -tw;  // a primitive wall: minus its atom type
+    sd.itype = ti;
+    sd.jtype = tw;
+    sd.radi = r_i;
+    sd.deltan = overlap;
+    for (int k = 0; k < 3; ++k) sd.delta[k] = c.delta[k];
+    sd.r = sd.radi - sd.deltan;
+    sd.rsq = sd.r * sd.r;
+    sd.rinv = 1.0 / sd.r;
+    sd.area_ratio = 1.0;
+    for (int k = 0; k < 3; ++k) sd.en[k] = sd.delta[k] * sd.rinv;
+    sd.radsum = sd.radi;
+    sd.meff = sd.mi = c.m_i;
+    sd.v_i = v_i;
+    sd.v_j = v_wall;
+    sd.omega_i = w_i;
+    sd.contact_history = hist;
+    sd.contact_flags = nullptr;
+    sd.computeflag = 1;
+    sd.shearupdate = update ? 1 : 0;
+    ForceData fi, fj;  // zeroed, as compute_force's
+    wall_oracle_->surfacesIntersect(sd, fi, fj);
+
+    double shear[3] = {shear0[0], shear0[1], shear0[2]};
+    clump::WallForce out;
+    clump::hertz_mindlin_wall_force(c, movbed_coefficients(ti, tw), kDt, update, shear, out);
+    const std::string what = "trial " + std::to_string(trial);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(0, std::memcmp(&out.F[k], &fi.delta_F[k], sizeof(double)))
+          << what << " force " << out.F[k] << " against " << fi.delta_F[k];
+      EXPECT_EQ(0, std::memcmp(&out.torque[k], &fi.delta_torque[k], sizeof(double)))
+          << what << " torque " << out.torque[k] << " against " << fi.delta_torque[k];
+      EXPECT_EQ(0, std::memcmp(&shear[k], &hist[k], sizeof(double))) << what << " shear";
+    }
+    const double shear_after =
+        std::sqrt(shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
+    (shear_after > 0 && std::abs(sd.Fn) > 0 &&
+     sd.kt * shear_after >= 0.999999 * kMu[ti][tw] * std::abs(sd.Fn))
+        ? ++sliding
+        : ++sticking;
+    if (HasFailure()) break;
+  }
+  EXPECT_GT(sliding, 400);  // both branches of the Coulomb cap
+  EXPECT_GT(sticking, 400);
 }
 
 TEST_F(ContactLaw, CoefficientsMatchLiggghtsRegistry) {

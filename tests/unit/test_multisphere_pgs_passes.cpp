@@ -3,7 +3,9 @@
 // (Neighbor::decide) and the contacts and neighbour lists of primitive walls (fix wall/gran's
 // post_force and pre_force), threaded, and fix gravity's pass (on the atoms in no clump only).
 // It takes them at a run's set-up and gives them back at its end, so that between runs
-// LIGGGHTS clears, checks and calls the walls and gravity again.
+// LIGGGHTS clears, checks and calls the walls and gravity again. A Hertz wall with tangential
+// history has its touching contacts computed by movbed's kernel once probe contacts gave the
+// wall's own model's bits; a wall whose settings change them keeps its model.
 // Oracles: the user's neigh_modify settings and Verlet's own clearing after each run, and
 // LIGGGHTS' rule for the steps at which the check may rebuild (the fix cannot be unfixed: stock
 // fix multisphere holds the clump data). That the forces and the rebuild steps are those of
@@ -73,10 +75,12 @@ TEST_F(PgsPasses, TakenDuringTheRunGivenBackAfter) {
   EXPECT_EQ(styles::external_force_clear(*lmp.update->integrate), 0)
       << "Verlet's force clearing not given back";
   EXPECT_NE(stages.find("walls"), std::string::npos) << stages;
-  const std::string taken = last_log_line("fix multisphere/pgs: fix wall/gran");
-  EXPECT_EQ(taken,
+  EXPECT_EQ(last_log_line("fix multisphere/pgs: fix wall/gran floor: contacts and"),
             "fix multisphere/pgs: fix wall/gran floor: contacts and neighbour lists on 1 thread "
             "in this fix's post_force and pre_neighbor");
+  EXPECT_EQ(last_log_line("fix multisphere/pgs: fix wall/gran floor: touching"),
+            "fix multisphere/pgs: fix wall/gran floor: touching contacts by movbed's Hertz wall "
+            "kernel (the wall's own model's results to the bit on probe contacts)");
   EXPECT_EQ(last_log_line("fix multisphere/pgs: fix gravity"),
             "fix multisphere/pgs: fix gravity gravi: on the atoms in no clump only, in this "
             "fix's post_force");
@@ -101,6 +105,23 @@ TEST_F(PgsPasses, EachRunChecksWithItsOwnSettings) {
       << "a rebuild between the steps neigh_modify every allows: " << lmp.neighbor->lastcall;
   EXPECT_EQ(lmp.neighbor->every, 5) << "neigh_modify every not given back";
   EXPECT_EQ(styles::external_force_clear(*lmp.update->integrate), 0);
+}
+
+// A wall whose model's settings change the forces (limitForce clamps the negative normal force
+// of a fast separation): the probes find other bits than movbed's kernel, and the wall's own
+// model computes its contacts.
+TEST(PgsWallKernel, NotTakenWhereTheModelDiffers) {
+  LiggghtsInstance li;
+  li.commands(flying_clumps({"pair_style none",
+                             "fix floor all wall/gran model hertz tangential history primitive "
+                             "type 1 zplane -0.5 limitForce on"},
+                            "fix clumps all multisphere/pgs"));
+  li.commands({"run 20"});
+  EXPECT_EQ(last_log_line("fix multisphere/pgs: fix wall/gran floor: contacts by"),
+            "fix multisphere/pgs: fix wall/gran floor: contacts by the wall's own model (not "
+            "Hertz with tangential history at its default settings, or a probe contact gave "
+            "other bits than movbed's kernel)");
+  EXPECT_EQ(last_log_line("fix multisphere/pgs: fix wall/gran floor: touching"), "");
 }
 
 }  // namespace

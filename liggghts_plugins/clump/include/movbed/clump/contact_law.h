@@ -16,7 +16,8 @@
 //                   else Ft -= gt vtr
 //   F_i += Ft, F_j = -F_i, torque_i = -cr_i (en x Ft), torque_j = -cr_j (en x Ft)
 // with Y* = 1/((1-nu_i^2)/Y_i + (1-nu_j^2)/Y_j), G* = 1/(2(2-nu_i)(1+nu_i)/Y_i + ...),
-// beta = ln e/sqrt(ln^2 e + pi^2). Walls (fix wall/gran) use R* = r_i, m* = m_i.
+// beta = ln e/sqrt(ln^2 e + pi^2). Walls (fix wall/gran) use R* = r_i, m* = m_i
+// (hertz_mindlin_wall_force).
 // SI units throughout (LIGGGHTS' nktv2p = 1).
 #pragma once
 
@@ -174,6 +175,67 @@ inline void hertz_mindlin_force(const ContactPair& p, const ContactCoefficients&
     out.F[a] = Fn * k.en[a] + Ft[a];
     out.torque_i[a] = -k.cr_i * tor[a];
     out.torque_j[a] = -k.cr_j * tor[a];
+  }
+}
+
+// A sphere touching a wall of fix wall/gran that neither moves nor turns (a primitive: plane or
+// cylinder), as FixWallGran's primitive loop sets it up for Granular::compute_force
+// (fix_wall_gran_base.h) and surface_model_default.h's wall branch computes it: R* = r_i,
+// m* = m_i (the sphere's rmass), the wall's velocity zero.
+struct WallContact {
+  double delta[3];    // m, from the wall to the sphere's centre: |delta| = r_i - overlap
+  double overlap;     // m, >= 0: r_i less the centre's distance from the wall
+  double r_i, m_i;    // m, kg
+  const double* v_i;  // m/s
+  const double* w_i;  // 1/s
+};
+
+// What a wall contact adds to its sphere's force and torque (LIGGGHTS' i_forces).
+struct WallForce {
+  double F[3];
+  double torque[3];
+};
+
+// As contact_kinematics, for a wall: the distance is r_i - overlap (no square root), the
+// overlap used by the force is r_i less that distance, and the lever arm r_i - overlap / 2
+// takes the overlap given (LIGGGHTS computes them so; the two overlaps may differ in the last
+// bit).
+inline ContactKinematics wall_contact_kinematics(const WallContact& w) {
+  ContactKinematics k;
+  k.r = w.r_i - w.overlap;
+  k.rinv = 1.0 / k.r;
+  for (int a = 0; a < 3; ++a) k.en[a] = w.delta[a] * k.rinv;
+  k.m_eff = w.m_i;
+  const double* vr = w.v_i;  // v_i - 0: the wall does not move
+  k.vn = vr[0] * k.en[0] + vr[1] * k.en[1] + vr[2] * k.en[2];
+  const double vt[3] = {vr[0] - k.vn * k.en[0], vr[1] - k.vn * k.en[1], vr[2] - k.vn * k.en[2]};
+  k.dn = w.r_i - k.r;
+  k.cr_i = w.r_i - 0.5 * w.overlap;
+  k.cr_j = 0.0;
+  double wr[3];
+  for (int a = 0; a < 3; ++a) wr[a] = k.cr_i * w.w_i[a] * k.rinv;
+  const double* d = w.delta;
+  k.vtr[0] = vt[0] - (d[2] * wr[1] - d[1] * wr[2]);
+  k.vtr[1] = vt[1] - (d[0] * wr[2] - d[2] * wr[0]);
+  k.vtr[2] = vt[2] - (d[1] * wr[0] - d[0] * wr[1]);
+  return k;
+}
+
+// Hertz-Mindlin force of a sphere on a wall (fix wall/gran model hertz tangential history, its
+// default settings), the same operations as LIGGGHTS' in the same order: the force and torque
+// are summed into zeroed ForceData there, hence the 0.0 + (which turns a -0.0 into +0.0).
+// `shear` is the sphere's wall history for this wall, advanced when update_history is true.
+inline void hertz_mindlin_wall_force(const WallContact& w, const ContactCoefficients& c, double dt,
+                                     bool update_history, double shear[3], WallForce& out) {
+  const ContactKinematics k = wall_contact_kinematics(w);
+  double kt = 0, gamma_t = 0, Ft[3];
+  const double Fn = hertz_normal_force(k, w.r_i, c, kt, gamma_t);
+  mindlin_tangential_force(k, Fn, kt, gamma_t, c.mu, dt, update_history, shear, Ft);
+  const double tor[3] = {k.en[1] * Ft[2] - k.en[2] * Ft[1], k.en[2] * Ft[0] - k.en[0] * Ft[2],
+                         k.en[0] * Ft[1] - k.en[1] * Ft[0]};
+  for (int a = 0; a < 3; ++a) {
+    out.F[a] = (0.0 + Fn * k.en[a]) + Ft[a];
+    out.torque[a] = 0.0 + -k.cr_i * tor[a];
   }
 }
 
