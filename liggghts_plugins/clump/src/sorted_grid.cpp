@@ -317,6 +317,14 @@ void SortedGrid::find_pairs_of(const std::vector<char>& moving, const int* posit
 // search of the rain's 48,982 spheres repeated in one process, the two ways alternating, 40
 // times each: the search took 1.02-1.08 times longer with dynamic chunks than with owned ones
 // (median ratio in each of 4 runs; 9-13 ms on 2 threads, 14-19 ms on 1).
+// NOTE: hand runs 2026-12-25 (bench rain, 2000 steps, history liggghts, the cores 424 ns apart,
+// alternating): each chunk owned (gathered, then searched first) by the thread whose half of the
+// cells along the box's longest axis holds it, instead of halves of the sorted order (which run
+// z slowest, so cut across z): loop 4.32 and 4.39 s against 4.31 and 4.26 s, the rebuild 2.02
+// and 2.04 s against 1.98 and 1.95 s. Not kept. With the sub-stages timed (the same day, the
+// cores 416 ns apart) the rebuild took 2.73 s on one thread and 1.95-2.00 s on two: the search
+// 2.05 against 1.43-1.48 s (the grid build in it 0.29 against 0.24 s), the pair table's rebuild
+// 0.34 against 0.19 s, the sort of the pairs 0.045 against 0.09 s.
 void SortedGrid::find_pairs(std::vector<int>& pairs, int threads) const {
   const int levels = level_count();
   if (levels == 0) return;            // no spheres
