@@ -363,7 +363,7 @@ void primitive_wall_contacts(LAMMPS_NS::FixWallGran& wall, const WallGranView& v
   const int* const end = neighbours + count;
   for (const int* it = begin; it != end && *it < last; ++it) {
     const int i = *it;
-    if (it + kAhead < end) {  // the per-atom rows an entry reads, kAhead entries ahead
+    if (end - it > kAhead) {  // the per-atom rows an entry reads, kAhead entries ahead
       const int ahead = it[kAhead];
       __builtin_prefetch(x[ahead]);
       __builtin_prefetch(atom.f[ahead], 1);
@@ -420,7 +420,8 @@ int wall_split(const std::vector<std::pair<const int*, int>>& lists, long entrie
 }  // namespace
 
 // Which of the walls [first, last) not yet checked movbed's kernel may take (wall_kernel_agrees),
-// once this rank holds an atom to probe with; says so in the log the first time.
+// once this rank holds an atom to probe with; says so in the log (rank 0's choice) once every
+// taken wall chose, where that differs from the last line.
 void FixMultispherePgs::choose_wall_kernels(std::size_t first, std::size_t last) {
   if (atom->nlocal == 0) return;
   bool chose = false;
@@ -430,9 +431,10 @@ void FixMultispherePgs::choose_wall_kernels(std::size_t first, std::size_t last)
       chose = true;
     }
   if (!chose) return;
+  for (std::size_t w = 0; w < walls_.size(); ++w)  // one line once the walls of every group chose
+    if (wall_kernel_[w] == kWallUnchecked) return;
   std::string kernel, model, names;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
-    if (wall_kernel_[w] == kWallUnchecked) continue;
     std::string& to = wall_kernel_[w] == kWallKernel ? kernel : model;
     to += std::string(to.empty() ? "" : " ") + walls_[w]->id;
     names += std::string(walls_[w]->id) + (wall_kernel_[w] == kWallKernel ? "+ " : "- ");
@@ -459,7 +461,8 @@ void FixMultispherePgs::choose_wall_kernels(std::size_t first, std::size_t last)
 // cap), and with the history not updated (LIGGGHTS' setup). The model's settings are out of
 // reach of this fix; the probes catch those that change a force. The probes run the model's
 // compute_force on owned atom 0 (its force, torque, velocities, type and wall history set for
-// the probe and put back after).
+// the probe and put back after), then the kernel through kernel_wall_contact, the call the wall
+// loop makes, from the same state.
 bool FixMultispherePgs::wall_kernel_agrees(std::size_t w) {
   LAMMPS_NS::FixWallGran& wall = *walls_[w];
   WallGranView& view = wall_views_[w];
@@ -470,7 +473,7 @@ bool FixMultispherePgs::wall_kernel_agrees(std::size_t w) {
   for (int r = 0; r < 5; ++r) std::copy(rows[r], rows[r] + 3, saved[r]);
   const int saved_type = atom->type[i];
   const int saved_compute = view.computeflag, saved_shear = view.shearupdate;
-  const double radius = atom->radius[i], mass = atom->rmass[i];
+  const double radius = atom->radius[i];
   // the wall normal n, a tangent t and t x n (unit vectors, in sevenths)
   const double n[3] = {2.0 / 7, 3.0 / 7, 6.0 / 7}, t[3] = {3.0 / 7, -6.0 / 7, 2.0 / 7};
   const double axis[3] = {-6.0 / 7, -2.0 / 7, 3.0 / 7};
@@ -511,18 +514,20 @@ bool FixMultispherePgs::wall_kernel_agrees(std::size_t w) {
       for (int a = 0; a < 3; ++a) sidata.delta[a] = -delta[a];
       double v_wall[3] = {0., 0., 0.};
       view.model->compute_force(&wall, sidata, true, v_wall);
-      clump::WallContact c;
-      for (int a = 0; a < 3; ++a) c.delta[a] = -delta[a];
-      c.overlap = -deltan, c.r_i = radius, c.m_i = mass, c.v_i = v, c.w_i = spin;
-      clump::WallForce out;
-      clump::hertz_mindlin_wall_force(c, wall_coefficients_[w][type], update->dt, p.update, shear,
-                                      out);
+      // the same contact from the same state through the call primitive_wall_contacts makes
+      double model[3][3];
       for (int a = 0; a < 3; ++a) {
-        const double want_f = 0.0 + out.F[a], want_torque = 0.0 + out.torque[a];
-        agree = agree && std::memcmp(&want_f, &atom->f[i][a], sizeof(double)) == 0 &&
-                std::memcmp(&want_torque, &atom->torque[i][a], sizeof(double)) == 0 &&
-                std::memcmp(&shear[a], &history[i][a], sizeof(double)) == 0;
+        model[0][a] = atom->f[i][a], model[1][a] = atom->torque[i][a];
+        model[2][a] = history[i][a];
+        atom->f[i][a] = atom->torque[i][a] = 0.0;
+        history[i][a] = shear[a];
       }
+      kernel_wall_contact(*atom, i, delta, deltan, wall_coefficients_[w].data(), update->dt,
+                          p.update, history[i]);
+      for (int a = 0; a < 3; ++a)
+        agree = agree && std::memcmp(&model[0][a], &atom->f[i][a], sizeof(double)) == 0 &&
+                std::memcmp(&model[1][a], &atom->torque[i][a], sizeof(double)) == 0 &&
+                std::memcmp(&model[2][a], &history[i][a], sizeof(double)) == 0;
     }
   for (int r = 0; r < 5; ++r) std::copy(saved[r], saved[r] + 3, rows[r]);
   atom->type[i] = saved_type;

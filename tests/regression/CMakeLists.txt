@@ -127,8 +127,9 @@ movbed_add_test(NAME styles.multisphere_pgs.drop_mesh NP 2 LABELS quick
 
 # 500 clumps colliding from the first step: per clump over the first 200 steps. Keyword sort
 # (the clump order, by default at the set-up and every 1000 steps) also every 20 steps, and off.
-# The walls' contacts, on the fix's threads, give LIGGGHTS' own bits (pgs_walls_liggghts: with
-# store_force yes, which changes no force, the walls stay LIGGGHTS').
+# The walls' contacts, on the fix's threads and (Hertz with tangential history) by movbed's wall
+# kernel, give LIGGGHTS' own bits (pgs_walls_liggghts: with store_force yes, which changes no
+# force, the walls stay LIGGGHTS' and their model's).
 movbed_clump_test(bed LABELS quick ARGS
   --case "setup:1:script=in.bed.setup,pairstyle=gran"
   --case "stock:1:${_stock}" --case "pgs:1:${_pgs_l}" --case "pgs_np2:2:${_pgs_l}"
@@ -156,6 +157,9 @@ movbed_clump_test(bed LABELS quick ARGS
   --same "pgs_threads2=stock:^(Neighbor list builds|Dangerous builds) = ([0-9]+)"
   --expect "pgs_threads2:seconds per stage.*skin check [0-9]"
   --agree "pgs=pgs_walls_liggghts:0" --agree "pgs_threads2=pgs_walls_liggghts:0"
+  --expect "pgs:fix wall/gran xw1 xw2 yw1 yw2 zw1: touching contacts by movbed's Hertz wall kernel"
+  --expect "pgs_threads2:fix wall/gran xw1 xw2 yw1 yw2 zw1: touching contacts by movbed's Hertz"
+  --reject "pgs_walls_liggghts:by movbed's Hertz wall kernel"
   --agree "pgs_np2=pgs_np2_liggghts_comm:0" --agree "pgs_np2=pgs_np2_all_ghosts:1e-10"
   --same "pgs_np2_candidates=pgs_np2_all_ghosts:^ +([0-9]+) +[0-9]+ +\\S+ +([0-9]+) *$"
   --agree "pgs_np2_restarts=pgs_np2_restarts_liggghts_comm:0"
