@@ -89,6 +89,24 @@ Oracle* ContactLaw::wall_oracle_ = nullptr;
 CountingHistory ContactLaw::history_;
 CountingHistory ContactLaw::wall_history_;
 
+// The velocities, spin of i, history and update flags of a contact for LIGGGHTS' model.
+void set_motion(SurfacesIntersectData& sd, double* v_i, double* v_j, double* w_i, double* hist,
+                bool update) {
+  sd.v_i = v_i;
+  sd.v_j = v_j;
+  sd.omega_i = w_i;
+  sd.contact_history = hist;
+  sd.computeflag = 1;
+  sd.shearupdate = update ? 1 : 0;
+}
+
+// Whether the updated shear sits at the Coulomb cap (the sliding branch) after LIGGGHTS' model
+// computed sd's contact: |shear| kt >= mu |Fn|, within rounding.
+bool at_coulomb_cap(const double shear[3], const SurfacesIntersectData& sd, double mu) {
+  const double size = std::sqrt(shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
+  return size > 0 && std::abs(sd.Fn) > 0 && sd.kt * size >= 0.999999 * mu * std::abs(sd.Fn);
+}
+
 clump::ContactCoefficients movbed_coefficients(int ti, int tj) {
   clump::ContactCoefficients c;
   c.Y_eff = clump::effective_youngs_modulus(kY[ti], kNu[ti], kY[tj], kNu[tj]);
@@ -154,13 +172,8 @@ TEST_F(ContactLaw, MatchesLiggghtsHertzTangentialHistory) {
     sd.mi = m_i;
     sd.mj = m_j;
     sd.meff = m_i * m_j / (m_i + m_j);
-    sd.v_i = v_i;
-    sd.v_j = v_j;
-    sd.omega_i = w_i;
+    set_motion(sd, v_i, v_j, w_i, hist, update);
     sd.omega_j = w_j;
-    sd.contact_history = hist;
-    sd.computeflag = 1;
-    sd.shearupdate = update ? 1 : 0;
     ForceData fi, fj;
     oracle_->surfacesIntersect(sd, fi, fj);
 
@@ -185,12 +198,7 @@ TEST_F(ContactLaw, MatchesLiggghtsHertzTangentialHistory) {
     expect_close(out.torque_i, fi.delta_torque, what + " torque on i");
     expect_close(out.torque_j, fj.delta_torque, what + " torque on j");
     expect_close(shear, hist, what + " shear");
-    const double shear_after =
-        std::sqrt(shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
-    (shear_after > 0 && std::abs(sd.Fn) > 0 &&
-     sd.kt * shear_after >= 0.999999 * kMu[ti][tj] * std::abs(sd.Fn))
-        ? ++sliding
-        : ++sticking;
+    at_coulomb_cap(shear, sd, kMu[ti][tj]) ? ++sliding : ++sticking;
     if (HasFailure()) break;
   }
   // The sweep covers both branches of the Coulomb cap.
@@ -317,13 +325,8 @@ TEST_F(ContactLaw, WallKernelBitIdenticalToLiggghts) {
     for (int k = 0; k < 3; ++k) sd.en[k] = sd.delta[k] * sd.rinv;
     sd.radsum = sd.radi;
     sd.meff = sd.mi = c.m_i;
-    sd.v_i = v_i;
-    sd.v_j = v_wall;
-    sd.omega_i = w_i;
-    sd.contact_history = hist;
+    set_motion(sd, v_i, v_wall, w_i, hist, update);
     sd.contact_flags = nullptr;
-    sd.computeflag = 1;
-    sd.shearupdate = update ? 1 : 0;
     ForceData fi, fj;  // zeroed, as compute_force's
     wall_oracle_->surfacesIntersect(sd, fi, fj);
 
@@ -338,12 +341,7 @@ TEST_F(ContactLaw, WallKernelBitIdenticalToLiggghts) {
           << what << " torque " << out.torque[k] << " against " << fi.delta_torque[k];
       EXPECT_EQ(0, std::memcmp(&shear[k], &hist[k], sizeof(double))) << what << " shear";
     }
-    const double shear_after =
-        std::sqrt(shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
-    (shear_after > 0 && std::abs(sd.Fn) > 0 &&
-     sd.kt * shear_after >= 0.999999 * kMu[ti][tw] * std::abs(sd.Fn))
-        ? ++sliding
-        : ++sticking;
+    at_coulomb_cap(shear, sd, kMu[ti][tw]) ? ++sliding : ++sticking;
     if (HasFailure()) break;
   }
   EXPECT_GT(sliding, 400);  // both branches of the Coulomb cap
