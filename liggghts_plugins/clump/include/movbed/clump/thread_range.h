@@ -214,7 +214,7 @@ class OrderedChunks {
 #pragma omp parallel num_threads(threads)
     {
       const int me = thread_index();
-      std::vector<int>& out = lists_[me];
+      std::vector<int>& out = lists_[me].items;
       out.clear();
 #pragma omp for schedule(dynamic, 1)
       for (int c = 0; c < n; ++c) run_chunk(c, me, out, work);
@@ -232,7 +232,7 @@ class OrderedChunks {
 #pragma omp parallel num_threads(threads)
     {
       const int me = thread_index();
-      std::vector<int>& out = lists_[me];
+      std::vector<int>& out = lists_[me].items;
       out.clear();
       StealingRanges::Block block;
       while (share_.next(me, block))
@@ -260,12 +260,19 @@ class OrderedChunks {
   }
   void join(std::vector<int>& joined) const {
     for (const Span& span : spans_) {
-      const std::vector<int>& list = lists_[span.thread];
+      const std::vector<int>& list = lists_[span.thread].items;
       joined.insert(joined.end(), list.begin() + static_cast<std::ptrdiff_t>(span.from),
                     list.begin() + static_cast<std::ptrdiff_t>(span.to));
     }
   }
-  std::vector<std::vector<int>> lists_;
+  // NOTE: hand runs 2026-12-25, bench rain, 2000 steps, 2 threads, history liggghts, the cores
+  // 403-435 ns apart, 6 pairs alternating with the headers side by side in one line: loop
+  // 3.96-4.08 s (median 4.04) against 3.97-4.25 s (4.08), the rebuild 1.67-1.70 against
+  // 1.68-1.95 s; the same kinetic energy at every thermo line.
+  struct alignas(64) List {  // one cache line per thread's list header: each push_back writes it
+    std::vector<int> items;
+  };
+  std::vector<List> lists_;
   std::vector<Span> spans_;
   StealingRanges share_;  // run_owned
 };
