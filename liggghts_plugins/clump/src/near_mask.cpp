@@ -53,7 +53,11 @@ __attribute__((target("avx2"))) int near_avx2(const SphereColumns& s, const Near
 }
 
 // Eight spheres per step, the last step of a range masked (no load past it); the hits'
-// positions packed in a register (vpcompressd) and stored as a whole vector.
+// positions packed in a register (vpcompressd) and stored as a whole vector, also where there
+// is none (nothing counted: a branch on "any hit" was mispredicted at random, most of a row's
+// vectors missing). NOTE: that branch taken out (2026-12-25, the stand-alone timing of the NOTE
+// at SortedGrid::add_rows, one thread, 3 runs alternating) the rain's search took 9.67-9.70 ms
+// against 11.18-11.21 ms, the same pairs.
 // NOTE: one call per searched sphere for all its rows, against one per row with a 64-bit mask
 // before (the rain's 0.6 million rows per rebuild, 6.6 spheres a row): SortedGrid::find_pairs
 // on the rain's 48,982 spheres (the dump after 600 steps, 87,254 pairs, the same order), best
@@ -79,7 +83,6 @@ __attribute__((target("avx512f"))) int near_avx512(const SphereColumns& s, const
                                        _mm512_mul_pd(dz, dz));
       const __mmask8 hit =
           _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
-      if (hit == 0) continue;
       const __m512i at = _mm512_add_epi32(_mm512_set1_epi32(q), lanes);
       _mm512_storeu_si512(out + n, _mm512_maskz_compress_epi32(hit, at));
       n += __builtin_popcount(hit);

@@ -42,8 +42,10 @@ std::pair<int, int> SortedGrid::Level::row_range(int lo, int hi, int cy, int cz)
           cell_start[static_cast<std::size_t>(b - keys.begin())]};
 }
 
+// (x - lo) / h as a product with 1 / h, the same for the spheres' cells and for the reach boxes:
+// non-decreasing in x, so a box from x - reach to x + reach holds every sphere centre between.
 int SortedGrid::cell_coord(const Level& level, int axis, double x) const {
-  const int c = static_cast<int>((x - lo_[axis]) / level.h);
+  const int c = static_cast<int>((x - lo_[axis]) * level.inv_h);
   return std::clamp(c, 0, level.n[axis] - 1);
 }
 
@@ -103,6 +105,7 @@ void SortedGrid::build(const SphereSet& s, double skin, int threads) {
   for (int l = 0; l <= top; ++l) {
     Level& L = levels_[l];
     L.h = h0 / double(1 << l);
+    L.inv_h = 1.0 / L.h;
     L.r_max = r_max[l];
     for (int a = 0; a < 3; ++a) L.n[a] = static_cast<int>(extent_[a] / L.h) + 1;
     L.begin = level_start_[l];
@@ -194,18 +197,19 @@ inline bool SortedGrid::pairable(int p, int q) const {
   return bodies_[p] < 0 || bodies_[p] != bodies_[q];
 }
 
-// Calls hit(q) for each sorted sphere q of the runs `ranges` within reach of the query, run by
-// run, each in increasing q: the distance test over all of them in one call (near_mask.h).
+// Calls hit(q) for each sorted sphere q of the runs ranges[0, count) within reach of the query,
+// run by run, each in increasing q: the distance test over all of them in one call
+// (near_mask.h).
 template <class Hit>
-inline void SortedGrid::for_near(const NearQuery& query, const std::vector<NearRange>& ranges,
+inline void SortedGrid::for_near(const NearQuery& query, const NearRange* ranges, int count,
                                  Hit&& hit) const {
   thread_local std::vector<int> found;
   std::size_t total = kNearSlack;
-  for (const NearRange& r : ranges)
-    total += static_cast<std::size_t>(std::max(0, r.last - r.first));
+  for (int k = 0; k < count; ++k)
+    total += static_cast<std::size_t>(std::max(0, ranges[k].last - ranges[k].first));
   if (found.size() < total) found.resize(total);
   const SphereColumns columns{xs_.data(), ys_.data(), zs_.data(), rs_.data()};
-  const int n = near_(columns, ranges.data(), static_cast<int>(ranges.size()), query, found.data());
+  const int n = near_(columns, ranges, count, query, found.data());
   for (int k = 0; k < n; ++k) hit(found[k]);
 }
 
@@ -220,17 +224,36 @@ inline void SortedGrid::reach_box(const Level& level, const NearQuery& centre, d
 }
 
 // The rows of the reach box of `level` around the query (reach_box) as runs of sorted
-// positions from `from` on, appended to `ranges`.
-inline void SortedGrid::add_rows(const Level& level, const NearQuery& centre, double reach,
-                                 int from, std::vector<NearRange>& ranges) const {
+// positions from `from` on, written to ranges[count, ...) (the storage grows where it must, and
+// is never shrunk); returns the runs' new count.
+// NOTE: until 2026-12-25 the runs were push_back'ed into the vector: the compiler built each run
+// on the stack with two 4-byte stores and copied it with one 8-byte load, which the store buffer
+// cannot forward (perf put 22 and 36 % of the two search functions' own time just after that
+// load). The rain's search (its dump after 22,002 steps: 48,982 spheres, 97,021 pairs; a
+// stand-alone program on the clump core, one thread, mean of 200 calls, 3 runs alternating)
+// took 11.18-11.21 ms with the runs written in place against 11.42-11.57 ms; 9.17-9.21 ms with
+// the two changes after it (near_mask.cpp: the NOTE at near_avx512; cell_coord multiplies by
+// 1 / h): the same pairs in the same order on the bench's bed and rain dumps.
+inline int SortedGrid::add_rows(const Level& level, const NearQuery& centre, double reach, int from,
+                                std::vector<NearRange>& ranges, int count) const {
   int lo[3], hi[3];
   reach_box(level, centre, reach, lo, hi);
+  const std::size_t most =
+      static_cast<std::size_t>(count) +
+      static_cast<std::size_t>(hi[1] - lo[1] + 1) * static_cast<std::size_t>(hi[2] - lo[2] + 1);
+  if (ranges.size() < most) ranges.resize(most);
+  NearRange* out = ranges.data();
   for (int nz = lo[2]; nz <= hi[2]; ++nz)
     for (int ny = lo[1]; ny <= hi[1]; ++ny) {
       const std::pair<int, int> r = level.row_range(lo[0], hi[0], ny, nz);
       const int first = std::max(r.first, from);
-      if (first < r.second) ranges.push_back({first, r.second});
+      if (first < r.second) {
+        out[count].first = first;
+        out[count].last = r.second;
+        ++count;
+      }
     }
+  return count;
 }
 
 // On one level: candidates lie within r_p + r_max(level) + skin <= h of the sphere, so in the
@@ -241,9 +264,8 @@ void SortedGrid::search_own_level(const Level& L, int begin, int end,
   thread_local std::vector<NearRange> ranges;
   for (int p = begin; p < end; ++p) {
     const NearQuery centre = query(p);
-    ranges.clear();
-    add_rows(L, centre, rs_[p] + L.r_max + skin_, p + 1, ranges);
-    for_near(centre, ranges, [&](int q) {
+    const int runs = add_rows(L, centre, rs_[p] + L.r_max + skin_, p + 1, ranges, 0);
+    for_near(centre, ranges.data(), runs, [&](int q) {
       if (pairable(p, q)) {
         pairs.push_back(p);
         pairs.push_back(q);
@@ -259,12 +281,12 @@ void SortedGrid::search_coarser_levels(int fine, int begin, int end,
   thread_local std::vector<NearRange> ranges;
   for (int p = begin; p < end; ++p) {
     const NearQuery centre = query(p);
-    ranges.clear();
+    int runs = 0;
     for (int m = 0; m < fine; ++m) {
       const Level& C = levels_[m];
-      if (C.end > C.begin) add_rows(C, centre, rs_[p] + C.r_max + skin_, 0, ranges);
+      if (C.end > C.begin) runs = add_rows(C, centre, rs_[p] + C.r_max + skin_, 0, ranges, runs);
     }
-    for_near(centre, ranges, [&](int q) {
+    for_near(centre, ranges.data(), runs, [&](int q) {
       if (pairable(p, q)) {
         pairs.push_back(p);
         pairs.push_back(q);
@@ -286,10 +308,10 @@ void SortedGrid::find_pairs_of(const std::vector<char>& moving, const int* posit
   for (int k = 0; k < count; ++k) {
     const int p = positions[k];
     const NearQuery centre = query(p);
-    ranges.clear();
+    int runs = 0;
     for (const Level& L : levels_)  // every level, finer ones too (reach over more cells)
-      if (L.end > L.begin) add_rows(L, centre, rs_[p] + L.r_max + skin_, 0, ranges);
-    for_near(centre, ranges, [&](int q) {
+      if (L.end > L.begin) runs = add_rows(L, centre, rs_[p] + L.r_max + skin_, 0, ranges, runs);
+    for_near(centre, ranges.data(), runs, [&](int q) {
       // a pair of two moving spheres from the lower sorted position only
       if (q == p || (q < p && moving[order_[q]])) return;
       if (pairable(p, q)) {

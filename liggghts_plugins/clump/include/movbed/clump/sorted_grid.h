@@ -82,6 +82,7 @@ class SortedGrid {
  private:
   struct Level {
     double h = 0;                    // cell edge
+    double inv_h = 0;                // 1 / h (cell_coord multiplies: no division per query)
     double r_max = 0;                // largest radius of the level's spheres
     int n[3] = {0, 0, 0};            // cells per axis (on the bounding box of all spheres)
     int begin = 0, end = 0;          // range of this level's spheres in order_
@@ -100,11 +101,11 @@ class SortedGrid {
   NearQuery query(int p) const;  // sorted sphere p as the centre of a search
   bool pairable(int p, int q) const;
   template <class Hit>
-  void for_near(const NearQuery& query, const std::vector<NearRange>& ranges, Hit&& hit) const;
+  void for_near(const NearQuery& query, const NearRange* ranges, int count, Hit&& hit) const;
   void reach_box(const Level& level, const NearQuery& centre, double reach, int lo[3],
                  int hi[3]) const;
-  void add_rows(const Level& level, const NearQuery& centre, double reach, int from,
-                std::vector<NearRange>& ranges) const;
+  int add_rows(const Level& level, const NearQuery& centre, double reach, int from,
+               std::vector<NearRange>& ranges, int count) const;
   // The searches from sorted positions [begin, end) of the level (of level `fine`).
   void search_own_level(const Level& level, int begin, int end, std::vector<int>& pairs) const;
   void search_coarser_levels(int fine, int begin, int end, std::vector<int>& pairs) const;
