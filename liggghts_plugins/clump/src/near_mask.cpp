@@ -3,6 +3,7 @@
 
 #include <immintrin.h>
 
+#include <algorithm>
 #include <initializer_list>
 
 namespace movbed::clump {
@@ -69,16 +70,19 @@ __attribute__((target("avx512f"))) int near_avx512(const SphereColumns& s, const
   const __m512d px = _mm512_set1_pd(p.x), py = _mm512_set1_pd(p.y), pz = _mm512_set1_pd(p.z);
   const __m512d pr = _mm512_set1_pd(p.r), skin = _mm512_set1_pd(p.skin);
   const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 0, 0, 0, 0, 0, 0, 0, 0);
+  // (locals: the vector stores below may alias anything, and would reload the columns' pointers)
+  const double *sx = s.x, *sy = s.y, *sz = s.z, *sr = s.r;
   int n = 0;
   for (int r = 0; r < count; ++r) {
     const int last = ranges[r].last;
     for (int q = ranges[r].first; q < last; q += 8) {
-      const __mmask8 live = last - q >= 8 ? 0xff : static_cast<__mmask8>((1u << (last - q)) - 1);
-      const __m512d dx = _mm512_sub_pd(px, _mm512_maskz_loadu_pd(live, s.x + q));
-      const __m512d dy = _mm512_sub_pd(py, _mm512_maskz_loadu_pd(live, s.y + q));
-      const __m512d dz = _mm512_sub_pd(pz, _mm512_maskz_loadu_pd(live, s.z + q));
+      // the lanes before `last` (no branch at a run's end)
+      const __mmask8 live = static_cast<__mmask8>(0xffu >> (8 - std::min(last - q, 8)));
+      const __m512d dx = _mm512_sub_pd(px, _mm512_maskz_loadu_pd(live, sx + q));
+      const __m512d dy = _mm512_sub_pd(py, _mm512_maskz_loadu_pd(live, sy + q));
+      const __m512d dz = _mm512_sub_pd(pz, _mm512_maskz_loadu_pd(live, sz + q));
       const __m512d reach =
-          _mm512_add_pd(_mm512_add_pd(pr, _mm512_maskz_loadu_pd(live, s.r + q)), skin);
+          _mm512_add_pd(_mm512_add_pd(pr, _mm512_maskz_loadu_pd(live, sr + q)), skin);
       const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
                                        _mm512_mul_pd(dz, dz));
       const __mmask8 hit =

@@ -190,11 +190,12 @@ NearQuery SortedGrid::query(int p) const {
   return {xs_[p], ys_[p], zs_[p], rs_[p], skin_};
 }
 
-// Of two sorted spheres within reach: a candidate pair (see find_pairs) unless both are ghosts
-// or both belong to one body.
-inline bool SortedGrid::pairable(int p, int q) const {
-  if (!(owned_[p] || owned_[q])) return false;
-  return bodies_[p] < 0 || bodies_[p] != bodies_[q];
+// Of two sorted spheres within reach, the query (ownership p_owned, body p_body: read once per
+// query, since every store of a pair may alias the byte-wide flags) and q: a candidate pair (see
+// find_pairs) unless both are ghosts or both belong to one body.
+inline bool SortedGrid::pairable(bool p_owned, int p_body, int q) const {
+  if (!(p_owned || owned_[q])) return false;
+  return p_body < 0 || p_body != bodies_[q];
 }
 
 // Calls hit(q) for each sorted sphere q of the runs ranges[0, count) within reach of the query,
@@ -233,7 +234,11 @@ inline void SortedGrid::reach_box(const Level& level, const NearQuery& centre, d
 // stand-alone program on the clump core, one thread, mean of 200 calls, 3 runs alternating)
 // took 11.18-11.21 ms with the runs written in place against 11.42-11.57 ms; 9.17-9.21 ms with
 // the two changes after it (near_mask.cpp: the NOTE at near_avx512; cell_coord multiplies by
-// 1 / h): the same pairs in the same order on the bench's bed and rain dumps.
+// 1 / h), 8.36-8.42 ms with the query's flags read once per query (pairable) and the distance
+// test's column pointers in locals and its lanes' mask without a branch: the same pairs in the
+// same order on the bench's bed and rain dumps. In the bench rain (2000 steps, history
+// liggghts, 2 alternating pairs, the cores 113 ns apart) the pair rebuild then took 2.41-2.49 s
+// against 2.80-2.92 s on one thread, 1.32-1.36 s against 1.56-1.59 s on two.
 inline int SortedGrid::add_rows(const Level& level, const NearQuery& centre, double reach, int from,
                                 std::vector<NearRange>& ranges, int count) const {
   int lo[3], hi[3];
@@ -265,8 +270,10 @@ void SortedGrid::search_own_level(const Level& L, int begin, int end,
   for (int p = begin; p < end; ++p) {
     const NearQuery centre = query(p);
     const int runs = add_rows(L, centre, rs_[p] + L.r_max + skin_, p + 1, ranges, 0);
+    const bool p_owned = owned_[p] != 0;
+    const int p_body = bodies_[p];
     for_near(centre, ranges.data(), runs, [&](int q) {
-      if (pairable(p, q)) {
+      if (pairable(p_owned, p_body, q)) {
         pairs.push_back(p);
         pairs.push_back(q);
       }
@@ -286,8 +293,10 @@ void SortedGrid::search_coarser_levels(int fine, int begin, int end,
       const Level& C = levels_[m];
       if (C.end > C.begin) runs = add_rows(C, centre, rs_[p] + C.r_max + skin_, 0, ranges, runs);
     }
+    const bool p_owned = owned_[p] != 0;
+    const int p_body = bodies_[p];
     for_near(centre, ranges.data(), runs, [&](int q) {
-      if (pairable(p, q)) {
+      if (pairable(p_owned, p_body, q)) {
         pairs.push_back(p);
         pairs.push_back(q);
       }
@@ -311,10 +320,12 @@ void SortedGrid::find_pairs_of(const std::vector<char>& moving, const int* posit
     int runs = 0;
     for (const Level& L : levels_)  // every level, finer ones too (reach over more cells)
       if (L.end > L.begin) runs = add_rows(L, centre, rs_[p] + L.r_max + skin_, 0, ranges, runs);
+    const bool p_owned = owned_[p] != 0;
+    const int p_body = bodies_[p];
     for_near(centre, ranges.data(), runs, [&](int q) {
       // a pair of two moving spheres from the lower sorted position only
       if (q == p || (q < p && moving[order_[q]])) return;
-      if (pairable(p, q)) {
+      if (pairable(p_owned, p_body, q)) {
         pairs.push_back(order_[p]);
         pairs.push_back(order_[q]);
       }

@@ -99,7 +99,7 @@ class SortedGrid {
   void gather_sorted(const SphereSet& s, int threads);
   int cell_coord(const Level& level, int axis, double x) const;
   NearQuery query(int p) const;  // sorted sphere p as the centre of a search
-  bool pairable(int p, int q) const;
+  bool pairable(bool p_owned, int p_body, int q) const;
   template <class Hit>
   void for_near(const NearQuery& query, const NearRange* ranges, int count, Hit&& hit) const;
   void reach_box(const Level& level, const NearQuery& centre, double reach, int lo[3],
