@@ -429,27 +429,42 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
     char* visit = visit_.data();
     const double *x = s.x, *radius = s.radius, *v = s.v, *omega = s.omega, *mass = s.mass;
     const std::size_t xs = s.xstride, rs = s.rstride, vs = s.vstride, ms = s.mstride;
-    // Tests pair p (its wake passed): apart, it waits for the motion to close its gap; touching,
-    // it goes into the batch. first_rest: both ends at rest (its first test at rest).
-    const auto test = [&](int p, bool first_rest) __attribute__((always_inline)) {
-      ++local_tested;
+    // A pair's separation (i - j), its square and the two radii, as measured when its wake has
+    // passed.
+    struct Gap {
+      double delta[3], rsq, r_i, r_j;
+    };
+    const auto measure = [&](int p, Gap& g) __attribute__((always_inline)) {
       const std::size_t i = pi[p], j = pj[p];
       const double *xi = x + i * xs, *xj = x + j * xs;
-      const double delta[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
-      const double r_i = radius[i * rs], r_j = radius[j * rs];
-      const double rsq = delta[0] * delta[0] + delta[1] * delta[1] + delta[2] * delta[2];
-      const double radsum = r_i + r_j;
-      double* shear = shear_all + 3 * static_cast<std::size_t>(p);
-      if (!(rsq < radsum * radsum)) {
-        if (on[p]) {  // just separated
-          if (mode == HistoryMode::reset) shear[0] = shear[1] = shear[2] = 0.0;
-          on[p] = 0;
+      for (int a = 0; a < 3; ++a) g.delta[a] = xi[a] - xj[a];
+      g.r_i = radius[i * rs], g.r_j = radius[j * rs];
+      g.rsq = g.delta[0] * g.delta[0] + g.delta[1] * g.delta[1] + g.delta[2] * g.delta[2];
+    };
+    const auto touches = [](const Gap& g) __attribute__((always_inline)) {
+      const double radsum = g.r_i + g.r_j;
+      return g.rsq < radsum * radsum;
+    };
+    // Pair p found apart: it waits for the motion to close its gap. first_rest: both ends at
+    // rest (its first test at rest).
+    const auto apart = [&](int p, const Gap& g, bool first_rest) __attribute__((always_inline)) {
+      const double radsum = g.r_i + g.r_j;
+      if (on[p]) {  // just separated
+        if (mode == HistoryMode::reset) {
+          double* shear = shear_all + 3 * static_cast<std::size_t>(p);
+          shear[0] = shear[1] = shear[2] = 0.0;
         }
-        // tested again once the summed motion can have closed the gap
-        wake[p] = travel + (std::sqrt(rsq) - radsum) - 1e-9 * radsum;
-        if (first_rest) at_rest[p] = kRestApart, visit[p] = kVisitNot;
-        return;
+        on[p] = 0;
       }
+      // tested again once the summed motion can have closed the gap
+      wake[p] = travel + (std::sqrt(g.rsq) - radsum) - 1e-9 * radsum;
+      if (first_rest) at_rest[p] = kRestApart, visit[p] = kVisitNot;
+    };
+    // Pair p found touching: it goes into the batch.
+    const auto into_batch = [&](int p, const Gap& g, bool first_rest)
+        __attribute__((always_inline)) {
+      const std::size_t i = pi[p], j = pj[p];
+      const double* shear = shear_all + 3 * static_cast<std::size_t>(p);
       const int l = batch.n++;
       lane_pair[l] = p;
       if constexpr (kRest) lane_at_rest[l] = first_rest;
@@ -458,14 +473,14 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
       const double *vi = v + ai * vs, *vj = v + aj * vs, *wi = omega + ai * vs,
                    *wj = omega + aj * vs;
       for (int a = 0; a < 3; ++a) {
-        batch.delta[a][l] = delta[a];
+        batch.delta[a][l] = g.delta[a];
         batch.vr[a][l] = vi[a] - vj[a];
         batch.w_i[a][l] = wi[a];
         batch.w_j[a][l] = wj[a];
         batch.shear[a][l] = shear[a];
       }
-      batch.r_i[l] = r_i;
-      batch.r_j[l] = r_j;
+      batch.r_i[l] = g.r_i;
+      batch.r_j[l] = g.r_j;
       batch.m_i[l] = mass[i * ms];
       batch.m_j[l] = mass[j * ms];
       const ContactCoefficients& c = coefficients.at(types[p] >> 16, types[p] & 0xffff);
@@ -477,12 +492,23 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
       ++local_touching;
       if (batch.n == ContactBatch::kSize) flush();
     };
+    // Tests pair p (its wake passed), apart or touching.
+    const auto test = [&](int p, bool first_rest) __attribute__((always_inline)) {
+      ++local_tested;
+      Gap g;
+      measure(p, g);
+      if (touches(g))
+        into_batch(p, g, first_rest);
+      else
+        apart(p, g, first_rest);
+    };
 #ifdef _OPENMP
     const double loop_start = split ? omp_get_wtime() : 0.0;
 #endif
     // (inlined, as test and flush: called out of line, the loop read every local through the
     // closure, reloaded after each byte-wide store; perf had the loop and flush at 32 + 8 % of
     // the serial rain against 31.5 % inlined)
+    Gap gaps[64];  // without spheres at rest: a block's due pairs, measured
     const auto run = [&](int from, int to) __attribute__((always_inline)) {
       if constexpr (kRest) {
         // As below, with the visit flags: of the pairs visited, those with both ends at rest
@@ -524,7 +550,29 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
           std::uint64_t due = 0;
           for (int k = 0; k < count; ++k)
             due |= static_cast<std::uint64_t>(!(wake[base + k] > travel)) << k;
-          for (; due != 0; due &= due - 1) test(base + __builtin_ctzll(due), false);
+          // the due pairs measured first, then those apart and those touching, each in
+          // increasing order (where half the pairs tested touch, a branch per pair on it is
+          // mispredicted at random).
+          // NOTE: hand runs 2026-12-25 (bench scenes, 2000 steps, history liggghts, 2 pairs
+          // alternating with one branch per pair): the rain's contact stage 1.49-1.50 s against
+          // 1.82-1.85 s on one thread (loop 5.74-5.77 against 6.13-6.14 s), 0.86 against
+          // 1.06-1.07 s on two; the bed's (87 % of its tested pairs touch) 1.18-1.19 against
+          // 1.18-1.21 s. The same dumps and energies.
+          std::uint64_t touch = 0;
+          for (std::uint64_t todo = due; todo != 0; todo &= todo - 1) {
+            const int k = __builtin_ctzll(todo);
+            measure(base + k, gaps[k]);
+            touch |= static_cast<std::uint64_t>(touches(gaps[k])) << k;
+          }
+          local_tested += __builtin_popcountll(due);
+          for (std::uint64_t todo = due & ~touch; todo != 0; todo &= todo - 1) {
+            const int k = __builtin_ctzll(todo);
+            apart(base + k, gaps[k], false);
+          }
+          for (std::uint64_t todo = touch; todo != 0; todo &= todo - 1) {
+            const int k = __builtin_ctzll(todo);
+            into_batch(base + k, gaps[k], false);
+          }
         }
       }
     };
