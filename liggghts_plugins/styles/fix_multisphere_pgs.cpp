@@ -668,7 +668,8 @@ void FixMultispherePgs::sort_pairs(std::vector<int>& pairs, int n, bool by_both_
       const int b = pairs[2 * static_cast<std::size_t>(p) + 1];
       pair_key_[p] = by_smaller ? std::min(a, b) : std::max(a, b);
     }
-    clump::group_by_key(pair_key_.data(), npairs, n, pair_start_, pair_order_, threads_);
+    // on one thread (the NOTE at SortedGrid::build's counting sort of the levels)
+    clump::group_by_key(pair_key_.data(), npairs, n, pair_start_, pair_order_, 1);
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (int k = 0; k < npairs; ++k) {
       const std::size_t from = 2 * static_cast<std::size_t>(pair_order_[k]);

@@ -99,8 +99,15 @@ void SortedGrid::build(const SphereSet& s, double skin, int threads) {
     r_max[level_[i]] = std::max(r_max[level_[i]], s.radius[i]);
   }
   // the spheres level by level, each level's in index order (then sorted by cell below); the
-  // levels keep their cell offsets' storage from the build before
-  group_by_key(level_.data(), s.n, top + 1, level_start_, order_, threads);
+  // levels keep their cell offsets' storage from the build before. On one thread, as the cells'
+  // counting sorts below and the pair sort of fix multisphere/pgs.
+  // NOTE: group_by_key on 2 threads reads every key on each (NOTE at its definition). Hand runs
+  // 2026-12-25 (bench rain, 2000 steps, history liggghts, 2 threads, the cores 383-445 ns apart,
+  // 2 pairs alternating, sub-stages timed in a probe build): with these three counting sorts
+  // (and the others) on one thread the levels' took 0.021 s against 0.038 s, the cells' 0.030
+  // against 0.041 s, the pair sort 0.053-0.054 against 0.088-0.089 s; the pair rebuild 1.40 s
+  // against 1.47-1.49 s, the loop 3.53-3.55 against 3.62-3.64 s.
+  group_by_key(level_.data(), s.n, top + 1, level_start_, order_, 1);
   levels_.resize(top + 1);
   for (int l = 0; l <= top; ++l) {
     Level& L = levels_[l];
@@ -145,7 +152,7 @@ void SortedGrid::sort_level(Level& L, int threads) {
   const int count = L.end - L.begin;
   if (L.dense) {
     const int cells = static_cast<int>(L.cells());
-    group_by_key(cell_key_.data() + L.begin, count, cells, L.cell_start, level_items_, threads);
+    group_by_key(cell_key_.data() + L.begin, count, cells, L.cell_start, level_items_, 1);
 #pragma omp parallel num_threads(threads)
     {
 #pragma omp for schedule(static) nowait
