@@ -25,30 +25,43 @@ int near_scalar(const SphereColumns& s, const NearRange* ranges, int count, cons
   return n;
 }
 
-// Four spheres per step, the hits' positions from the comparison's bits; the last spheres of a
-// range one by one.
+// Four spheres per step, the last step of a range masked (no load past it); the hits' positions
+// packed by a table of the 16 masks and stored as a whole vector, also where there is none (no
+// branch per hit or per vector: the NOTE at near_avx512). NOTE: until 2026-12-25 a loop over
+// each vector's hits and the last spheres of a run one by one; a stand-alone timing (2026-12-25:
+// 50,000 calls of 9 runs of 0-13 random spheres each, 10 times, 166,670 hits, the same hits)
+// took 48.8-57.5 ms against 77.4-77.9 ms (the AVX-512 kernel 45.8-46.7 ms).
+// (lane numbers of each 4-bit mask's set bits, lowest first)
+alignas(16) constexpr int kPack4[16][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0},
+                                           {2, 0, 0, 0}, {0, 2, 0, 0}, {1, 2, 0, 0}, {0, 1, 2, 0},
+                                           {3, 0, 0, 0}, {0, 3, 0, 0}, {1, 3, 0, 0}, {0, 1, 3, 0},
+                                           {2, 3, 0, 0}, {0, 2, 3, 0}, {1, 2, 3, 0}, {0, 1, 2, 3}};
 __attribute__((target("avx2"))) int near_avx2(const SphereColumns& s, const NearRange* ranges,
                                               int count, const NearQuery& p, int* out) {
   const __m256d px = _mm256_set1_pd(p.x), py = _mm256_set1_pd(p.y), pz = _mm256_set1_pd(p.z);
   const __m256d pr = _mm256_set1_pd(p.r), skin = _mm256_set1_pd(p.skin);
+  const __m256i lanes = _mm256_setr_epi64x(0, 1, 2, 3);
+  const double *sx = s.x, *sy = s.y, *sz = s.z, *sr = s.r;  // (as near_avx512)
   int n = 0;
   for (int r = 0; r < count; ++r) {
     const int last = ranges[r].last;
-    int q = ranges[r].first;
-    for (; q + 4 <= last; q += 4) {
-      const __m256d dx = _mm256_sub_pd(px, _mm256_loadu_pd(s.x + q));
-      const __m256d dy = _mm256_sub_pd(py, _mm256_loadu_pd(s.y + q));
-      const __m256d dz = _mm256_sub_pd(pz, _mm256_loadu_pd(s.z + q));
-      const __m256d reach = _mm256_add_pd(_mm256_add_pd(pr, _mm256_loadu_pd(s.r + q)), skin);
+    for (int q = ranges[r].first; q < last; q += 4) {
+      const __m256i live = _mm256_cmpgt_epi64(_mm256_set1_epi64x(last - q), lanes);
+      const __m256d dx = _mm256_sub_pd(px, _mm256_maskload_pd(sx + q, live));
+      const __m256d dy = _mm256_sub_pd(py, _mm256_maskload_pd(sy + q, live));
+      const __m256d dz = _mm256_sub_pd(pz, _mm256_maskload_pd(sz + q, live));
+      const __m256d reach =
+          _mm256_add_pd(_mm256_add_pd(pr, _mm256_maskload_pd(sr + q, live)), skin);
       const __m256d d2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
                                        _mm256_mul_pd(dz, dz));
-      for (unsigned hit = static_cast<unsigned>(
-               _mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ)));
-           hit != 0; hit &= hit - 1)
-        out[n++] = q + __builtin_ctz(hit);
+      const __m256d in = _mm256_and_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ),
+                                       _mm256_castsi256_pd(live));
+      const int hit = _mm256_movemask_pd(in);
+      const __m128i at = _mm_add_epi32(
+          _mm_set1_epi32(q), _mm_load_si128(reinterpret_cast<const __m128i*>(kPack4[hit])));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + n), at);
+      n += __builtin_popcount(static_cast<unsigned>(hit));
     }
-    for (; q < last; ++q)
-      if (near(s, q, p)) out[n++] = q;
   }
   return n;
 }
