@@ -22,7 +22,8 @@ namespace movbed::clump {
 // thread takes a contiguous range of the groups, reads every key and writes only its own
 // groups' items, which are one contiguous part of `items` (a scatter of every thread into the
 // whole output makes the two cores write each other's lines: the NOTE at
-// MortonOrder::sort_keys).
+// MortonOrder::sort_keys). Every thread reading every key, one thread was faster than two far
+// apart for the grid's levels and cells and for the pair sort (the NOTE at SortedGrid::build).
 inline void group_by_key(const int* key, int n, int groups, std::vector<int>& start,
                          std::vector<int>& items, int threads = 1) {
   constexpr int kMaxParts = 64, kThreadedItems = 4096;
