@@ -239,7 +239,8 @@ inline void SortedGrid::reach_box(const Level& level, const NearQuery& centre, d
 // cannot forward (perf put 22 and 36 % of the two search functions' own time just after that
 // load). The rain's search (its dump after 22,002 steps: 48,982 spheres, 97,021 pairs; a
 // stand-alone program on the clump core, one thread, mean of 200 calls, 3 runs alternating)
-// took 11.18-11.21 ms with the runs written in place against 11.42-11.57 ms; 9.17-9.21 ms with
+// took 11.18-11.21 ms with the runs written in place against 11.42-11.57 ms (little: most of
+// what perf put there was the wait for the cell offsets loaded just before); 9.17-9.21 ms with
 // the two changes after it (near_mask.cpp: the NOTE at near_avx512; cell_coord multiplies by
 // 1 / h), 8.36-8.42 ms with the query's flags read once per query (pairable) and the distance
 // test's column pointers in locals and its lanes' mask without a branch: the same pairs in the
