@@ -508,7 +508,6 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
     // (inlined, as test and flush: called out of line, the loop read every local through the
     // closure, reloaded after each byte-wide store; perf had the loop and flush at 32 + 8 % of
     // the serial rain against 31.5 % inlined)
-    Gap gaps[64];  // without spheres at rest: a block's due pairs, measured
     const auto run = [&](int from, int to) __attribute__((always_inline)) {
       if constexpr (kRest) {
         // As below, with the visit flags: of the pairs visited, those with both ends at rest
@@ -543,6 +542,7 @@ ContactStats PairTable::evaluate(const SphereData& s, const CoefficientTable& co
           }
         }
       } else {
+        Gap gaps[64];  // a block's due pairs, measured
         // 64 pairs at a time: a mask of those whose wake has passed (compares without branches),
         // then those in increasing order (no branch per pair that waits)
         for (int base = from; base < to; base += 64) {
