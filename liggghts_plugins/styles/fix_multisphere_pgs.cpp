@@ -689,11 +689,17 @@ void FixMultispherePgs::index_bodies() {
   const int nbody = multisphere_.n_body();
   body_start_.resize(static_cast<std::size_t>(nbody) + 1);
   body_start_[0] = 0;
+  // An owned atom is its tag's first image (Atom::map_set keeps the lowest index, and the owned
+  // atoms come first): no map lookup for it. Hand runs 2026-12-25 (bench rain, 2000 steps,
+  // history liggghts, a probe build timing this and index_placement): 0.063-0.070 s over the 156
+  // rebuilds with a lookup for every atom, 0.037-0.041 s without, on one thread and on two.
+  const int nlocal = atom->nlocal;
+  const auto counted = [&](int i) { return i < nlocal || domain->is_owned_or_first_ghost(i); };
 #pragma omp parallel for schedule(static) num_threads(threads_)  // lookups only
   for (int b = 0; b < nbody; ++b) {
     int count = 0;
     for (int k = place_start_[b]; k < place_start_[b + 1]; ++k)
-      count += domain->is_owned_or_first_ghost(place_atom_[k]) ? 1 : 0;
+      count += counted(place_atom_[k]) ? 1 : 0;
     body_start_[b + 1] = count;
   }
   for (int b = 0; b < nbody; ++b) body_start_[b + 1] += body_start_[b];
@@ -702,7 +708,7 @@ void FixMultispherePgs::index_bodies() {
   for (int b = 0; b < nbody; ++b) {
     int m = body_start_[b];
     for (int k = place_start_[b]; k < place_start_[b + 1]; ++k)
-      if (domain->is_owned_or_first_ghost(place_atom_[k])) body_members_[m++] = place_atom_[k];
+      if (counted(place_atom_[k])) body_members_[m++] = place_atom_[k];
   }
 }
 
