@@ -32,6 +32,8 @@ RUNS = [("stock", "stock fix multisphere + pair gran", "1 x 1"),
         ("pgs_nosort", "multisphere/pgs, history liggghts, sort 0", "1 x 1"),
         ("pgs_threads2_nosort", "multisphere/pgs, history liggghts, sort 0", "1 x 2"),
         ("pgs_np2_allghosts", "multisphere/pgs, history liggghts, ghost_update all", "2 x 1"),
+        ("pgs_np2_cma", "multisphere/pgs, history liggghts, Open MPI's copy by the kernel "
+         "(btl_vader_single_copy_mechanism cma)", "2 x 1"),
         ("pgs_moved", "multisphere/pgs, history liggghts, search moved", "1 x 1"),
         ("pgs_moved_np2", "multisphere/pgs, history liggghts, search moved", "2 x 1"),
         ("pgs_moved_threads2", "multisphere/pgs, history liggghts, search moved", "1 x 2"),
@@ -322,6 +324,20 @@ def scene_table(tools, workdir, scene, repeats):
                            runs["pgs_np2_allghosts"]["times"], runs["pgs_np2"]["times"])]))
         scaling.append("multisphere/pgs with ghost_update all, 2 ranks / 1 rank: %s" % spread(
             [a / t for a, t in zip(pgs, runs["pgs_np2_allghosts"]["times"])]))
+    # the messages between the ranks copied by the kernel (CMA, Open MPI's default) rather than
+    # through shared memory (the launcher's choice where the kernel isolates page tables; the
+    # log of pgs_np2 says which it used)
+    if "pgs_np2" in runs and "pgs_np2_cma" in runs:
+        chosen = "movbed: Open MPI copies the messages between ranks on a node through shared"
+        log = open(os.path.join(workdir, "log.%s_pgs_np2_1" % scene)).read()
+        used = ("through shared memory here" if chosen in log
+                else "here Open MPI's default, the same")
+        scaling.append("multisphere/pgs, 2 ranks, the launcher's copy of the messages between "
+                       "the ranks (%s) over Open MPI's copy by the kernel (CMA, mpirun --mca "
+                       "btl_vader_single_copy_mechanism cma): %s; 2 ranks / 1 rank with CMA: %s"
+                       % (used, spread([a / t for a, t in zip(runs["pgs_np2_cma"]["times"],
+                                                              runs["pgs_np2"]["times"])]),
+                          spread([a / t for a, t in zip(pgs, runs["pgs_np2_cma"]["times"])])))
     # keyword search moved (the default with history reset) over the full search, and its scaling
     for name, ref, label in (("pgs_moved", "pgs", "1 rank"), ("pgs_moved_np2", "pgs_np2", "2 ranks"),
                              ("pgs_moved_threads2", "pgs_threads2", "2 threads")):

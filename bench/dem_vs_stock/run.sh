@@ -10,7 +10,8 @@
 #      ranks) and with multisphere/pgs (1 and 2 ranks, 2 OpenMP threads, both history modes,
 #      with stock's clump integrator: what movbed's integrator gains, with sort 0 at 1
 #      and 2 threads: what the clump order gains, with ghost_update all at 2 ranks: what
-#      the restricted ghost update gains, and pinned to each core alone and two at the same
+#      the restricted ghost update gains, at 2 ranks with Open MPI's own copy between the
+#      ranks (CMA): what the launcher's copy through shared memory gains, and pinned to each core alone and two at the same
 #      time: what the host's cores give, alone and sharing its caches and memory), REPEATS times,
 #      stock and movbed alternating so that the machine's drift falls on both;
 #   3. print the tables (speed with its spread, ns per sphere-step, bulk results side by side,
@@ -76,6 +77,7 @@ runs=(
   "pgs_nosort     1 multisphere/pgs none history_liggghts_sort_0"
   "pgs_threads2_nosort 1 multisphere/pgs none history_liggghts_threads_2_sort_0"
   "pgs_np2_allghosts 2 multisphere/pgs none history_liggghts_ghost__update_all"
+  "pgs_np2_cma    2 multisphere/pgs none history_liggghts"
   "pgs_moved      1 multisphere/pgs none history_liggghts_search_moved"
   "pgs_moved_np2  2 multisphere/pgs none history_liggghts_search_moved"
   "pgs_moved_threads2 1 multisphere/pgs none history_liggghts_search_moved_threads_2"
@@ -94,12 +96,18 @@ time_run() {
   options=${options//@/_}
   local pin=()
   [[ -n "$core" ]] && pin=(taskset -c "$core")
+  # *_cma: Open MPI's messages between the ranks copied by the kernel from one process into
+  # the other (CMA, a system call per message: Open MPI's default, which the movbed launcher
+  # replaces by a copy through shared memory where the kernel isolates page tables:
+  # choose_node_copy in coupler/src/launcher.cpp): what that choice gains
+  local mpi=()
+  [[ "$name" == *_cma ]] && mpi=(--mca btl_vader_single_copy_mechanism cma)
   [[ "$options" == "-" ]] && options=""
   local tag="${scene}_${name}_${rep}"
   local extra=""  # multisphere/pgs: candidate, touching and tested pairs in the thermo output
   [[ "$fix" == multisphere/pgs ]] && extra="f_clumps[2] f_clumps[3] f_clumps[7]"
   echo "$scene, repeat $rep: timing $name ($np rank(s), fix $fix $options${core:+, core $core}) ..."
-  "${pin[@]}" mpirun --bind-to none -np "$np" "$movbed" -in in.time \
+  "${pin[@]}" mpirun --bind-to none "${mpi[@]}" -np "$np" "$movbed" -in in.time \
     -var restart "$scene.restart" -var clumpfix "$fix" -var pairstyle "$pair" \
     -var options "$options" -var nsteps "$nsteps" -var tag "$tag" -var extra "$extra" \
     -log "log.$tag" > /dev/null

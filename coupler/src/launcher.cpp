@@ -8,7 +8,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "error.h"
@@ -105,7 +107,8 @@ void after_post_create(LAMMPS_NS::LAMMPS& lmp) {
 
 }  // namespace
 
-int run_liggghts_with_styles(int argc, char** argv, const std::vector<StyleEntry>& styles) {
+int run_liggghts_with_styles(int argc, char** argv, const std::vector<StyleEntry>& styles,
+                             const std::string& note) {
   // movbed's own switch, taken out before LIGGGHTS reads the line: -comm paired (the default:
   // movbed::coupler::PairedComm) or -comm liggghts (LIGGGHTS' own Comm)
   std::vector<char*> args(argv, argv + argc);
@@ -141,9 +144,76 @@ int run_liggghts_with_styles(int argc, char** argv, const std::vector<StyleEntry
     return 1;
   }
   print_to_screen_and_log(*lmp, registration_banner(styles));
+  if (!note.empty() && lmp->universe->nprocs > 1) print_to_screen_and_log(*lmp, note);
   lmp->input->file();
   launched = {};
   return 0;
+}
+
+// NOTE: hand runs 2026-12-25 on the 2-core bench machine (a virtual machine whose kernel uses
+// PTI), Open MPI 4.1, 2 ranks, CMA (the default) against none, runs alternating: MPI_Sendrecv of
+// 4 KB took 5.3-6.5 us against 2.9-3.6 us, 32 KB 6.3-6.6 against 4.6-4.7 us, 64 KB 7.5-7.7
+// against 6.8-7.0 us, 512 KB 33-35 against 51-53 us and 4 MB 272-282 against 407-415 us (the
+// kernel's single copy wins for large messages). A step of the DEM sends messages of 3-10 KB
+// (sphere motion and sphere forces: fix multisphere/pgs, bench scenes at 2 ranks, mean and
+// largest) and the ghosts' update up to about 40 KB: bench rain (bench/dem_vs_stock, 2000
+// steps, history liggghts) took 3.35-3.45 s against 3.25-3.39 s, LIGGGHTS' Comm time
+// 0.141-0.149 s against 0.108-0.116 s; the channel demo (cases/channel, 2 ranks, 1 s of flow)
+// 16.55-16.92 s against 15.75-15.91 s.
+bool copy_through_shared_memory(const std::string& meltdown, bool user_chose) {
+  return !user_chose && meltdown.find("PTI") != std::string::npos;
+}
+
+namespace {
+
+constexpr const char* kNodeCopy = "btl_vader_single_copy_mechanism";
+
+// Whether the environment or one of Open MPI's parameter files (those named by
+// OMPI_MCA_mca_base_param_files, else the user's and the system's) sets the node copy.
+bool node_copy_chosen() {
+  if (std::getenv((std::string("OMPI_MCA_") + kNodeCopy).c_str()) != nullptr ||
+      std::getenv("OMPI_MCA_btl_sm_single_copy_mechanism") != nullptr)
+    return true;
+  std::vector<std::string> files;
+  if (const char* listed = std::getenv("OMPI_MCA_mca_base_param_files")) {
+    std::stringstream list(listed);
+    for (std::string f; std::getline(list, f, ':');) files.push_back(f);
+  } else {
+    if (const char* home = std::getenv("HOME"))
+      files.push_back(std::string(home) + "/.openmpi/mca-params.conf");
+    if (const char* prefix = std::getenv("OPAL_PREFIX"))
+      files.push_back(std::string(prefix) + "/etc/openmpi-mca-params.conf");
+    files.push_back("/etc/openmpi/openmpi-mca-params.conf");
+  }
+  for (const std::string& f : files) {
+    std::ifstream in(f);
+    for (std::string line; std::getline(in, line);)
+      if (line.substr(0, line.find('#')).find("single_copy_mechanism") != std::string::npos)
+        return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::string choose_node_copy() {
+#ifdef OPEN_MPI
+  std::ifstream in("/sys/devices/system/cpu/vulnerabilities/meltdown");
+  std::string meltdown;
+  std::getline(in, meltdown);
+  if (!copy_through_shared_memory(meltdown, node_copy_chosen())) return "";
+  setenv((std::string("OMPI_MCA_") + kNodeCopy).c_str(), "none", 0);
+  return std::string(
+             "movbed: Open MPI copies the messages between ranks on a node through "
+             "shared memory (") +
+         kNodeCopy +
+         " none): this kernel isolates page tables (PTI), which makes Open MPI's default copy "
+         "by the kernel (a system call per message) the slower one for the messages of a step; "
+         "OMPI_MCA_" +
+         kNodeCopy + "=cma keeps the default\n";
+#else
+  return "";
+#endif
 }
 
 }  // namespace movbed::coupler

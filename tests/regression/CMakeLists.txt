@@ -55,6 +55,28 @@ movbed_add_test(NAME launcher.comm_switch NP 1 LABELS quick
          --expect "movbed: command-line switch -comm must be 'paired' or 'liggghts' \\(found 'pairs'\\)"
          -- $<TARGET_FILE:movbed> -comm pairs -in in.none)
 
+# Open MPI's copy of messages between the ranks of a node (choose_node_copy in
+# coupler/src/launcher.cpp): through shared memory where the kernel isolates page tables (PTI),
+# with a line in the log, unless the user has chosen (here: in the environment).
+set(_meltdown "")
+if(EXISTS /sys/devices/system/cpu/vulnerabilities/meltdown)
+  file(READ /sys/devices/system/cpu/vulnerabilities/meltdown _meltdown)
+endif()
+set(_node_copy_line "movbed: Open MPI copies the messages between ranks on a node through shared")
+if(_meltdown MATCHES "PTI")
+  set(_node_copy --expect "${_node_copy_line} memory \\(btl_vader_single_copy_mechanism none\\)")
+else()
+  set(_node_copy --reject "${_node_copy_line}")
+endif()
+movbed_add_test(NAME launcher.node_copy NP 2 LABELS quick
+  DRIVER ${_check} --input "in.box=${_box}" ${_node_copy}
+         -- ${MPIEXEC_EXECUTABLE} -np @NP@ $<TARGET_FILE:movbed> -in in.box)
+movbed_add_test(NAME launcher.node_copy_chosen NP 2 LABELS quick
+  DRIVER ${_check} --input "in.box=${_box}" --reject "${_node_copy_line}"
+         --expect "movbed: registered"
+         -- env OMPI_MCA_btl_vader_single_copy_mechanism=cma
+            ${MPIEXEC_EXECUTABLE} -np @NP@ $<TARGET_FILE:movbed> -in in.box)
+
 movbed_add_test(NAME launcher.unknown_style NP 1 2 LABELS quick
   DRIVER ${_check} --rc nonzero
          --input "in.unknown=${_box}\\nfix 1 all multisphere/nonexistent"

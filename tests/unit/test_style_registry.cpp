@@ -4,11 +4,15 @@
 // times); refusals are checked by their exception text.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <string>
+
 #include "fix.h"
 #include "input.h"
 #include "lammps.h"
 #include "liggghts_instance.h"
 #include "modify.h"
+#include "movbed/coupler/launcher.h"
 #include "style_table.h"
 #include "variable.h"
 
@@ -115,6 +119,29 @@ TEST(StyleRegistry, HelpTableListsEveryStyle) {
     EXPECT_NE(text.find(entry.name), std::string::npos);
     EXPECT_NE(text.find(entry.summary), std::string::npos);
   }
+}
+
+// choose_node_copy (coupler/src/launcher.cpp): Open MPI's copy through shared memory only
+// where the kernel's meltdown line names PTI, and never over the user's choice.
+TEST(Launcher, NodeCopyRule) {
+  EXPECT_TRUE(coupler::copy_through_shared_memory("Mitigation: PTI", false));
+  EXPECT_FALSE(coupler::copy_through_shared_memory("Mitigation: PTI", true));
+  EXPECT_FALSE(coupler::copy_through_shared_memory("Not affected", false));
+  EXPECT_FALSE(coupler::copy_through_shared_memory("Vulnerable", false));
+  EXPECT_FALSE(coupler::copy_through_shared_memory("", false));
+}
+
+TEST(Launcher, NodeCopyKeepsTheUsersChoice) {
+  const char* name = "OMPI_MCA_btl_vader_single_copy_mechanism";
+  const char* before = std::getenv(name);
+  const std::string kept = before ? before : "";
+  setenv(name, "cma", 1);
+  EXPECT_EQ(coupler::choose_node_copy(), "");
+  EXPECT_STREQ(std::getenv(name), "cma");
+  if (before)
+    setenv(name, kept.c_str(), 1);
+  else
+    unsetenv(name);
 }
 
 }  // namespace

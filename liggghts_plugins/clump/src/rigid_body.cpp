@@ -345,6 +345,13 @@ void second_half_step(const BodySet& s, const StepConstants& c, int threads) {
   advance_blocks<false>(s, c, threads);
 }
 
+// NOTE: hand runs 2026-12-25 (bench scenes, 2000 steps, history liggghts, the cores 408-464 ns
+// apart, runs alternating), tried and not kept: (1) each block of bodies placed right after its
+// first half step, in one parallel loop: on one thread the rain's half step and placement took
+// 0.88-0.93 s against 0.81-0.84 s as two loops, the bed's 0.715-0.719 against 0.69-0.73 s, on
+// two threads the same within the spread; (2) each body's x, v and omega lines asked for with
+// write intent (__builtin_prefetch) 4 or 16 bodies ahead: the bed's placement on two threads
+// 0.223-0.234 s against 0.219-0.224 s.
 void place_spheres(const BodySet& s, const Members& members, bool positions, double* x, double* v,
                    double* omega, int threads) {
   constexpr int kPlaceBlock = 64;  // bodies

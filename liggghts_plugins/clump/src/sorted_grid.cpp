@@ -177,6 +177,9 @@ void SortedGrid::sort_level(Level& L, int threads) {
 
 // Copies positions (one array per axis), radii, bodies and ownership into sorted order for the
 // search loops.
+// NOTE: unlike the counting sorts (build), this and the loop before it are faster on the
+// threads: on one thread, with the cores far apart, the rain's 156 copies took 0.068-0.070 s
+// against 0.038-0.039 s on two (hand runs 2026-12-25, bench rain, 2000 steps, probe build).
 void SortedGrid::gather_sorted(const SphereSet& s, int threads) {
   for (std::vector<double>* column : {&xs_, &ys_, &zs_, &rs_}) column->resize(s.n);
   bodies_.resize(s.n);

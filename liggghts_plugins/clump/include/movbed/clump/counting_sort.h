@@ -24,6 +24,12 @@ namespace movbed::clump {
 // whole output makes the two cores write each other's lines: the NOTE at
 // MortonOrder::sort_keys). Every thread reading every key, one thread was faster than two far
 // apart for the grid's levels and cells and for the pair sort (the NOTE at SortedGrid::build).
+// NOTE: the other threaded counting sort (each thread counts and places its own part of the
+// items, each group's offsets summed over the threads: the same order) was slower still there.
+// Hand runs 2026-12-25 (bench rain, 2000 steps, history liggghts, 2 threads, the cores far
+// apart, a probe build timing the parts of the 156 rebuilds): the levels 0.049-0.052 s against
+// 0.022 s on one thread, the cells 0.061-0.062 against 0.030-0.031 s, the pair sort 0.062-0.064
+// against 0.058-0.063 s; each thread writes lines of `items` that the other core held last.
 inline void group_by_key(const int* key, int n, int groups, std::vector<int>& start,
                          std::vector<int>& items, int threads = 1) {
   constexpr int kMaxParts = 64, kThreadedItems = 4096;

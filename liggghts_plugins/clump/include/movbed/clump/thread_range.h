@@ -88,6 +88,10 @@ void split_by_rate(const std::vector<double>& rate, Int total, std::vector<Int>&
 // alternating): bed 0.005-0.011 s against 0.078-0.189 s, rain 0.009-0.010 s against
 // 0.091-0.115 s; 3,600-9,200 blocks changed threads. The contact stage's own times spread too
 // much on that host to compare (bed 1.13-1.38 s against 1.20-1.46 s).
+// Hand runs 2026-12-25 (bench scenes, 2000 steps, 2 threads, the cores about 410 ns apart,
+// runs alternating): the clump loops and the gather without taking blocks from the other range
+// (reset_equal: each thread its own range only) took the bed 1.74-1.79 s against 1.76-1.77 s,
+// the rain 3.52-3.58 against 3.48-3.65 s; the difference is within the host's spread.
 class StealingRanges {
  public:
   struct Block {
