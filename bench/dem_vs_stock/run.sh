@@ -11,9 +11,10 @@
 #      with stock's clump integrator: what movbed's integrator gains, with sort 0 at 1
 #      and 2 threads: what the clump order gains, with ghost_update all at 2 ranks: what
 #      the restricted ghost update gains, at 2 ranks with Open MPI's own copy between the
-#      ranks (CMA): what the launcher's copy through shared memory gains, and pinned to each core alone and two at the same
-#      time: what the host's cores give, alone and sharing its caches and memory), REPEATS times,
-#      stock and movbed alternating so that the machine's drift falls on both;
+#      ranks (CMA): what the launcher's copy through shared memory gains, and pinned to each
+#      core alone and two at the same time: what the host's cores give, alone and sharing its
+#      caches and memory), REPEATS times, stock and movbed alternating so that the machine's
+#      drift falls on both;
 #   3. print the tables (speed with its spread, ns per sphere-step, bulk results side by side,
 #      what bounds 2 threads and 2 ranks, the cost of moving data between the cores before and
 #      after, and before each repeat of a scene: cross_core.cpp) and write docs/benchmarks/dem.md.
